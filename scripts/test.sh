@@ -1,0 +1,15 @@
+#!/usr/bin/env bash
+# Runs set-up, then every test: package unit tests (src/*/test), workspace integration and
+# end-to-end tests (test/), and flake8. Exits non-zero on any failure. Extra arguments go
+# to pytest (for example: scripts/test.sh -k laser).
+set -euo pipefail
+root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
+"$root/scripts/setup.sh"
+# shellcheck disable=SC1091
+source "$root/scripts/env.sh"
+cd "$root"
+export ROS_AUTOMATIC_DISCOVERY_RANGE=${ROS_AUTOMATIC_DISCOVERY_RANGE:-LOCALHOST}
+echo "[test] flake8"
+flake8 src test
+echo "[test] pytest"
+python -m pytest src/sim_bridge/test src/intent_inference/test src/mi_control/test test "$@"

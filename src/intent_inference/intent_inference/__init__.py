@@ -1,0 +1,1 @@
+"""Recursive Bayesian operator-intent filter over known goals."""

@@ -1,0 +1,1 @@
+"""Mixed-Initiative control, operator tools, recording and evaluation."""

@@ -1,0 +1,25 @@
+"""ament_python build of mi_control."""
+from setuptools import find_packages, setup
+
+PACKAGE = 'mi_control'
+
+setup(
+    name=PACKAGE,
+    version='0.1.0',
+    packages=find_packages(exclude=['test']),
+    data_files=[
+        ('share/ament_index/resource_index/packages', ['resource/' + PACKAGE]),
+        ('share/' + PACKAGE, ['package.xml']),
+    ],
+    install_requires=['setuptools'],
+    zip_safe=True,
+    maintainer='Shared-control maintainers',
+    maintainer_email='maintainers@users.noreply.sharedcontrolteleoperation.example',
+    description='Mixed-Initiative control, operator tools, recording and evaluation.',
+    license='Apache-2.0',
+    tests_require=['pytest'],
+    entry_points={
+        'console_scripts': [
+        ],
+    },
+)

@@ -1,0 +1,1 @@
+"""PyBullet Husky simulator and shared scenario tools."""
