@@ -102,6 +102,7 @@ class HuskySimNode(Node):
 
     def __init__(self, context=None):
         super().__init__(NODE_NAME, context=context)
+        loading = time.monotonic()
         p = declare_parameters(self, PARAMS)
         self.params = p
         for name in ('clock_rate', 'scan_rate', 'pose_rate', 'odom_rate', 'camera_rate'):
@@ -144,12 +145,13 @@ class HuskySimNode(Node):
         self.pub['map'].publish(occupancy_to_msg(grid, p['map_frame']))
         self._scan_template = self._make_scan_template()
         self._camera_info = self._make_camera_info()
-        self._announce(scenario_path, grid)
+        self._announce(scenario_path, grid, time.monotonic() - loading)
 
-    def _announce(self, scenario_path, grid):
+    def _announce(self, scenario_path, grid, load_seconds):
         p = self.params
         log = self.get_logger()
-        log.info(f'scenario {self.scenario.name!r} from {scenario_path}; start '
+        log.info(f'loaded in {load_seconds:.2f} s: scenario {self.scenario.name!r} from '
+                 f'{scenario_path}; start '
                  f'{tuple(round(v, 3) for v in self.scenario.start)}; goals '
                  f'{[g[0] for g in self.scenario.goals]}')
         rtf = 'as fast as possible' if p['real_time_factor'] == 0 else \
@@ -279,6 +281,7 @@ class HuskySimNode(Node):
             p['status_period']
         runner = self.runner
         wall0, sim0 = time.monotonic(), runner.time
+        started = wall0
         next_status = wall0 + status_period
         status_wall, status_sim = wall0, sim0
         while self.context.ok() and (duration == 0 or runner.time < duration - 1e-9):
@@ -286,8 +289,14 @@ class HuskySimNode(Node):
                 runner.command(*self._commands.popleft())
             except IndexError:
                 pass
-            for out in runner.step():
-                self._publish(out)
+            try:
+                for out in runner.step():
+                    self._publish(out)
+            except Exception:
+                # A signal can shut the context down between the check and a publish.
+                if self.context.ok():
+                    raise
+                break
             now = time.monotonic()
             if rtf > 0:
                 ahead = (runner.time - sim0) / rtf - (now - wall0)
@@ -306,6 +315,11 @@ class HuskySimNode(Node):
                     f'published {dict(sorted(self.published.items()))}')
                 next_status = now + status_period
                 status_wall, status_sim = now, runner.time
+        wall = time.monotonic() - started
+        self.get_logger().info(
+            f'stopped at t={runner.time:.2f} s after {wall:.2f} s wall: real-time factor '
+            f'{runner.time / max(wall, 1e-9):.2f}, collisions {runner.sim.collisions}, '
+            f'dropped commands {self.dropped_commands}')
 
 
 def main(args=None):

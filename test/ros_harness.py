@@ -1,0 +1,132 @@
+"""Helpers for tests over real DDS: a probe node in its own context, node processes."""
+import os
+import signal
+import subprocess
+import tempfile
+import threading
+import time
+
+from ament_index_python.packages import get_package_prefix
+import rclpy
+from rclpy.executors import SingleThreadedExecutor
+from rclpy.qos import DurabilityPolicy, QoSProfile, qos_profile_sensor_data, \
+    ReliabilityPolicy
+from rclpy.signals import SignalHandlerOptions
+
+SENSOR = qos_profile_sensor_data
+RELIABLE = QoSProfile(depth=10, reliability=ReliabilityPolicy.RELIABLE)
+LATCHED = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE,
+                     durability=DurabilityPolicy.TRANSIENT_LOCAL)
+CLOCK = QoSProfile(depth=10, reliability=ReliabilityPolicy.BEST_EFFORT)
+WORKSPACE = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+
+
+def stamp_seconds(stamp):
+    return stamp.sec + stamp.nanosec * 1e-9
+
+
+class Collector:
+    """Messages received on one topic, with their arrival times (monotonic seconds)."""
+
+    def __init__(self, cond):
+        self._cond = cond
+        self.messages = []
+        self.arrivals = []
+
+    def __call__(self, msg):
+        with self._cond:
+            self.messages.append(msg)
+            self.arrivals.append(time.monotonic())
+            self._cond.notify_all()
+
+    def __len__(self):
+        return len(self.messages)
+
+    @property
+    def last(self):
+        return self.messages[-1] if self.messages else None
+
+
+class Probe:
+    """A test-side node in a fresh context, spun in a background thread."""
+
+    def __init__(self, name='test_probe'):
+        self.context = rclpy.Context()
+        rclpy.init(context=self.context, domain_id=int(os.environ['ROS_DOMAIN_ID']),
+                   signal_handler_options=SignalHandlerOptions.NO)
+        self.node = rclpy.create_node(name, context=self.context)
+        self._cond = threading.Condition()
+        self._executor = SingleThreadedExecutor(context=self.context)
+        self._executor.add_node(self.node)
+        self._thread = threading.Thread(target=self._executor.spin, daemon=True)
+        self._thread.start()
+
+    def subscribe(self, topic, msg_type, qos=RELIABLE):
+        collector = Collector(self._cond)
+        self.node.create_subscription(msg_type, topic, collector, qos)
+        return collector
+
+    def publisher(self, topic, msg_type, qos=RELIABLE):
+        return self.node.create_publisher(msg_type, topic, qos)
+
+    def wait_for(self, predicate, timeout, what='condition'):
+        """Block until ``predicate()`` is true; fail the test after ``timeout`` seconds."""
+        deadline = time.monotonic() + timeout
+        with self._cond:
+            while not predicate():
+                remaining = deadline - time.monotonic()
+                if remaining <= 0:
+                    raise AssertionError(f'timed out after {timeout} s waiting for {what}')
+                self._cond.wait(min(remaining, 0.1))
+
+    def wait_matched(self, publisher, timeout=10.0):
+        self.wait_for(lambda: publisher.get_subscription_count() > 0, timeout,
+                      f'a subscriber on {publisher.topic_name}')
+
+    def close(self):
+        self._executor.shutdown(timeout_sec=2.0)
+        self.node.destroy_node()
+        rclpy.try_shutdown(context=self.context)
+        self._thread.join(timeout=2.0)
+
+
+def executable(package, name):
+    return os.path.join(get_package_prefix(package), 'lib', package, name)
+
+
+class NodeProcess:
+    """A node started from its installed executable, output captured to files."""
+
+    def __init__(self, package, name, params=None, extra_args=(), env=None):
+        args = [executable(package, name), '--ros-args']
+        for key, value in (params or {}).items():
+            if isinstance(value, bool):
+                value = 'true' if value else 'false'
+            args += ['-p', f'{key}:={value}']
+        args += list(extra_args)
+        self._out = tempfile.NamedTemporaryFile('w+', prefix=name + '-', suffix='.log')
+        self.proc = subprocess.Popen(args, cwd=WORKSPACE, stdout=self._out,
+                                     stderr=subprocess.STDOUT, env={**os.environ, **(env or {})},
+                                     start_new_session=True)
+        self.name = name
+
+    def output(self):
+        self._out.flush()
+        with open(self._out.name, encoding='utf-8', errors='replace') as handle:
+            return handle.read()
+
+    def wait(self, timeout):
+        return self.proc.wait(timeout=timeout)
+
+    def stop(self, sig=signal.SIGINT, timeout=15.0):
+        """Signal the process, wait for it, kill it if it hangs; return its exit code."""
+        if self.proc.poll() is None:
+            self.proc.send_signal(sig)
+            try:
+                self.proc.wait(timeout=timeout)
+            except subprocess.TimeoutExpired:
+                os.killpg(self.proc.pid, signal.SIGKILL)
+                self.proc.wait(timeout=5.0)
+                raise AssertionError(f'{self.name} did not stop within {timeout} s of '
+                                     f'{signal.Signals(sig).name}:\n{self.output()[-3000:]}')
+        return self.proc.returncode
