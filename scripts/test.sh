@@ -12,4 +12,5 @@ export ROS_AUTOMATIC_DISCOVERY_RANGE=${ROS_AUTOMATIC_DISCOVERY_RANGE:-LOCALHOST}
 echo "[test] flake8"
 flake8 src test
 echo "[test] pytest"
-python -m pytest src/sim_bridge/test src/intent_inference/test src/mi_control/test test "$@"
+shopt -s nullglob
+python -m pytest src/*/test test "$@"
