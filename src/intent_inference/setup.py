@@ -20,6 +20,7 @@ setup(
     tests_require=['pytest'],
     entry_points={
         'console_scripts': [
+            'intent_filter = intent_inference.intent_filter_node:main',
         ],
     },
 )

@@ -81,10 +81,11 @@ class IntentEstimator:
 
     The filter runs once goals and their path model are both set (:meth:`set_goals`,
     :meth:`set_paths`); ``started`` is then the stamp of its first update. Input that
-    cannot be used is counted in ``rejected`` by reason, never raised.
+    cannot be used is counted in ``rejected`` by reason (and passed to ``on_reject(reason,
+    count)`` when given), never raised.
     """
 
-    def __init__(self, params=None, rate=None):
+    def __init__(self, params=None, rate=None, on_reject=None):
         self.params = params or FilterParams()
         self.rate = rate if rate is not None else self.params.rate
         if not (math.isfinite(self.rate) and 0 < self.rate <= 1000):
@@ -95,6 +96,7 @@ class IntentEstimator:
         self.filter = None
         self.started = None
         self.rejected = Counter()
+        self.on_reject = on_reject
         self._next_due = None
         self._last_t = None
         self.last_update = None
@@ -128,6 +130,12 @@ class IntentEstimator:
         self._next_due = None
         self.last_update = None
 
+    def reject(self, reason):
+        """Count one unusable input (and report it to ``on_reject``)."""
+        self.rejected[reason] += 1
+        if self.on_reject is not None:
+            self.on_reject(reason, self.rejected[reason])
+
     def _start(self, t):
         params = self.params.with_overrides(l_norm=self.paths.l_norm)
         self.filter = GoalFilter(self.goals.xy, params)
@@ -135,42 +143,42 @@ class IntentEstimator:
         self._next_due = t
 
     def click(self, x, y, stamp, frame_ok=True):
-        """A click at (x, y); returns the goal index or None (the reason is counted)."""
+        """A click at (x, y) stamped ``stamp`` (0: now); returns (goal index, None) or
+        (None, reason), the reason also counted in ``rejected``."""
         if not frame_ok:
-            self.rejected['click_wrong_frame'] += 1
-            return None
-        if not (math.isfinite(x) and math.isfinite(y) and math.isfinite(stamp)):
-            self.rejected['click_non_finite'] += 1
-            return None
-        if self.filter is None:
-            self.rejected['click_before_start'] += 1
-            return None
-        t = stamp if stamp > 0 else (self._last_t or 0.0)
-        chosen = self.filter.click(x, y, t)
-        if chosen is None:
-            self.rejected['click_far_from_goals'] += 1
-        return chosen
+            reason = 'click_wrong_frame'
+        elif not (math.isfinite(x) and math.isfinite(y) and math.isfinite(stamp)):
+            reason = 'click_non_finite'
+        elif self.filter is None:
+            reason = 'click_before_start'
+        else:
+            chosen = self.filter.click(x, y, stamp if stamp > 0 else (self._last_t or 0.0))
+            if chosen is not None:
+                return chosen, None
+            reason = 'click_far_from_goals'
+        self.reject(reason)
+        return None, reason
 
     def pose(self, x, y, yaw, t):
         """A pose stamped ``t``; returns an :class:`Update` when one falls due, else None."""
         if not all(math.isfinite(v) for v in (x, y, yaw, t)):
-            self.rejected['pose_non_finite'] += 1
+            self.reject('pose_non_finite')
             return None
         if self._last_t is not None and t < self._last_t:
             if t < self._last_t - TIME_JUMP:
-                self.rejected['time_jump_back'] += 1
+                self.reject('time_jump_back')
                 self._last_t = t
                 if self.filter is not None:
                     self._stop()
             else:
-                self.rejected['pose_out_of_order'] += 1
+                self.reject('pose_out_of_order')
                 return None
         self._last_t = t
         if self.goals is None:
-            self.rejected['no_goals'] += 1
+            self.reject('no_goals')
             return None
         if self.paths is None:
-            self.rejected['no_path_model'] += 1
+            self.reject('no_path_model')
             return None
         if self.filter is None:
             self._start(t)

@@ -29,6 +29,7 @@ class Param:
     min: float = None
     max: float = None
     choices: tuple = None
+    read_only: bool = True
 
     def __post_init__(self):
         if self.type not in _TYPES:

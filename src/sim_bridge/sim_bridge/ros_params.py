@@ -6,7 +6,7 @@ from .param_spec import defaults_for, ParameterError
 
 
 def _descriptor(spec):
-    desc = ParameterDescriptor(description=spec.description, read_only=True,
+    desc = ParameterDescriptor(description=spec.description, read_only=spec.read_only,
                                additional_constraints=spec.range_text())
     if spec.min is not None and spec.max is not None:
         if spec.type is float:

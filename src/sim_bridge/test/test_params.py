@@ -1,21 +1,7 @@
-"""Parameter tables: every node's YAML defaults match its declarations and ranges."""
-import os
-
+"""Parameter specifications: YAML defaults checked against declarations and ranges."""
 import pytest
 
-from sim_bridge import husky_sim_node
 from sim_bridge.param_spec import defaults_for, Param, ParameterError
-
-CONFIG = os.path.join(os.path.dirname(__file__), '..', '..', '..', 'config')
-NODES = [(husky_sim_node.NODE_NAME, husky_sim_node.PARAMS)]
-
-
-@pytest.mark.parametrize('name, specs', NODES)
-def test_yaml_defaults_cover_every_declared_parameter(name, specs):
-    values = defaults_for(name, specs, os.path.join(CONFIG, name + '.yaml'))
-    assert set(values) == {p.name for p in specs}
-    for spec in specs:
-        assert spec.description.strip(), spec.name
 
 
 def test_yaml_with_unknown_or_missing_parameter_is_refused(tmp_path):

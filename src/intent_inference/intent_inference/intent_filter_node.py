@@ -1,0 +1,380 @@
+"""ROS 2 node ``intent_filter``: the operator-intent filter over the known goals.
+
+Thin wrapper around :class:`IntentEstimator`: converts /pose, /clicked_point, /goal_pose
+and /map to plain values, builds distance fields in a worker process (so a new map never
+stalls the updates), and publishes the belief, the estimate and markers. Updates happen at
+the first /pose of each update period, at that pose's stamp, so that a recorded session
+replayed offline gives the same beliefs.
+"""
+from collections import deque
+from concurrent.futures import ProcessPoolExecutor
+import math
+import multiprocessing
+import sys
+import time
+
+from geometry_msgs.msg import PointStamped, Pose, PoseArray, PoseStamped
+from nav_msgs.msg import OccupancyGrid
+import rclpy
+from rclpy.clock import Clock, ClockType
+from rclpy.executors import ExternalShutdownException
+from rclpy.node import Node
+from rclpy.qos import DurabilityPolicy, QoSProfile, qos_profile_sensor_data, \
+    ReliabilityPolicy
+from rcl_interfaces.msg import SetParametersResult
+from sim_bridge.param_spec import Param, ParameterError
+from sim_bridge.paths import resolve_config_path
+from sim_bridge.ros_convert import from_stamp, msg_to_occupancy, quaternion_to_yaw, \
+    to_stamp, typed_array, yaw_to_quaternion
+from sim_bridge.ros_params import declare_parameters
+from std_msgs.msg import ColorRGBA, Float32MultiArray, Int32, MultiArrayDimension, String
+from visualization_msgs.msg import Marker, MarkerArray
+
+from .distance_field import FieldConfig
+from .estimator import build_paths, IntentEstimator, make_params, PATH_MODELS
+from .filter import LIKELIHOODS, PROFILES
+from .goals import GoalSet, GoalSetError, load_goals
+
+NODE_NAME = 'intent_filter'
+FROM_PROFILE = -1.0
+_OVERRIDES = ('w_phi', 'w_l', 'l_norm', 'delta', 'click_radius', 'click_window', 'click_a',
+              'click_tb', 'floor')
+_PROFILE_NOTE = ' -1 takes the profile\'s value.'
+
+PARAMS = (
+    Param('scenario', str, 'Scenario file whose goals to use (empty: goals_file).'),
+    Param('goals_file', str, 'Goals YAML (goals: [{name, x, y}]) used when scenario is '
+          'empty; may be set at run time (the belief resets).', read_only=False),
+    Param('profile', str, 'Named constants: boir (the original code) or thesis.',
+          choices=tuple(sorted(PROFILES))),
+    Param('likelihood', str, 'Likelihood form; empty takes the profile\'s.',
+          choices=('',) + LIKELIHOODS),
+    Param('w_phi', float, 'Weight of the angle observation.' + _PROFILE_NOTE, -1.0, 100.0),
+    Param('w_l', float, 'Weight of the path-length observation.' + _PROFILE_NOTE, -1.0,
+          100.0),
+    Param('l_norm', float, 'Path-length normaliser (m); 0: the map\'s free-space '
+          'diameter.' + _PROFILE_NOTE, -1.0, 1e5),
+    Param('delta', float, 'Transition probability Delta.' + _PROFILE_NOTE, -1.0, 0.99),
+    Param('click_radius', float, 'A click selects the nearest goal within this (m).'
+          + _PROFILE_NOTE, -1.0, 1e4),
+    Param('click_window', float, 'Seconds a click weighs in.' + _PROFILE_NOTE, -1.0, 3600.0),
+    Param('click_a', float, 'Click term at the click (A).' + _PROFILE_NOTE, -1.0, 1.0),
+    Param('click_tb', float, 'Click term at the end of the window (tB).' + _PROFILE_NOTE,
+          -1.0, 1.0),
+    Param('floor', float, 'Least belief any goal keeps.' + _PROFILE_NOTE, -1.0, 0.01),
+    Param('update_rate', float, 'Updates per second (of /pose time); at most the /pose '
+          'rate.' + _PROFILE_NOTE, -1.0, 50.0),
+    Param('path_model', str, 'geodesic (distance fields on the map) or euclidean (the '
+          'straight-line baseline).', choices=PATH_MODELS),
+    Param('robot_radius', float, 'Obstacles are inflated by this (m).', 0.0, 3.0),
+    Param('unknown_blocked', bool, 'Treat unknown map cells as obstacles.'),
+    Param('planning_resolution', float, 'Cell size of the distance fields (m); 0: the '
+          'map\'s own.', 0.0, 2.0),
+    Param('unreachable_length', float, 'Path length reported for a goal that cannot be '
+          'reached (m).', 1.0, 1e7),
+    Param('map_frame', str, 'Frame of poses, clicks and goals.'),
+    Param('markers', bool, 'Publish /intent/markers.'),
+    Param('status_period', float, 'Wall seconds between status lines; 0 disables them.',
+          0.0, 3600.0),
+)
+
+
+def filter_settings(p):
+    """(FilterParams, update rate, l_norm_auto) from the node's parameter values."""
+    overrides = {name: p[name] for name in _OVERRIDES if p[name] != FROM_PROFILE}
+    l_norm_auto = overrides.get('l_norm') == 0.0
+    if l_norm_auto:
+        del overrides['l_norm']
+    if p['likelihood']:
+        overrides['likelihood'] = p['likelihood']
+    for name, value in overrides.items():
+        if name != 'l_norm' and value < 0:
+            raise ParameterError(f"parameter '{name}': {value} is not allowed; expected -1 "
+                                 '(the profile\'s value) or a value >= 0')
+    try:
+        params = make_params(p['profile'], **overrides)
+    except ValueError as exc:
+        raise ParameterError(f'filter parameters: {exc}') from None
+    rate = params.rate if p['update_rate'] == FROM_PROFILE else p['update_rate']
+    if not rate > 0:
+        raise ParameterError(f"parameter 'update_rate': {rate} is not allowed; expected -1 "
+                             'or a rate in (0, 50]')
+    return params, rate, l_norm_auto
+
+
+def _colour(p):
+    """Blue (unlikely) to red (likely)."""
+    return ColorRGBA(r=float(p), g=0.2, b=float(1.0 - p), a=0.9)
+
+
+class IntentFilterNode(Node):
+    """Publishes the belief over the goals and the most probable goal."""
+
+    def __init__(self, context=None):
+        super().__init__(NODE_NAME, context=context)
+        p = declare_parameters(self, PARAMS)
+        self.params = p
+        params, rate, self._l_norm_auto = filter_settings(p)
+        self.estimator = IntentEstimator(params, rate, on_reject=self._log_rejection)
+        self._field_cfg = FieldConfig(p['robot_radius'], p['unknown_blocked'],
+                                      p['planning_resolution'], p['unreachable_length'])
+        self._grid = None
+        self._built = deque()
+        self._generation = 0
+        self._builder = ProcessPoolExecutor(1, mp_context=multiprocessing.get_context('spawn'))
+        self._published_estimate = None
+        self._announced_start = None
+        self.updates = 0
+
+        latched = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE,
+                             durability=DurabilityPolicy.TRANSIENT_LOCAL)
+        reliable = QoSProfile(depth=10, reliability=ReliabilityPolicy.RELIABLE)
+        self.pub_goals = self.create_publisher(PoseArray, 'intent/goals', latched)
+        self.pub_names = self.create_publisher(String, 'intent/goal_names', latched)
+        self.pub_belief = self.create_publisher(Float32MultiArray, 'intent/belief', reliable)
+        self.pub_goal = self.create_publisher(Int32, 'intent/goal', latched)
+        self.pub_goal_pose = self.create_publisher(PoseStamped, 'intent/goal_pose', latched)
+        self.pub_markers = self.create_publisher(MarkerArray, 'intent/markers', reliable)
+        self.create_subscription(OccupancyGrid, 'map', self._on_map, latched)
+        self.create_subscription(PoseStamped, 'pose', self._on_pose, qos_profile_sensor_data)
+        self.create_subscription(PointStamped, 'clicked_point', self._on_click, reliable)
+        self.create_subscription(PoseStamped, 'goal_pose', self._on_goal_pose, reliable)
+        self.create_subscription(PoseArray, 'intent/set_goals', self._on_set_goals, reliable)
+        self.add_on_set_parameters_callback(self._on_set_parameters)
+        self.pub_goal.publish(Int32(data=-1))
+        if p['status_period'] > 0:
+            self.create_timer(p['status_period'], self._status,
+                              clock=Clock(clock_type=ClockType.STEADY_TIME))
+        goals = self._initial_goals()
+        self.get_logger().info(
+            f"profile {p['profile']}: w_phi {params.w_phi}, w_L {params.w_l}, L_norm "
+            f"{'auto' if self._l_norm_auto else params.l_norm}, Delta {params.delta}, "
+            f'{params.likelihood} likelihood, {rate:g} Hz, {p["path_model"]} path lengths')
+        if goals is not None:
+            self._set_goals(goals, 'start')
+        else:
+            self.get_logger().warning('no goals yet: set the scenario or goals_file parameter '
+                                      'or publish a PoseArray on intent/set_goals')
+
+    # ----- inputs -------------------------------------------------------------------------
+
+    def _initial_goals(self):
+        source = self.params['scenario'] or self.params['goals_file']
+        if not source:
+            return None
+        return load_goals(resolve_config_path(source))
+
+    def _log_rejection(self, reason, count):
+        # Clicks are logged where they are handled; frequent inputs at 1, 10, 100, ... so
+        # that a stream of bad messages is visible without flooding the log.
+        if not reason.startswith('click_') and math.log10(count).is_integer():
+            self.get_logger().warning(f'input not used: {reason} ({count} so far)')
+
+    def _reject(self, reason, detail):
+        self.estimator.rejected[reason] += 1
+        self.get_logger().warning(f'{detail} ({reason})', throttle_duration_sec=2.0)
+
+    def _frame_ok(self, frame_id, what):
+        if frame_id == self.params['map_frame']:
+            return True
+        expected = self.params['map_frame']
+        self._reject(f'{what}_wrong_frame',
+                     f'ignored {what} in frame {frame_id!r}; expected {expected!r}')
+        return False
+
+    def _on_map(self, msg):
+        try:
+            grid = msg_to_occupancy(msg)
+        except ValueError as exc:
+            self._reject('map_invalid', f'ignored a /map: {exc}')
+            return
+        if not (grid.data >= 0).any():
+            self._reject('map_all_unknown', 'ignored a /map in which every cell is unknown')
+            return
+        self._grid = grid
+        self.get_logger().info(f'map {grid.width}x{grid.height} at {grid.resolution:g} m')
+        if self.params['path_model'] == 'geodesic':
+            self._build()
+
+    def _on_pose(self, msg):
+        self._take_built()
+        if not self._frame_ok(msg.header.frame_id, 'pose'):
+            return
+        pos = msg.pose.position
+        update = self.estimator.pose(pos.x, pos.y, quaternion_to_yaw(msg.pose.orientation),
+                                     from_stamp(msg.header.stamp))
+        if update is not None:
+            self._publish(update)
+
+    def _click(self, x, y, header, what):
+        frame_ok = header.frame_id == self.params['map_frame']
+        chosen, reason = self.estimator.click(x, y, from_stamp(header.stamp), frame_ok)
+        if chosen is not None:
+            self.get_logger().info(f'{what} at ({x:.2f}, {y:.2f}) selects goal '
+                                   f'{self.estimator.goals.names[chosen]}')
+        else:
+            self.get_logger().warning(
+                f'{what} at ({x:.2f}, {y:.2f}) in frame {header.frame_id!r} rejected: {reason} '
+                f'({self.estimator.rejected[reason]} so far)')
+
+    def _on_click(self, msg):
+        self._click(msg.point.x, msg.point.y, msg.header, 'click')
+
+    def _on_goal_pose(self, msg):
+        self._click(msg.pose.position.x, msg.pose.position.y, msg.header, 'goal_pose')
+
+    def _on_set_goals(self, msg):
+        if not self._frame_ok(msg.header.frame_id, 'goal_set'):
+            return
+        try:
+            goals = GoalSet.from_points([(p.position.x, p.position.y) for p in msg.poses])
+        except GoalSetError as exc:
+            self._reject('goal_set_invalid', f'ignored a goal set on intent/set_goals: {exc}')
+            return
+        self._set_goals(goals, 'intent/set_goals')
+
+    def _on_set_parameters(self, changes):
+        for change in changes:
+            if change.name != 'goals_file':
+                continue
+            try:
+                goals = load_goals(resolve_config_path(change.value))
+            except (GoalSetError, ValueError) as exc:
+                return SetParametersResult(successful=False, reason=str(exc))
+            self._set_goals(goals, change.value)
+        return SetParametersResult(successful=True)
+
+    # ----- goals and distance fields ------------------------------------------------------
+
+    def _set_goals(self, goals, source):
+        self.estimator.set_goals(goals)
+        self._published_estimate = None
+        self.get_logger().info(f'{len(goals)} goals from {source}: '
+                               f'{", ".join(goals.names[:10])}'
+                               + (' ...' if len(goals) > 10 else '') + '; belief reset')
+        if self.params['path_model'] == 'euclidean' or self._grid is not None:
+            self._build()
+        else:
+            self.get_logger().info('waiting for /map to build the distance fields')
+
+    def _build(self):
+        goals = self.estimator.goals
+        if goals is None:
+            return
+        self._generation += 1
+        generation, started = self._generation, time.monotonic()
+        future = self._builder.submit(build_paths, goals.xy, self._grid,
+                                      self.params['path_model'], self._field_cfg,
+                                      self._l_norm_auto, self.estimator.params.l_norm)
+        future.add_done_callback(
+            lambda f: self._built.append((generation, goals, f, time.monotonic() - started)))
+
+    def _take_built(self):
+        while self._built:
+            generation, goals, future, seconds = self._built.popleft()
+            if generation != self._generation:
+                continue
+            try:
+                paths = future.result()
+            except Exception as exc:  # the worker's error, reported and counted
+                self._reject('path_model_failed', f'could not build the path model: {exc}')
+                continue
+            if not self.estimator.set_paths(paths, goals):
+                continue
+            self.get_logger().info(f'{self.params["path_model"]} path lengths for {len(goals)} '
+                                   f'goals ready in {seconds:.2f} s (L_norm {paths.l_norm:.2f} m)')
+            for i in paths.unreachable:
+                self.get_logger().warning(f'goal {goals.names[i]} cannot be reached from the '
+                                          f'main free space: its path length reads '
+                                          f'{self._field_cfg.unreachable_length:g} m')
+
+    # ----- outputs ------------------------------------------------------------------------
+
+    def _publish(self, update):
+        goals, p = self.estimator.goals, self.params
+        stamp = to_stamp(update.t)
+        if self._announced_start != self.estimator.started:
+            self._announced_start = self.estimator.started
+            # The goal set, stamped with the time the filter (re)started: replay aligns on it.
+            arr = PoseArray()
+            arr.header.frame_id = p['map_frame']
+            arr.header.stamp = to_stamp(self.estimator.started)
+            arr.poses = [Pose() for _ in range(len(goals))]
+            for pose, (x, y) in zip(arr.poses, goals.xy):
+                pose.position.x, pose.position.y, pose.orientation.w = float(x), float(y), 1.0
+            self.pub_goals.publish(arr)
+            self.pub_names.publish(String(data='\n'.join(goals.names)))
+        belief = Float32MultiArray()
+        belief.layout.dim = [MultiArrayDimension(label='goals', size=len(goals),
+                                                 stride=len(goals))]
+        belief.data = typed_array(update.belief, 'f')
+        self.pub_belief.publish(belief)
+        self.updates += 1
+        if update.estimate != self._published_estimate:
+            self._published_estimate = update.estimate
+            self.pub_goal.publish(Int32(data=update.estimate))
+            goal = PoseStamped()
+            goal.header.frame_id, goal.header.stamp = p['map_frame'], stamp
+            gx, gy = goals.xy[update.estimate]
+            goal.pose.position.x, goal.pose.position.y = float(gx), float(gy)
+            goal.pose.orientation = yaw_to_quaternion(0.0)
+            self.pub_goal_pose.publish(goal)
+            self.get_logger().info(f't={update.t:.2f} s: estimate {goals.names[update.estimate]}'
+                                   f' (p={update.belief[update.estimate]:.2f})')
+        if p['markers']:
+            self.pub_markers.publish(self._markers(update, stamp))
+
+    def _markers(self, update, stamp):
+        goals = self.estimator.goals
+        out = MarkerArray()
+        for i, ((x, y), prob) in enumerate(zip(goals.xy, update.belief)):
+            for ns, kind in (('goals', Marker.SPHERE), ('labels', Marker.TEXT_VIEW_FACING)):
+                m = Marker(ns=ns, id=i, type=kind, action=Marker.ADD)
+                m.header.frame_id, m.header.stamp = self.params['map_frame'], stamp
+                m.pose.position.x, m.pose.position.y = float(x), float(y)
+                m.pose.orientation.w = 1.0
+                if kind == Marker.SPHERE:
+                    size = 0.3 + 1.2 * float(prob)
+                    m.scale.x = m.scale.y = m.scale.z = size
+                    m.color = _colour(prob)
+                else:
+                    m.pose.position.z = 1.2
+                    m.scale.z = 0.35
+                    m.color = ColorRGBA(r=1.0, g=1.0, b=1.0, a=1.0)
+                    m.text = f'{goals.names[i]} {prob:.2f}'
+                out.markers.append(m)
+        return out
+
+    def _status(self):
+        est = self.estimator
+        estimate = est.last_update.estimate if est.last_update else -1
+        name = est.goals.names[estimate] if estimate >= 0 else 'none'
+        self.get_logger().info(f'{self.updates} updates, estimate {name}, rejected '
+                               f'{dict(sorted(est.rejected.items()))}')
+
+    def destroy_node(self):
+        self._builder.shutdown(wait=False, cancel_futures=True)
+        return super().destroy_node()
+
+
+def main(args=None):
+    rclpy.init(args=args)
+    node = None
+    code = 0
+    try:
+        node = IntentFilterNode()
+        rclpy.spin(node)
+    except (ParameterError, GoalSetError, ValueError) as exc:
+        rclpy.logging.get_logger(NODE_NAME).fatal(str(exc))
+        code = 1
+    except (KeyboardInterrupt, ExternalShutdownException):
+        pass
+    finally:
+        if node is not None:
+            node.destroy_node()
+        rclpy.try_shutdown()
+    return code
+
+
+if __name__ == '__main__':
+    sys.exit(main())

@@ -1,0 +1,103 @@
+"""The stamp-driven estimator: update schedule, clicks, bad input, goal changes."""
+import math
+
+import numpy as np
+import pytest
+
+from intent_inference.estimator import build_paths, IntentEstimator, make_params
+from intent_inference.goals import GoalSet
+from sim_bridge.map_io import OccupancyMap
+
+GOALS = GoalSet(('A', 'B', 'C'), np.array([(4.0, 3.5), (4.0, 0.0), (4.0, -3.5)]))
+
+
+def running(rate=None, goals=GOALS):
+    est = IntentEstimator(make_params('boir'), rate)
+    est.set_goals(goals)
+    est.set_paths(build_paths(goals.xy, path_model='euclidean'), goals)
+    return est
+
+
+def test_updates_at_the_first_pose_of_each_period():
+    est = running()
+    times = [round(0.05 * k, 2) for k in range(41)]          # 20 Hz poses for 2 s
+    updated = [t for t in times if est.pose(0.0, 0.0, 0.0, t + 10.0) is not None]
+    assert updated == [0.0, 0.25, 0.5, 0.75, 1.0, 1.25, 1.5, 1.75, 2.0]
+    assert est.started == 10.0
+
+
+def test_fifty_hertz_updates_from_fifty_hertz_poses():
+    est = running(rate=50.0)
+    count = sum(est.pose(0.0, 0.0, 0.0, 0.02 * k) is not None for k in range(100))
+    assert count == 100
+
+
+def test_same_inputs_same_beliefs_and_heading_decides():
+    a, b = running(), running()
+    for k in range(20):
+        ua = a.pose(0.1 * k, 0.0, 0.0, 0.25 * k)
+        ub = b.pose(0.1 * k, 0.0, 0.0, 0.25 * k)
+        assert np.array_equal(ua.belief, ub.belief)
+    assert GOALS.names[a.last_update.estimate] == 'B'
+
+
+def test_click_accepted_rejected_and_counted():
+    est = IntentEstimator()
+    est.set_goals(GOALS)
+    assert est.click(4.0, 3.0, 1.0) == (None, 'click_before_start')
+    est.set_paths(build_paths(GOALS.xy, path_model='euclidean'), GOALS)
+    est.pose(0.0, 0.0, 0.0, 0.0)
+    assert est.click(-1.0, 0.0, 0.1) == (None, 'click_far_from_goals')
+    assert est.click(4.0, 3.0, 0.1, frame_ok=False) == (None, 'click_wrong_frame')
+    assert est.click(4.0, 3.0, 0.1) == (0, None)
+    assert est.pose(0.0, 0.0, 0.0, 0.25).estimate == 0
+    assert est.rejected == {'click_before_start': 1, 'click_far_from_goals': 1,
+                            'click_wrong_frame': 1}
+
+
+def test_bad_poses_counted_not_raised():
+    est = running()
+    est.pose(0.0, 0.0, 0.0, 5.0)
+    assert est.pose(float('nan'), 0.0, 0.0, 5.3) is None
+    assert est.pose(0.0, 0.0, 0.0, 4.9) is None                # slightly out of order
+    assert est.rejected['pose_non_finite'] == 1
+    assert est.rejected['pose_out_of_order'] == 1
+    assert est.started == 5.0
+    # A clock reset (new simulation): the filter restarts at the new time.
+    assert est.pose(0.0, 0.0, 0.0, 0.5) is not None
+    assert est.started == 0.5 and est.rejected['time_jump_back'] == 1
+
+
+def test_no_goals_or_paths_yet():
+    est = IntentEstimator()
+    assert est.pose(0.0, 0.0, 0.0, 0.0) is None
+    est.set_goals(GOALS)
+    assert est.pose(0.0, 0.0, 0.0, 0.1) is None
+    assert est.rejected == {'no_goals': 1, 'no_path_model': 1}
+
+
+def test_new_goal_set_resets_and_stale_paths_are_ignored():
+    est = running()
+    for k in range(8):
+        est.pose(0.0, 0.0, 0.0, 0.25 * k)
+    other = GoalSet.from_points([(1.0, 1.0), (2.0, 2.0)])
+    est.set_goals(other)
+    assert not est.running
+    assert est.set_paths(build_paths(GOALS.xy, path_model='euclidean'), GOALS) is False
+    assert est.set_paths(build_paths(other.xy, path_model='euclidean'), other) is True
+    first = est.pose(0.0, 0.0, 0.0, 3.0)
+    assert first is not None and len(first.belief) == 2 and est.filter.updates == 1
+
+
+def test_geodesic_paths_with_auto_normaliser():
+    data = np.zeros((50, 100), dtype=np.int8)
+    grid = OccupancyMap(data, 0.1, 0.0, 0.0)
+    paths = build_paths(np.array([(1.0, 1.0)]), grid, 'geodesic', l_norm_auto=True)
+    # No walls to inflate: the diagonal between the outermost cell centres.
+    assert paths.l_norm == pytest.approx(math.hypot(9.9, 4.9), rel=0.02)
+    with pytest.raises(ValueError, match='needs a map'):
+        build_paths(np.array([(1.0, 1.0)]), None, 'geodesic')
+    with pytest.raises(ValueError, match='unknown profile'):
+        make_params('nope')
+    with pytest.raises(ValueError, match='unexpected keyword'):
+        make_params('boir', w_theta=1.0)
