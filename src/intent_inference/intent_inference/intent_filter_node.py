@@ -73,7 +73,8 @@ PARAMS = (
     Param('unreachable_length', float, 'Path length reported for a goal that cannot be '
           'reached (m).', 1.0, 1e7),
     Param('map_frame', str, 'Frame of poses, clicks and goals.'),
-    Param('markers', bool, 'Publish /intent/markers.'),
+    Param('marker_rate', float, 'Publications of /intent/markers per second (of /pose '
+          'time); 0 disables them.', 0.0, 50.0),
     Param('status_period', float, 'Wall seconds between status lines; 0 disables them.',
           0.0, 3600.0),
 )
@@ -124,6 +125,8 @@ class IntentFilterNode(Node):
         self._builder = ProcessPoolExecutor(1, mp_context=multiprocessing.get_context('spawn'))
         self._published_estimate = None
         self._announced_start = None
+        self._next_markers = -math.inf
+        self._marker_cache = None
         self.updates = 0
 
         latched = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE,
@@ -295,6 +298,7 @@ class IntentFilterNode(Node):
         stamp = to_stamp(update.t)
         if self._announced_start != self.estimator.started:
             self._announced_start = self.estimator.started
+            self._next_markers = -math.inf
             # The goal set, stamped with the time the filter (re)started: replay aligns on it.
             arr = PoseArray()
             arr.header.frame_id = p['map_frame']
@@ -321,28 +325,33 @@ class IntentFilterNode(Node):
             self.pub_goal_pose.publish(goal)
             self.get_logger().info(f't={update.t:.2f} s: estimate {goals.names[update.estimate]}'
                                    f' (p={update.belief[update.estimate]:.2f})')
-        if p['markers']:
+        if p['marker_rate'] > 0 and update.t >= self._next_markers:
+            self._next_markers = update.t + 1.0 / p['marker_rate']
             self.pub_markers.publish(self._markers(update, stamp))
 
     def _markers(self, update, stamp):
+        """Goals as spheres sized and coloured by belief, with name and probability."""
         goals = self.estimator.goals
-        out = MarkerArray()
-        for i, ((x, y), prob) in enumerate(zip(goals.xy, update.belief)):
-            for ns, kind in (('goals', Marker.SPHERE), ('labels', Marker.TEXT_VIEW_FACING)):
-                m = Marker(ns=ns, id=i, type=kind, action=Marker.ADD)
-                m.header.frame_id, m.header.stamp = self.params['map_frame'], stamp
-                m.pose.position.x, m.pose.position.y = float(x), float(y)
-                m.pose.orientation.w = 1.0
-                if kind == Marker.SPHERE:
-                    size = 0.3 + 1.2 * float(prob)
-                    m.scale.x = m.scale.y = m.scale.z = size
-                    m.color = _colour(prob)
-                else:
-                    m.pose.position.z = 1.2
+        if self._marker_cache is None or self._marker_cache[0] is not goals:
+            out = MarkerArray()
+            for i, (x, y) in enumerate(goals.xy):
+                for ns, kind in (('goals', Marker.SPHERE), ('labels', Marker.TEXT_VIEW_FACING)):
+                    m = Marker(ns=ns, id=i, type=kind, action=Marker.ADD)
+                    m.header.frame_id = self.params['map_frame']
+                    m.pose.position.x, m.pose.position.y = float(x), float(y)
+                    m.pose.position.z = 1.2 if kind == Marker.TEXT_VIEW_FACING else 0.0
+                    m.pose.orientation.w = 1.0
                     m.scale.z = 0.35
                     m.color = ColorRGBA(r=1.0, g=1.0, b=1.0, a=1.0)
-                    m.text = f'{goals.names[i]} {prob:.2f}'
-                out.markers.append(m)
+                    out.markers.append(m)
+            self._marker_cache = (goals, out)
+        out = self._marker_cache[1]
+        for i, prob in enumerate(update.belief.tolist()):
+            sphere, label = out.markers[2 * i], out.markers[2 * i + 1]
+            sphere.header.stamp = label.header.stamp = stamp
+            sphere.scale.x = sphere.scale.y = sphere.scale.z = 0.3 + 1.2 * prob
+            sphere.color = _colour(prob)
+            label.text = f'{goals.names[i]} {prob:.2f}'
         return out
 
     def _status(self):

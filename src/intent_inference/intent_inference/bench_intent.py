@@ -1,0 +1,196 @@
+"""Intent-filter benchmark on the ERL arena map, against the original's planner-per-goal way.
+
+For N goals (3, 10, 100, 1000 by default) at random free places of the arena:
+- distance-field build time (total and per goal);
+- the filter step alone, the whole estimator update (field lookups, angles, filter) and
+  the node's /pose callback (message in, belief and goal out; markers off and on);
+- the baseline in the same run: per update, one shortest-path search per goal on the same
+  inflated planning grid (scipy's Dijkstra from the robot's cell), as the original called
+  move_base's planner once per goal per update.
+Medians and 99th percentiles. Run through ``scripts/bench_intent.sh``.
+"""
+import argparse
+import math
+import statistics
+import sys
+import time
+
+import numpy as np
+from scipy.sparse import coo_matrix
+from scipy.sparse.csgraph import dijkstra
+
+from sim_bridge.map_io import load_map_yaml
+from sim_bridge.paths import resolve_config_path
+
+from .distance_field import DistanceFields, FieldConfig, PlanningGrid
+from .estimator import IntentEstimator, make_params, Paths
+from .filter import angle_observation, GoalFilter
+from .goals import GoalSet
+
+
+def percentile(values, q):
+    return float(np.percentile(np.asarray(values), q))
+
+
+def grid_graph(planning):
+    """The planning grid's free cells as an 8-connected weighted graph."""
+    free, index, res = planning.free, planning.index, planning.resolution
+    h, w = free.shape
+    rows, cols, weights = [], [], []
+    for dr, dc in ((0, 1), (1, 0), (1, 1), (1, -1)):
+        src = (slice(0, h - dr), slice(max(0, -dc), w - max(0, dc)))
+        dst = (slice(dr, h), slice(max(0, dc), w - max(0, -dc)))
+        both = free[src] & free[dst]
+        a, b = index[src][both], index[dst][both]
+        rows += [a, b]
+        cols += [b, a]
+        weights += [np.full(len(a), res * math.hypot(dr, dc))] * 2
+    n = planning.free_count
+    return coo_matrix((np.concatenate(weights), (np.concatenate(rows), np.concatenate(cols))),
+                      shape=(n, n)).tocsr()
+
+
+def random_free_points(planning, n, rng):
+    rows, cols = np.nonzero(planning.labels == planning.main_component)
+    pick = rng.choice(len(rows), size=n, replace=len(rows) < n)
+    return np.array([planning.cell_center(r, c) for r, c in zip(rows[pick], cols[pick])])
+
+
+def trajectory(planning, n, rng, step=0.02):
+    """A robot-like path: 1 m/s at 50 Hz through free space, turning away from walls."""
+    x, y = random_free_points(planning, 1, rng)[0]
+    yaw = rng.uniform(-math.pi, math.pi)
+    out = []
+    while len(out) < n:
+        nx, ny = x + step * math.cos(yaw), y + step * math.sin(yaw)
+        if planning.free[planning.cell(nx, ny)]:
+            x, y = nx, ny
+            yaw += rng.normal(0.0, 0.02)
+        else:
+            yaw += rng.uniform(0.5, math.pi)
+        out.append((x, y, yaw))
+    return np.array(out)
+
+
+def time_calls(fn, args_list):
+    out = []
+    for args in args_list:
+        start = time.perf_counter()
+        fn(*args)
+        out.append(time.perf_counter() - start)
+    return out
+
+
+def node_callback_times(goals, paths, positions, markers):
+    """The intent_filter node's /pose callback, in process, on a fabricated stream."""
+    import rclpy
+    from geometry_msgs.msg import PoseStamped
+    from sim_bridge.ros_convert import to_stamp, yaw_to_quaternion
+
+    from .intent_filter_node import IntentFilterNode
+
+    context = rclpy.Context()
+    rclpy.init(context=context, args=['--ros-args', '-p', "scenario:=''", '-p',
+                                      f'marker_rate:={50.0 if markers else 0.0}', '-p',
+                                      'status_period:=0.0', '-p', 'update_rate:=50.0'])
+    node = IntentFilterNode(context=context)
+    try:
+        node.estimator.set_goals(goals)
+        node.estimator.set_paths(paths, goals)
+        times = []
+        for k, (x, y, yaw) in enumerate(positions):
+            msg = PoseStamped()
+            msg.header.frame_id = 'map'
+            msg.header.stamp = to_stamp(0.02 * k)
+            msg.pose.position.x, msg.pose.position.y = float(x), float(y)
+            msg.pose.orientation = yaw_to_quaternion(float(yaw))
+            start = time.perf_counter()
+            node._on_pose(msg)
+            times.append(time.perf_counter() - start)
+        return times
+    finally:
+        node.destroy_node()
+        rclpy.try_shutdown(context=context)
+
+
+def main(argv=None):
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument('--goals', type=int, nargs='+', default=[3, 10, 100, 1000])
+    parser.add_argument('--updates', type=int, default=2000, help='updates timed per N')
+    parser.add_argument('--baseline-seconds', type=float, default=20.0,
+                        help='time budget of the planner-per-goal baseline per N')
+    args = parser.parse_args(argv)
+    rng = np.random.default_rng(7)
+    map_path = resolve_config_path('config/maps/erl_arena.yaml')
+    grid = load_map_yaml(map_path)
+    cfg = FieldConfig()
+    start = time.perf_counter()
+    planning = PlanningGrid(grid, cfg)
+    prep = time.perf_counter() - start
+    graph = grid_graph(planning)
+    print(f'ERL arena {grid.width}x{grid.height} at {grid.resolution} m; planning grid '
+          f'{planning.shape[1]}x{planning.shape[0]} at {planning.resolution:g} m, '
+          f'{planning.free_count} free cells (prepared in {prep:.2f} s); robot radius '
+          f'{cfg.robot_radius} m', flush=True)
+    rows = []
+    for n in args.goals:
+        goals = GoalSet.from_points(random_free_points(planning, n, rng))
+        start = time.perf_counter()
+        fields = DistanceFields.build(grid, goals.xy, cfg, planning)
+        build = time.perf_counter() - start
+        positions = trajectory(planning, args.updates, rng)
+        filt = GoalFilter(goals.xy, make_params('boir'))
+        obs = [(angle_observation(x, y, yaw, goals.xy), fields.lookup(x, y), 0.25 * k)
+               for k, (x, y, yaw) in enumerate(positions)]
+        step = time_calls(filt.update, obs)
+        est = IntentEstimator(make_params('boir'), rate=50.0)
+        est.set_goals(goals)
+        est.set_paths(Paths(fields, 25.0), goals)
+        update = time_calls(est.pose, [(x, y, yaw, 0.02 * k)
+                                       for k, (x, y, yaw) in enumerate(positions)])
+        paths = Paths(fields, 25.0)
+        callback = node_callback_times(goals, paths, positions[:500], False)
+        callback_markers = node_callback_times(goals, paths, positions[:200], True) \
+            if n <= 100 else None
+        goal_nodes = [planning.snap[planning.cell(x, y)] for x, y in goals.xy]
+        baseline = []
+        budget_end = time.perf_counter() + args.baseline_seconds
+        for x, y, _ in positions:
+            robot = planning.snap[planning.cell(x, y)]
+            start = time.perf_counter()
+            for goal in goal_nodes:
+                dijkstra(graph, indices=robot)[goal]
+            baseline.append(time.perf_counter() - start)
+            if len(baseline) >= 3 and time.perf_counter() > budget_end:
+                break
+        row = dict(n=n, build=build, per_goal=build / n, step=statistics.median(step),
+                   update=statistics.median(update), update99=percentile(update, 99),
+                   cb=statistics.median(callback), cb99=percentile(callback, 99),
+                   cbm=statistics.median(callback_markers) if callback_markers else None,
+                   base=statistics.median(baseline), base_runs=len(baseline))
+        rows.append(row)
+        print(f'  N={n}: fields {build:.2f} s, update {row["update"] * 1e6:.0f} us, baseline '
+              f'{row["base"] * 1e3:.1f} ms ({len(baseline)} updates)', flush=True)
+    print()
+    print('| N | field build (s) | per goal (ms) | filter step (us) | update median / p99 (us) '
+          '| node callback median / p99 (us) | markers published too (us) '
+          '| baseline: planner per goal (ms/update) | speed-up |')
+    print('|---:|---:|---:|---:|---:|---:|---:|---:|---:|')
+    for r in rows:
+        markers = f'{r["cbm"] * 1e6:.0f}' if r['cbm'] is not None else '-'
+        print(f'| {r["n"]} | {r["build"]:.2f} | {r["per_goal"] * 1e3:.1f} | '
+              f'{r["step"] * 1e6:.1f} | {r["update"] * 1e6:.0f} / {r["update99"] * 1e6:.0f} | '
+              f'{r["cb"] * 1e6:.0f} / {r["cb99"] * 1e6:.0f} | {markers} | '
+              f'{r["base"] * 1e3:.1f} (median of {r["base_runs"]}) | '
+              f'{r["base"] / r["update"]:.0f}x |')
+    print()
+    print('Robot path: 1 m/s through free space, one update per 2 cm. Update: field lookups + '
+          'angles + filter step (IntentEstimator.pose). Node callback: PoseStamped in, belief '
+          '(and goal on change) published; markers are published at marker_rate (2 Hz by '
+          'default), their cost is the column beside. Baseline: N Dijkstra searches on the '
+          'same graph per update (no early exit; an A* with early exit would do about half).')
+    return 0
+
+
+if __name__ == '__main__':
+    sys.exit(main())
