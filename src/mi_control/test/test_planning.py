@@ -1,0 +1,95 @@
+"""Expert planner and navigator helpers on known maps."""
+import math
+
+import numpy as np
+import pytest
+
+from intent_inference.distance_field import FieldConfig, PlanningGrid
+from mi_control.planning import clearance_ahead, ExpertPlanner, lookahead_point, \
+    PursuitParams, safe_speed
+from sim_bridge.map_io import OccupancyMap
+
+RES = 0.1
+CFG = FieldConfig(robot_radius=0.35, resolution=0.0)
+
+
+def corridor():
+    """A 20 m x 3 m corridor along x, walled, with a wall stub half way on one side."""
+    data = np.zeros((30, 200), dtype=np.int8)
+    data[0, :] = data[-1, :] = 100
+    data[:, 0] = data[:, -1] = 100
+    return data
+
+
+def planner(data):
+    grid = OccupancyMap(data, RES, 0.0, 0.0)
+    return ExpertPlanner(PlanningGrid(grid, CFG), CFG), grid
+
+
+def test_full_speed_facing_the_goal_on_a_straight_corridor():
+    expert, _ = planner(corridor())
+    plan = expert.plan(2.0, 1.5, 0.0, 18.0, 1.5)
+    assert plan.linear == pytest.approx(0.4, abs=0.01)
+    assert abs(plan.angular) < 0.1      # the path runs along cell centres 5 cm off
+    assert plan.distance == pytest.approx(16.0, rel=0.02)
+
+
+def test_slower_with_a_large_heading_error_and_zero_at_the_goal():
+    expert, _ = planner(corridor())
+    facing = expert.plan(2.0, 1.5, 0.0, 18.0, 1.5).linear
+    askew = expert.plan(2.0, 1.5, math.radians(60), 18.0, 1.5)
+    assert askew.linear < 0.6 * facing and askew.angular < -0.5
+    backwards = expert.plan(2.0, 1.5, math.pi, 18.0, 1.5)
+    assert backwards.linear == 0.0 and abs(backwards.angular) == pytest.approx(1.0)
+    near = expert.plan(17.5, 1.5, 0.0, 18.0, 1.5)
+    assert near.linear < 0.4 * facing
+    at = expert.plan(17.9, 1.5, 0.0, 18.0, 1.5)
+    assert at.linear == 0.0 and at.angular == 0.0
+
+
+def test_path_goes_around_a_wall_and_never_through_blocked_cells():
+    data = np.zeros((100, 100), dtype=np.int8)
+    data[0, :] = data[-1, :] = data[:, 0] = data[:, -1] = 100
+    data[0:70, 49:51] = 100                      # wall x in [4.9, 5.1], y < 7
+    expert, grid = planner(data)
+    path, distance = expert.path(2.0, 2.0, 8.0, 2.0)
+    assert distance > 11.0
+    assert max(y for _, y in path) > 7.0          # over the top of the wall
+    planning = expert.planning
+    for x, y in path[:-1]:
+        assert planning.free[planning.cell(x, y)], (x, y)
+    # Clearance from the occupied cells is at least the robot radius everywhere.
+    occupied = np.argwhere(data == 100)
+    centres = np.column_stack([(occupied[:, 1] + 0.5) * RES, (occupied[:, 0] + 0.5) * RES])
+    for x, y in path[:-1]:
+        assert np.min(np.hypot(centres[:, 0] - x, centres[:, 1] - y)) > 0.35
+
+
+def test_unreachable_goal_gives_no_path_and_no_motion():
+    data = corridor()
+    data[:, 100] = 100                           # the corridor is cut in two
+    expert, _ = planner(data)
+    plan = expert.plan(2.0, 1.5, 0.0, 18.0, 1.5)
+    assert plan.path == [] and plan.linear == 0.0 and math.isinf(plan.distance)
+
+
+def test_lookahead_point():
+    path = [(0, 0), (1, 0), (2, 0), (2, 1)]
+    assert lookahead_point(path, 1.5) == (2, 0)
+    assert lookahead_point(path, 10.0) == (2, 1)
+
+
+def test_clearance_and_safe_speed():
+    angles = np.linspace(-math.pi / 2, math.pi / 2, 181)
+    ranges = np.full(181, np.inf)
+    ranges[90] = 1.25                             # straight ahead of the laser
+    ranges[10] = 0.3                              # beside the body, not ahead of it
+    ranges[100] = np.nan                          # invalid: no obstacle
+    clear = clearance_ahead(ranges, angles[0], angles[1] - angles[0], 0.25, 0.4, 0.5)
+    assert clear == pytest.approx(1.25 + 0.25 - 0.5)
+    assert safe_speed(0.4, 1.0, 0.3, 1.0) == pytest.approx(0.4)
+    assert safe_speed(0.4, 0.65, 0.3, 1.0) == pytest.approx(0.2)
+    assert safe_speed(0.4, 0.2, 0.3, 1.0) == 0.0
+    assert clearance_ahead(np.full(181, np.nan), angles[0], 0.01, 0.25, 0.4, 0.5) == math.inf
+    with pytest.raises(ValueError, match='v_max must be positive'):
+        PursuitParams(v_max=0.0)
