@@ -18,7 +18,7 @@ intent_filter:
     floor: -1.0
     update_rate: -1.0
     path_model: geodesic
-    robot_radius: 0.35
+    robot_radius: 0.45
     unknown_blocked: true
     planning_resolution: 0.1
     unreachable_length: 1000.0

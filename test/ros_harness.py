@@ -1,4 +1,5 @@
 """Helpers for tests over real DDS: a probe node in its own context, node processes."""
+import math
 import os
 import signal
 import subprocess
@@ -130,3 +131,16 @@ class NodeProcess:
                 raise AssertionError(f'{self.name} did not stop within {timeout} s of '
                                      f'{signal.Signals(sig).name}:\n{self.output()[-3000:]}')
         return self.proc.returncode
+
+
+def steer_toward(pose, target, speed=0.4):
+    """A Twist a simple operator would send to drive from ``pose`` (geometry_msgs/Pose)
+    toward ``target``: turn on the spot when facing far away, else drive and correct."""
+    from geometry_msgs.msg import Twist
+    yaw = 2 * math.atan2(pose.orientation.z, pose.orientation.w)
+    bearing = math.atan2(target[1] - pose.position.y, target[0] - pose.position.x)
+    error = (bearing - yaw + math.pi) % (2 * math.pi) - math.pi
+    msg = Twist()
+    msg.angular.z = max(-1.5, min(1.5, 2.5 * error))
+    msg.linear.x = speed if abs(error) < 0.5 else 0.05
+    return msg

@@ -1,5 +1,4 @@
 """intent_filter and husky_sim as processes over real DDS: driving and clicking."""
-import math
 import os
 import time
 
@@ -10,7 +9,8 @@ import pytest
 from rosgraph_msgs.msg import Clock
 from std_msgs.msg import Float32MultiArray, Int32, String
 
-from ros_harness import CLOCK, LATCHED, NodeProcess, Probe, RELIABLE, SENSOR, stamp_seconds
+from ros_harness import CLOCK, LATCHED, NodeProcess, Probe, RELIABLE, SENSOR, stamp_seconds, \
+    steer_toward
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 SCENARIO = os.path.join(HERE, 'scenarios', 'three_goals.yaml')
@@ -72,17 +72,10 @@ def flip_time(topics, name, after):
 
 
 def drive_toward(probe, topics, cmd, target, seconds):
-    """A simple pursuit controller on /pose for ``seconds`` of simulated time."""
+    """Steer like a simple operator for ``seconds`` of simulated time."""
     t_end = now(topics) + seconds
     while now(topics) < t_end:
-        pose = topics['pose'].last.pose
-        yaw = 2 * math.atan2(pose.orientation.z, pose.orientation.w)
-        bearing = math.atan2(target[1] - pose.position.y, target[0] - pose.position.x)
-        error = (bearing - yaw + math.pi) % (2 * math.pi) - math.pi
-        msg = Twist()
-        msg.angular.z = max(-1.5, min(1.5, 2.5 * error))
-        msg.linear.x = 0.4 if abs(error) < 0.5 else 0.05
-        cmd.publish(msg)
+        cmd.publish(steer_toward(topics['pose'].last.pose, target))
         time.sleep(0.05)
 
 

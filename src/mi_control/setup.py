@@ -20,6 +20,10 @@ setup(
     tests_require=['pytest'],
     entry_points={
         'console_scripts': [
+            'control_mixer = mi_control.control_mixer_node:main',
+            'expert_planner = mi_control.expert_planner_node:main',
+            'mi_controller = mi_control.mi_controller_node:main',
+            'navigator = mi_control.navigator_node:main',
         ],
     },
 )

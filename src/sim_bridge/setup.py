@@ -24,6 +24,7 @@ setup(
         ('share/' + PACKAGE, ['package.xml']),
         ('share/' + PACKAGE + '/config', config_files('*.yaml')),
         ('share/' + PACKAGE + '/config/scenarios', config_files('scenarios/*.yaml')),
+        ('share/' + PACKAGE + '/config/fuzzy', config_files('fuzzy/*.fll')),
         ('share/' + PACKAGE + '/config/maps',
          config_files('maps/*.yaml') + config_files('maps/*.png') + config_files('maps/*.pgm')),
     ],

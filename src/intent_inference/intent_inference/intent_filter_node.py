@@ -10,18 +10,18 @@ from collections import deque
 from concurrent.futures import ProcessPoolExecutor
 import math
 import multiprocessing
+import signal
 import sys
 import time
 
 from geometry_msgs.msg import PointStamped, Pose, PoseArray, PoseStamped
 from nav_msgs.msg import OccupancyGrid
-import rclpy
 from rclpy.clock import Clock, ClockType
-from rclpy.executors import ExternalShutdownException
 from rclpy.node import Node
 from rclpy.qos import DurabilityPolicy, QoSProfile, qos_profile_sensor_data, \
     ReliabilityPolicy
 from rcl_interfaces.msg import SetParametersResult
+from sim_bridge.node_runner import run_node
 from sim_bridge.param_spec import Param, ParameterError
 from sim_bridge.paths import resolve_config_path
 from sim_bridge.ros_convert import from_stamp, msg_to_occupancy, quaternion_to_yaw, \
@@ -103,6 +103,11 @@ def filter_settings(p):
     return params, rate, l_norm_auto
 
 
+def _ignore_interrupts():
+    """In the field-building worker: the node itself handles Ctrl-C and stops the worker."""
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+
+
 def _colour(p):
     """Blue (unlikely) to red (likely)."""
     return ColorRGBA(r=float(p), g=0.2, b=float(1.0 - p), a=0.9)
@@ -122,7 +127,8 @@ class IntentFilterNode(Node):
         self._grid = None
         self._built = deque()
         self._generation = 0
-        self._builder = ProcessPoolExecutor(1, mp_context=multiprocessing.get_context('spawn'))
+        self._builder = ProcessPoolExecutor(1, mp_context=multiprocessing.get_context('spawn'),
+                                            initializer=_ignore_interrupts)
         self._published_estimate = None
         self._announced_start = None
         self._next_markers = -math.inf
@@ -367,22 +373,7 @@ class IntentFilterNode(Node):
 
 
 def main(args=None):
-    rclpy.init(args=args)
-    node = None
-    code = 0
-    try:
-        node = IntentFilterNode()
-        rclpy.spin(node)
-    except (ParameterError, GoalSetError, ValueError) as exc:
-        rclpy.logging.get_logger(NODE_NAME).fatal(str(exc))
-        code = 1
-    except (KeyboardInterrupt, ExternalShutdownException):
-        pass
-    finally:
-        if node is not None:
-            node.destroy_node()
-        rclpy.try_shutdown()
-    return code
+    return run_node(IntentFilterNode, NODE_NAME, args)
 
 
 if __name__ == '__main__':

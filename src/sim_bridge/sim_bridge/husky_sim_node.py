@@ -13,7 +13,6 @@ import time
 from geometry_msgs.msg import PoseStamped, Twist
 from nav_msgs.msg import OccupancyGrid, Odometry
 import cv2
-import rclpy
 from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
 from rclpy.node import Node
 from rclpy.qos import DurabilityPolicy, QoSProfile, qos_profile_sensor_data, \
@@ -25,13 +24,13 @@ from std_msgs.msg import UInt32
 from . import runner as rec
 from .camera import CameraConfig
 from .kinematics import SkidSteerLimits
-from .map_io import MapError
+from .node_runner import run_node
 from .param_spec import Param, ParameterError
 from .paths import resolve_config_path
 from .ros_convert import occupancy_to_msg, to_stamp, typed_array, yaw_to_quaternion
 from .ros_params import declare_parameters
 from .runner import RunnerConfig, SimRunner
-from .scenario import load_scenario, ScenarioError
+from .scenario import load_scenario
 from .sim_core import LaserConfig
 
 NODE_NAME = 'husky_sim'
@@ -323,22 +322,7 @@ class HuskySimNode(Node):
 
 
 def main(args=None):
-    rclpy.init(args=args)
-    node = None
-    code = 0
-    try:
-        node = HuskySimNode()
-        node.run()
-    except (ScenarioError, ParameterError, MapError, ValueError) as exc:
-        rclpy.logging.get_logger(NODE_NAME).fatal(str(exc))
-        code = 1
-    except (KeyboardInterrupt, ExternalShutdownException):
-        pass
-    finally:
-        if node is not None:
-            node.destroy_node()
-        rclpy.try_shutdown()
-    return code
+    return run_node(HuskySimNode, NODE_NAME, args, spin=HuskySimNode.run)
 
 
 if __name__ == '__main__':

@@ -1,0 +1,122 @@
+"""ROS 2 node ``control_mixer``: forwards the command of the source that holds control.
+
+Reacts on arrival (a teleop command is forwarded within its own callback, no timer in
+between); a timer only enforces the deadman. /mi/loa is latched so that a restarted node
+elsewhere recovers the LOA, and a zero command goes out on every change and at shutdown.
+"""
+import math
+import sys
+
+from geometry_msgs.msg import Twist
+from rclpy.node import Node
+from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
+from sim_bridge.node_runner import run_node
+from sim_bridge.param_spec import Param
+from sim_bridge.ros_params import declare_parameters
+from std_msgs.msg import Bool, Int8
+
+from .mi_core import LOA
+from .mixer import ControlMixer, Source
+
+NODE_NAME = 'control_mixer'
+
+PARAMS = (
+    Param('initial_loa', int, 'LOA at start: 0 stop, 1 teleoperation, 2 autonomy.', 0, 2),
+    Param('source_timeout', float, 'Seconds of silence from the active source before the '
+          'output is zero (deadman).', 0.05, 10.0),
+    Param('max_linear', float, 'Commands faster than this (m/s) are dropped.', 0.01, 10.0),
+    Param('max_angular', float, 'Commands turning faster than this (rad/s) are dropped.',
+          0.01, 20.0),
+    Param('deadman_rate', float, 'Deadman checks per second.', 1.0, 200.0),
+)
+
+
+def _twist(linear, angular):
+    msg = Twist()
+    msg.linear.x, msg.angular.z = linear, angular
+    return msg
+
+
+class ControlMixerNode(Node):
+    """LOA 0: zero; LOA 1: /teleop/cmd_vel; LOA 2: /nav/cmd_vel; out on /cmd_vel."""
+
+    def __init__(self, context=None):
+        super().__init__(NODE_NAME, context=context)
+        p = declare_parameters(self, PARAMS)
+        timeout = p['source_timeout']
+        self.mixer = ControlMixer((Source('teleop', LOA.TELEOP, timeout),
+                                   Source('nav', LOA.AUTONOMY, timeout)),
+                                  LOA(p['initial_loa']), p['max_linear'], p['max_angular'])
+        command_qos = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE)
+        latched = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE,
+                             durability=DurabilityPolicy.TRANSIENT_LOCAL)
+        self.pub_cmd = self.create_publisher(Twist, 'cmd_vel', command_qos)
+        self.pub_loa = self.create_publisher(Int8, 'mi/loa', latched)
+        self.create_subscription(Twist, 'teleop/cmd_vel',
+                                 lambda m: self._on_command('teleop', m), command_qos)
+        self.create_subscription(Twist, 'nav/cmd_vel',
+                                 lambda m: self._on_command('nav', m), command_qos)
+        self.create_subscription(Int8, 'mi/loa_request', self._on_request,
+                                 QoSProfile(depth=10, reliability=ReliabilityPolicy.RELIABLE))
+        self.create_subscription(Bool, 'mi/loa_change', self._on_change,
+                                 QoSProfile(depth=10, reliability=ReliabilityPolicy.RELIABLE))
+        self.create_timer(1.0 / p['deadman_rate'], self._on_tick)
+        self.pub_loa.publish(Int8(data=int(self.mixer.loa)))
+        self.get_logger().info(f'LOA {self.mixer.loa.name} at start')
+
+    def _now(self):
+        return self.get_clock().now().nanoseconds * 1e-9
+
+    def _send(self, command):
+        if command is not None:
+            self.pub_cmd.publish(_twist(*command))
+
+    def _on_command(self, source, msg):
+        before = sum(self.mixer.dropped.values())
+        self._send(self.mixer.command(source, msg.linear.x, msg.angular.z, self._now()))
+        if sum(self.mixer.dropped.values()) != before:
+            total = sum(self.mixer.dropped.values())
+            if math.log10(total).is_integer():
+                self.get_logger().warning(
+                    f'dropped a {source} command (linear.x={msg.linear.x}, angular.z='
+                    f'{msg.angular.z}): non-finite or beyond the limits; dropped so far: '
+                    f'{dict(self.mixer.dropped)}')
+
+    def _changed(self, zero, who):
+        if zero is None:
+            return
+        self._send(zero)
+        self.pub_loa.publish(Int8(data=int(self.mixer.loa)))
+        self.get_logger().info(f'LOA {self.mixer.loa.name} ({who})')
+
+    def _on_request(self, msg):
+        try:
+            loa = LOA(msg.data)
+        except ValueError:
+            self.mixer.dropped['loa_request_invalid'] += 1
+            self.get_logger().warning(f'ignored LOA request {msg.data}: expected 0, 1 or 2')
+            return
+        self._changed(self.mixer.set_loa(loa), 'operator request')
+
+    def _on_change(self, msg):
+        if not msg.data:
+            return
+        before = self.mixer.loa
+        zero = self.mixer.toggle()
+        if zero is None:
+            self.get_logger().info(f'robot-initiated switch ignored at LOA {before.name}')
+        self._changed(zero, 'robot-initiated')
+
+    def _on_tick(self):
+        self._send(self.mixer.tick(self._now()))
+
+    def on_shutdown(self):
+        self.pub_cmd.publish(_twist(0.0, 0.0))
+
+
+def main(args=None):
+    return run_node(ControlMixerNode, NODE_NAME, args)
+
+
+if __name__ == '__main__':
+    sys.exit(main())

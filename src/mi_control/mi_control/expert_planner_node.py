@@ -1,0 +1,178 @@
+"""ROS 2 node ``expert_planner``: what a near-optimal system would do now.
+
+Plans on the known map only (never the laser) toward the current target goal: the intent
+filter's most probable goal (``target_source: intent``) or a fixed, operator-assigned
+goal from the scenario (``fixed``, the original behaviour and the comparison baseline).
+Publishes the suggested command on /expert/cmd_vel and the path on /expert/path.
+"""
+import math
+import sys
+
+from geometry_msgs.msg import PoseStamped, Twist
+from intent_inference.distance_field import FieldConfig, MapUnusable, PlanningGrid
+from nav_msgs.msg import OccupancyGrid, Path
+from rclpy.node import Node
+from rclpy.qos import DurabilityPolicy, QoSProfile, qos_profile_sensor_data, \
+    ReliabilityPolicy
+from sim_bridge.node_runner import run_node
+from sim_bridge.param_spec import Param, ParameterError
+from sim_bridge.paths import resolve_config_path
+from sim_bridge.ros_convert import msg_to_occupancy, quaternion_to_yaw, to_stamp, \
+    yaw_to_quaternion
+from sim_bridge.ros_params import declare_parameters
+from sim_bridge.scenario import load_scenario
+
+from .planning import ExpertPlanner, PursuitParams
+
+NODE_NAME = 'expert_planner'
+
+PURSUIT_PARAMS = (
+    Param('v_max', float, 'Top linear speed (m/s); the MI rule base is built for 0.4.',
+          0.05, 2.0),
+    Param('w_max', float, 'Top angular speed (rad/s).', 0.05, 5.0),
+    Param('lookahead', float, 'Distance along the path to the point steered at (m).',
+          0.1, 10.0),
+    Param('heading_gain', float, 'Angular speed per radian of heading error (1/s).',
+          0.1, 20.0),
+    Param('rotate_threshold_deg', float, 'Turn in place beyond this heading error.',
+          5.0, 180.0),
+    Param('slow_radius', float, 'Slow down linearly inside this distance of the goal (m).',
+          0.05, 20.0),
+    Param('goal_tolerance', float, 'Stop within this distance of the goal (m).', 0.05, 5.0),
+)
+MAP_PARAMS = (
+    Param('robot_radius', float, 'Obstacles are inflated by this (m).', 0.0, 3.0),
+    Param('unknown_blocked', bool, 'Treat unknown map cells as obstacles.'),
+    Param('planning_resolution', float, 'Cell size of the planning grid (m); 0: the map\'s '
+          'own.', 0.0, 2.0),
+)
+PARAMS = (
+    Param('scenario', str, 'Scenario file with the goals (needed for target_source fixed).'),
+    Param('target_source', str, 'intent: serve /intent/goal_pose; fixed: serve fixed_goal.',
+          choices=('intent', 'fixed')),
+    Param('fixed_goal', str, 'Name of the scenario goal served when target_source is '
+          'fixed.'),
+    Param('rate', float, 'Commands per second.', 1.0, 100.0),
+    Param('path_rate', float, 'Paths per second (also on every target change).', 0.1, 50.0),
+    Param('pose_timeout', float, 'Seconds without /pose before the suggestion is zero.',
+          0.05, 10.0),
+    Param('map_frame', str, 'Frame of the map, poses and the path.'),
+) + PURSUIT_PARAMS + MAP_PARAMS
+
+
+def pursuit_params(p):
+    return PursuitParams(p['v_max'], p['w_max'], p['lookahead'], p['heading_gain'],
+                         math.radians(p['rotate_threshold_deg']), p['slow_radius'],
+                         p['goal_tolerance'])
+
+
+def field_config(p):
+    return FieldConfig(p['robot_radius'], p['unknown_blocked'], p['planning_resolution'])
+
+
+class ExpertPlannerNode(Node):
+    """Suggests the near-optimal command toward the current target goal."""
+
+    def __init__(self, context=None):
+        super().__init__(NODE_NAME, context=context)
+        p = declare_parameters(self, PARAMS)
+        self.params = p
+        self._pursuit = pursuit_params(p)
+        self._field_cfg = field_config(p)
+        self.target = None
+        if p['target_source'] == 'fixed':
+            if not p['scenario']:
+                raise ParameterError("parameter 'scenario': needed when target_source is "
+                                     'fixed')
+            goals = dict((name, (x, y)) for name, x, y in
+                         load_scenario(resolve_config_path(p['scenario'])).goals)
+            if p['fixed_goal'] not in goals:
+                raise ParameterError(f"parameter 'fixed_goal': {p['fixed_goal']!r} is not a "
+                                     f'goal of the scenario; expected one of {sorted(goals)}')
+            self.target = goals[p['fixed_goal']]
+        self.planner = None
+        self._pose = None
+        self._next_path = -math.inf
+        latched = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE,
+                             durability=DurabilityPolicy.TRANSIENT_LOCAL)
+        self.pub_cmd = self.create_publisher(
+            Twist, 'expert/cmd_vel', QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE))
+        self.pub_path = self.create_publisher(Path, 'expert/path', latched)
+        self.create_subscription(OccupancyGrid, 'map', self._on_map, latched)
+        self.create_subscription(PoseStamped, 'pose', self._on_pose, qos_profile_sensor_data)
+        if p['target_source'] == 'intent':
+            self.create_subscription(PoseStamped, 'intent/goal_pose', self._on_target, latched)
+        self.create_timer(1.0 / p['rate'], self._on_tick)
+        self.get_logger().info(
+            f"target: {'the intent filter' if self.target is None else p['fixed_goal']}; "
+            f'v_max {self._pursuit.v_max} m/s')
+
+    def _now(self):
+        return self.get_clock().now().nanoseconds * 1e-9
+
+    def _on_map(self, msg):
+        try:
+            self.planner = ExpertPlanner(PlanningGrid(msg_to_occupancy(msg), self._field_cfg),
+                                         self._field_cfg, self._pursuit)
+        except (ValueError, MapUnusable) as exc:
+            self.get_logger().warning(f'ignored a /map: {exc}')
+            return
+        self._next_path = -math.inf
+        self.get_logger().info('planning on a new map')
+
+    def _on_pose(self, msg):
+        if msg.header.frame_id != self.params['map_frame']:
+            self.get_logger().warning(f'ignored /pose in frame {msg.header.frame_id!r}',
+                                      throttle_duration_sec=5.0)
+            return
+        pos = msg.pose.position
+        pose = (pos.x, pos.y, quaternion_to_yaw(msg.pose.orientation))
+        if all(math.isfinite(v) for v in pose):
+            self._pose = (self._now(), *pose)
+
+    def _on_target(self, msg):
+        if msg.header.frame_id != self.params['map_frame']:
+            self.get_logger().warning(f'ignored a target in frame {msg.header.frame_id!r}')
+            return
+        target = (msg.pose.position.x, msg.pose.position.y)
+        if target != self.target:
+            self.target = target
+            self._next_path = -math.inf
+            self.get_logger().info(f'target ({target[0]:.2f}, {target[1]:.2f})')
+
+    def _on_tick(self):
+        now = self._now()
+        fresh = self._pose is not None and now - self._pose[0] <= self.params['pose_timeout']
+        if self.planner is None or self.target is None or not fresh:
+            self.pub_cmd.publish(Twist())
+            return
+        _, x, y, yaw = self._pose
+        plan = self.planner.plan(x, y, yaw, *self.target)
+        cmd = Twist()
+        cmd.linear.x, cmd.angular.z = plan.linear, plan.angular
+        self.pub_cmd.publish(cmd)
+        if now >= self._next_path:
+            self._next_path = now + 1.0 / self.params['path_rate']
+            self.pub_path.publish(self._path_msg(plan.path, now))
+            if not plan.path:
+                self.get_logger().warning('the target cannot be reached on the known map',
+                                          throttle_duration_sec=5.0)
+
+    def _path_msg(self, points, now):
+        msg = Path()
+        msg.header.frame_id, msg.header.stamp = self.params['map_frame'], to_stamp(now)
+        for (x0, y0), (x1, y1) in zip(points, points[1:] + points[-1:]):
+            pose = PoseStamped()
+            pose.header = msg.header
+            pose.pose.position.x, pose.pose.position.y = float(x0), float(y0)
+            pose.pose.orientation = yaw_to_quaternion(math.atan2(y1 - y0, x1 - x0))
+            msg.poses.append(pose)
+        return msg
+
+
+def main(args=None):
+    return run_node(ExpertPlannerNode, NODE_NAME, args)
+
+
+if __name__ == '__main__':
+    sys.exit(main())

@@ -1,0 +1,171 @@
+"""ROS 2 node ``mi_controller``: robot-initiated LOA switches from the goal-directed motion
+error (threshold, fuzzy, or intent-aware fuzzy controller).
+
+Samples at ``rate`` (5 Hz) while a navigation task is active: the expert has a path, the
+robot is not at its end, and the task has begun (the robot has moved, or autonomy holds
+control): an operator who has not started yet is not judged. Publishes /mi/error,
+/mi/error_ema, /mi/decision and, to switch, true on /mi/loa_change. The hold-off after a
+switch is a deadline checked at each sample, never a sleep.
+"""
+import math
+import sys
+
+from geometry_msgs.msg import PoseStamped, Twist
+from nav_msgs.msg import Odometry, Path
+from rclpy.node import Node
+from rclpy.qos import DurabilityPolicy, QoSProfile, qos_profile_sensor_data, \
+    ReliabilityPolicy
+from sim_bridge.node_runner import run_node
+from sim_bridge.param_spec import Param
+from sim_bridge.paths import resolve_config_path
+from sim_bridge.ros_params import declare_parameters
+from std_msgs.msg import Bool, Float32MultiArray, Float64, Int8, Int32
+
+from .fuzzy import FuzzyEngine
+from .mi_core import CONTROLLERS, FuzzyDecision, LOA, MIController, TaskClassifier, \
+    TaskStatus, ThresholdDecision
+
+NODE_NAME = 'mi_controller'
+BEGUN_SPEED = 0.05    # m/s: the robot moving this fast means the task has begun
+RULE_BASES = {'fuzzy': 'config/fuzzy/mi_fuzzy.fll',
+              'fuzzy_intent': 'config/fuzzy/mi_fuzzy_intent.fll'}
+
+PARAMS = (
+    Param('controller', str, 'threshold, fuzzy, or fuzzy_intent (adds current_loa and task).',
+          choices=CONTROLLERS),
+    Param('rule_base', str, 'FLL rule base; empty: config/fuzzy/mi_fuzzy.fll or '
+          'mi_fuzzy_intent.fll by controller.'),
+    Param('rate', float, 'Samples per second.', 0.5, 100.0),
+    Param('alpha', float, 'EMA weight a of the newest error.', 0.001, 1.0),
+    Param('init_samples', int, 'Samples averaged to start the EMA; 0: the controller\'s '
+          'own (16 fuzzy, 25 threshold).', 0, 1000),
+    Param('threshold', float, 'Threshold controller: switch when E exceeds this (m/s).',
+          0.0, 0.1),
+    Param('holdoff', float, 'Seconds without a robot-initiated switch after any switch.',
+          0.0, 600.0),
+    Param('exploring_hold', float, 'The operator counts as exploring for this long after '
+          'the inferred goal changes (s).', 0.0, 600.0),
+    Param('flat_belief', float, 'The operator counts as exploring while the largest belief '
+          'is below this.', 0.0, 1.0),
+    Param('goal_tolerance', float, 'The task is over within this distance of the path\'s '
+          'end (m).', 0.05, 10.0),
+    Param('input_timeout', float, 'Inputs older than this (s) are not used.', 0.05, 10.0),
+)
+
+
+def make_controller(p):
+    """The MIController a parameter set describes (shared with the offline evaluator)."""
+    if p['controller'] == 'threshold':
+        decide = ThresholdDecision(p['threshold'])
+    else:
+        path = p['rule_base'] or RULE_BASES[p['controller']]
+        decide = FuzzyDecision(FuzzyEngine.from_fll(resolve_config_path(path)))
+        wants_intent = p['controller'] == 'fuzzy_intent'
+        if decide.intent_aware != wants_intent:
+            raise ValueError(f"parameter 'rule_base': {path} "
+                             f"{'lacks' if wants_intent else 'has'} the current_loa and "
+                             f"task inputs; controller is {p['controller']}")
+    return MIController(decide, p['alpha'], p['init_samples'] or None, p['holdoff'])
+
+
+class MIControllerNode(Node):
+    """Decides when the robot takes or gives back control."""
+
+    def __init__(self, context=None):
+        super().__init__(NODE_NAME, context=context)
+        p = declare_parameters(self, PARAMS)
+        self.params = p
+        self.mi = make_controller(p)
+        self.tasks = TaskClassifier(p['exploring_hold'], p['flat_belief'])
+        self.loa = None
+        self.status = TaskStatus.IDLE
+        self._expert = self._odom = self._pose = None
+        self._goal = None
+        self._begun = False
+        reliable = QoSProfile(depth=10, reliability=ReliabilityPolicy.RELIABLE)
+        latched = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE,
+                             durability=DurabilityPolicy.TRANSIENT_LOCAL)
+        self.pub = {name: self.create_publisher(Float64, f'mi/{name}', reliable)
+                    for name in ('error', 'error_ema', 'decision')}
+        self.pub_change = self.create_publisher(Bool, 'mi/loa_change', reliable)
+        self.create_subscription(Twist, 'expert/cmd_vel', self._on_expert,
+                                 QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE))
+        self.create_subscription(Odometry, 'odom', self._on_odom, qos_profile_sensor_data)
+        self.create_subscription(PoseStamped, 'pose', self._on_pose, qos_profile_sensor_data)
+        self.create_subscription(Path, 'expert/path', self._on_path, latched)
+        self.create_subscription(Int8, 'mi/loa', self._on_loa, latched)
+        self.create_subscription(Int32, 'intent/goal', self._on_goal, latched)
+        self.create_subscription(Float32MultiArray, 'intent/belief',
+                                 lambda m: self.tasks.belief(m.data), reliable)
+        self.create_timer(1.0 / p['rate'], self._on_sample)
+        self.get_logger().info(f"{p['controller']} controller, {p['rate']:g} Hz, hold-off "
+                               f"{p['holdoff']:g} s")
+
+    def _now(self):
+        return self.get_clock().now().nanoseconds * 1e-9
+
+    def _on_expert(self, msg):
+        self._expert = (self._now(), msg.linear.x)
+
+    def _on_odom(self, msg):
+        self._odom = (self._now(), msg.twist.twist.linear.x)
+        if abs(msg.twist.twist.linear.x) > BEGUN_SPEED:
+            self._begun = True
+
+    def _on_pose(self, msg):
+        self._pose = (msg.pose.position.x, msg.pose.position.y)
+
+    def _on_path(self, msg):
+        self._goal = (msg.poses[-1].pose.position.x, msg.poses[-1].pose.position.y) \
+            if msg.poses else None
+
+    def _on_goal(self, msg):
+        self.tasks.estimate(self._now(), msg.data)
+
+    def _on_loa(self, msg):
+        try:
+            loa = LOA(msg.data)
+        except ValueError:
+            self.get_logger().warning(f'ignored /mi/loa {msg.data}')
+            return
+        if self.loa is not None and loa != self.loa:
+            self.mi.loa_changed(self._now())
+        self.loa = loa
+
+    def _task_status(self):
+        if self.loa == LOA.AUTONOMY:
+            self._begun = True
+        if self._goal is None or self._pose is None or not self._begun:
+            return TaskStatus.IDLE
+        distance = math.hypot(self._goal[0] - self._pose[0], self._goal[1] - self._pose[1])
+        return TaskStatus.REACHED if distance <= self.params['goal_tolerance'] \
+            else TaskStatus.ACTIVE
+
+    def _on_sample(self):
+        now = self._now()
+        status = self._task_status()
+        if status != self.status:
+            self.get_logger().info(f'task {status.value}')
+            self.status = status
+        timeout = self.params['input_timeout']
+        fresh = all(v is not None and now - v[0] <= timeout for v in (self._expert, self._odom))
+        if status != TaskStatus.ACTIVE or not fresh or self.loa in (None, LOA.STOP):
+            return
+        sample = self.mi.sample(now, self._expert[1], self._odom[1], self.loa,
+                                self.tasks.task(now))
+        self.pub['error'].publish(Float64(data=sample.error))
+        if not math.isnan(sample.ema):
+            self.pub['error_ema'].publish(Float64(data=sample.ema))
+            self.pub['decision'].publish(Float64(data=sample.decision))
+        if sample.switch:
+            self.pub_change.publish(Bool(data=True))
+            self.get_logger().info(f'robot-initiated switch from {self.loa.name} at t={now:.1f}'
+                                   f' s (E={sample.ema:.3f}, decision {sample.decision:.2f})')
+
+
+def main(args=None):
+    return run_node(MIControllerNode, NODE_NAME, args)
+
+
+if __name__ == '__main__':
+    sys.exit(main())

@@ -1,0 +1,108 @@
+"""ROS 2 node ``navigator``: autonomy. Follows /expert/path and checks the laser.
+
+It steers like the expert (same pursuit) but slows and stops for laser returns in its way,
+so a degraded laser (noise, dropouts) really degrades autonomy; without a fresh pose or
+scan it stands still.
+"""
+import math
+import sys
+
+from geometry_msgs.msg import PoseStamped, Twist
+from nav_msgs.msg import Path
+from rclpy.node import Node
+from rclpy.qos import DurabilityPolicy, QoSProfile, qos_profile_sensor_data, \
+    ReliabilityPolicy
+from sensor_msgs.msg import LaserScan
+from sim_bridge.node_runner import run_node
+from sim_bridge.param_spec import Param
+from sim_bridge.ros_convert import quaternion_to_yaw
+from sim_bridge.ros_params import declare_parameters
+
+from .expert_planner_node import pursuit_params, PURSUIT_PARAMS
+from .planning import clearance_ahead, lookahead_point, pursuit, safe_speed
+
+NODE_NAME = 'navigator'
+
+PARAMS = (
+    Param('rate', float, 'Commands per second.', 1.0, 100.0),
+    Param('stop_distance', float, 'Stop when an obstacle is this close ahead of the front '
+          'bumper (m).', 0.0, 5.0),
+    Param('slow_distance', float, 'Start slowing at this clearance (m).', 0.05, 10.0),
+    Param('half_width', float, 'Half the width of the corridor checked ahead (m).',
+          0.05, 2.0),
+    Param('front', float, 'Distance from base_link to the front bumper (m).', 0.0, 2.0),
+    Param('laser_mount_x', float, 'Laser position ahead of base_link (m).', -2.0, 2.0),
+    Param('input_timeout', float, 'Seconds without /pose or /scan before it stops.',
+          0.05, 10.0),
+    Param('map_frame', str, 'Frame of the path and poses.'),
+) + PURSUIT_PARAMS
+
+
+class NavigatorNode(Node):
+    """Publishes /nav/cmd_vel: the expert path, followed with a laser safety check."""
+
+    def __init__(self, context=None):
+        super().__init__(NODE_NAME, context=context)
+        p = declare_parameters(self, PARAMS)
+        if p['slow_distance'] <= p['stop_distance']:
+            raise ValueError("parameters 'slow_distance' and 'stop_distance': expected "
+                             'slow_distance > stop_distance')
+        self.params = p
+        self._pursuit = pursuit_params(p)
+        self._path = []
+        self._pose = None
+        self._scan = None
+        self.pub = self.create_publisher(
+            Twist, 'nav/cmd_vel', QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE))
+        latched = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE,
+                             durability=DurabilityPolicy.TRANSIENT_LOCAL)
+        self.create_subscription(Path, 'expert/path', self._on_path, latched)
+        self.create_subscription(PoseStamped, 'pose', self._on_pose, qos_profile_sensor_data)
+        self.create_subscription(LaserScan, 'scan', self._on_scan, qos_profile_sensor_data)
+        self.create_timer(1.0 / p['rate'], self._on_tick)
+
+    def _now(self):
+        return self.get_clock().now().nanoseconds * 1e-9
+
+    def _on_path(self, msg):
+        if msg.header.frame_id != self.params['map_frame'] and msg.poses:
+            self.get_logger().warning(f'ignored a path in frame {msg.header.frame_id!r}')
+            return
+        self._path = [(p.pose.position.x, p.pose.position.y) for p in msg.poses]
+
+    def _on_pose(self, msg):
+        pos = msg.pose.position
+        pose = (pos.x, pos.y, quaternion_to_yaw(msg.pose.orientation))
+        if msg.header.frame_id == self.params['map_frame'] and \
+                all(math.isfinite(v) for v in pose):
+            self._pose = (self._now(), *pose)
+
+    def _on_scan(self, msg):
+        p = self.params
+        clear = clearance_ahead(msg.ranges, msg.angle_min, msg.angle_increment,
+                                p['laser_mount_x'], p['half_width'], p['front'])
+        self._scan = (self._now(), clear)
+
+    def _on_tick(self):
+        now, p = self._now(), self.params
+        timeout = p['input_timeout']
+        stale = self._pose is None or self._scan is None or now - self._pose[0] > timeout \
+            or now - self._scan[0] > timeout
+        cmd = Twist()
+        if not stale and self._path:
+            _, x, y, yaw = self._pose
+            gx, gy = self._path[-1]
+            target = lookahead_point([(x, y)] + self._path, self._pursuit.lookahead)
+            v, w = pursuit(x, y, yaw, target, math.hypot(gx - x, gy - y), self._pursuit)
+            cmd.linear.x = safe_speed(v, self._scan[1], p['stop_distance'],
+                                      p['slow_distance'])
+            cmd.angular.z = w
+        self.pub.publish(cmd)
+
+
+def main(args=None):
+    return run_node(NavigatorNode, NODE_NAME, args)
+
+
+if __name__ == '__main__':
+    sys.exit(main())
