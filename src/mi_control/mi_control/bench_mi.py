@@ -1,0 +1,189 @@
+"""MI benchmark: operator-to-robot command latency through the control mixer over real DDS,
+against a bare publisher -> subscriber pair and a bare relay process in the same run; and
+the cost of one fuzzy decision (numpy engine against pyfuzzylite's ``process()``).
+
+The probe publishes /teleop/cmd_vel and listens on /cmd_vel (where the simulator listens),
+with the mixer running as its own process. Each command carries its sequence number in
+its speed, so every arrival is matched to its send time on one clock. Run through
+``scripts/bench_mi.sh``.
+"""
+import argparse
+import os
+import statistics
+import subprocess
+import sys
+import threading
+import time
+
+from ament_index_python.packages import get_package_prefix
+from geometry_msgs.msg import Twist
+import numpy as np
+import rclpy
+from rclpy.executors import SingleThreadedExecutor
+from rclpy.qos import QoSProfile, ReliabilityPolicy
+
+QOS = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE)
+
+
+def _code(seq):
+    """A speed that identifies command ``seq`` (and stays within the mixer's limits)."""
+    return 0.001 * (1 + seq % 900)
+
+
+class Endpoint:
+    """A node in its own context, spun in a thread, recording arrivals by sequence."""
+
+    def __init__(self, name, listen=None):
+        self.context = rclpy.Context()
+        rclpy.init(context=self.context)
+        self.node = rclpy.create_node(name, context=self.context)
+        self.arrivals = {}
+        self._event = threading.Event()
+        if listen is not None:
+            self.node.create_subscription(Twist, listen, self._on_msg, QOS)
+        self.executor = SingleThreadedExecutor(context=self.context)
+        self.executor.add_node(self.node)
+        self.thread = threading.Thread(target=self.executor.spin, daemon=True)
+        self.thread.start()
+
+    def _on_msg(self, msg):
+        if msg.linear.x > 0:
+            self.arrivals.setdefault(round(msg.linear.x * 1000), time.perf_counter())
+            self._event.set()
+
+    def wait_arrival(self, key, timeout):
+        deadline = time.perf_counter() + timeout
+        while key not in self.arrivals and time.perf_counter() < deadline:
+            self._event.wait(0.01)
+            self._event.clear()
+        return key in self.arrivals
+
+    def close(self):
+        self.executor.shutdown(timeout_sec=1.0)
+        self.node.destroy_node()
+        rclpy.try_shutdown(context=self.context)
+
+
+def measure(send_topic, receive_topic, count, period):
+    """Latencies (s) of ``count`` commands sent on one topic and received on another."""
+    sender = Endpoint('bench_sender')
+    receiver = Endpoint('bench_receiver', receive_topic)
+    pub = sender.node.create_publisher(Twist, send_topic, QOS)
+    try:
+        deadline = time.perf_counter() + 20
+        while not receiver.arrivals:          # until the whole chain is matched
+            msg = Twist()
+            msg.linear.x = _code(899)
+            pub.publish(msg)
+            time.sleep(0.05)
+            if time.perf_counter() > deadline:
+                raise RuntimeError(f'nothing arrived on {receive_topic}')
+        latencies = []
+        for seq in range(count):
+            receiver.arrivals.clear()
+            msg = Twist()
+            msg.linear.x = _code(seq)
+            key = round(msg.linear.x * 1000)
+            sent = time.perf_counter()
+            pub.publish(msg)
+            if receiver.wait_arrival(key, 1.0):
+                latencies.append(receiver.arrivals[key] - sent)
+            time.sleep(period)
+        return latencies
+    finally:
+        sender.close()
+        receiver.close()
+
+
+def relay_main():
+    """A bare relay: /bench/relay_in -> /bench/relay_out, nothing else."""
+    rclpy.init()
+    node = rclpy.create_node('bench_relay')
+    pub = node.create_publisher(Twist, 'bench/relay_out', QOS)
+    node.create_subscription(Twist, 'bench/relay_in', pub.publish, QOS)
+    try:
+        rclpy.spin(node)
+    except (KeyboardInterrupt, rclpy.executors.ExternalShutdownException):
+        pass
+    finally:
+        node.destroy_node()
+        rclpy.try_shutdown()
+
+
+def fuzzy_costs(calls):
+    import fuzzylite as fl
+
+    from sim_bridge.paths import resolve_config_path
+
+    from .fuzzy import FuzzyEngine
+    path = resolve_config_path('config/fuzzy/mi_fuzzy_intent.fll')
+    engine = FuzzyEngine.from_fll(path)
+    ref = fl.FllImporter().from_file(path)
+    rng = np.random.default_rng(0)
+    samples = np.column_stack([rng.uniform(0, 0.1, calls), rng.uniform(-0.4, 0.4, calls)])
+    ours, theirs = [], []
+    for e, s in samples:
+        start = time.perf_counter()
+        engine.evaluate(error=e, speed=s, current_loa=1, task=0)
+        ours.append(time.perf_counter() - start)
+    for e, s in samples[:max(calls // 10, 50)]:
+        start = time.perf_counter()
+        for name, value in (('error', e), ('speed', s), ('current_loa', 1), ('task', 0)):
+            ref.input_variable(name).value = value
+        ref.process()
+        theirs.append(time.perf_counter() - start)
+    batch = np.tile(samples, (10, 1))
+    start = time.perf_counter()
+    engine.evaluate(error=batch[:, 0], speed=batch[:, 1], current_loa=np.ones(len(batch)),
+                    task=np.zeros(len(batch)))
+    per_batched = (time.perf_counter() - start) / len(batch)
+    return statistics.median(ours), statistics.median(theirs), per_batched
+
+
+def row(name, lat, base):
+    ms = np.asarray(lat) * 1e3
+    return (f'| {name} | {len(lat)} | {np.median(ms):.3f} | {np.percentile(ms, 99):.3f} | '
+            f'{np.median(ms) / np.median(np.asarray(base) * 1e3):.2f} |')
+
+
+def main(argv=None):
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument('--count', type=int, default=1000, help='commands per path')
+    parser.add_argument('--period', type=float, default=0.01, help='seconds between commands')
+    parser.add_argument('--relay', action='store_true', help=argparse.SUPPRESS)
+    args = parser.parse_args(argv)
+    if args.relay:
+        relay_main()
+        return 0
+    exe = os.path.join(get_package_prefix('mi_control'), 'lib', 'mi_control', 'control_mixer')
+    procs = [subprocess.Popen([exe, '--ros-args', '-p', 'initial_loa:=1', '-p',
+                               'deadman_rate:=1.0', '-p', 'source_timeout:=10.0'],
+                              stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL),
+             subprocess.Popen([sys.executable, '-m', 'mi_control.bench_mi', '--relay'],
+                              stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)]
+    try:
+        print(f'{args.count} commands per path, one every {args.period * 1e3:g} ms', flush=True)
+        direct = measure('bench/direct', 'bench/direct', args.count, args.period)
+        relay = measure('bench/relay_in', 'bench/relay_out', args.count, args.period)
+        mixer = measure('teleop/cmd_vel', 'cmd_vel', args.count, args.period)
+    finally:
+        for proc in procs:
+            proc.send_signal(subprocess.signal.SIGINT)
+        for proc in procs:
+            proc.wait(timeout=10)
+    print()
+    print('| path | received | median (ms) | p99 (ms) | median / direct |')
+    print('|---|---:|---:|---:|---:|')
+    print(row('direct publisher -> subscriber (1 hop)', direct, direct))
+    print(row('bare Python relay process (2 hops)', relay, direct))
+    print(row('/teleop/cmd_vel -> control_mixer -> /cmd_vel (2 hops)', mixer, direct))
+    ours, theirs, batched = fuzzy_costs(5000)
+    print()
+    print(f'Fuzzy decision (intent-aware rule base): numpy engine {ours * 1e6:.0f} us per call, '
+          f'pyfuzzylite process() {theirs * 1e6:.0f} us ({theirs / ours:.0f}x slower); '
+          f'batched over 50000 samples {batched * 1e6:.2f} us per sample')
+    return 0
+
+
+if __name__ == '__main__':
+    sys.exit(main())
