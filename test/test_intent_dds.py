@@ -160,12 +160,16 @@ def test_unusable_input_is_logged_and_the_node_keeps_going(graph):
     unknown.info.resolution, unknown.info.width, unknown.info.height = 0.1, 20, 10
     unknown.info.origin.orientation.w = 1.0
     unknown.data = [-1] * 200
-    probe.publisher('/map', OccupancyGrid, LATCHED).publish(unknown)
+    map_pub = probe.publisher('/map', OccupancyGrid, LATCHED)
+    pose_pub = probe.publisher('/pose', PoseStamped, SENSOR)
+    for pub in (map_pub, pose_pub):
+        probe.wait_matched(pub)
+    map_pub.publish(unknown)
     bad_pose = PoseStamped()
     bad_pose.header.frame_id = 'map'
     bad_pose.header.stamp = topics['clock'].last.clock
     bad_pose.pose.position.x = float('nan')
-    probe.publisher('/pose', PoseStamped, SENSOR).publish(bad_pose)
+    pose_pub.publish(bad_pose)
     probe.wait_for(lambda: 'every cell is unknown' in intent.output(), 10, 'the map rejection')
     probe.wait_for(lambda: 'input not used: pose_non_finite (1 so far)' in intent.output(), 10,
                    'the pose rejection')
