@@ -56,11 +56,13 @@ class PlanningGrid:
             blocked = clearance <= cfg.robot_radius
         factor = max(1, int(round(cfg.resolution / grid.resolution))) if cfg.resolution else 1
         if factor > 1:
+            # A coarse cell is blocked when most of its fine cells are: "any" would narrow
+            # every passage by up to a coarse cell on each side and close real doors.
             h, w = blocked.shape
             padded = np.ones((-(-h // factor) * factor, -(-w // factor) * factor), dtype=bool)
             padded[:h, :w] = blocked
             blocked = padded.reshape(padded.shape[0] // factor, factor,
-                                     padded.shape[1] // factor, factor).any(axis=(1, 3))
+                                     padded.shape[1] // factor, factor).mean(axis=(1, 3)) > 0.5
         free = ~blocked
         if not free.any():
             raise MapUnusable(f'no free space is left after inflating by the robot radius '

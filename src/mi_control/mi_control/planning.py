@@ -51,14 +51,53 @@ def pursuit(x, y, yaw, target, distance_to_goal, params):
     return max(0.0, v), w
 
 
-def lookahead_point(path, distance):
-    """The first path point at least ``distance`` along the path (the last one if none)."""
+def visible(planning, a, b):
+    """True when the straight segment a-b stays in free cells of the planning grid."""
+    steps = max(1, int(math.ceil(math.hypot(b[0] - a[0], b[1] - a[1]) /
+                                 (0.5 * planning.resolution))))
+    for k in range(steps + 1):
+        u = k / steps
+        if not planning.free[planning.cell(a[0] + u * (b[0] - a[0]),
+                                           a[1] + u * (b[1] - a[1]))]:
+            return False
+    return True
+
+
+def lookahead_point(path, distance, planning=None):
+    """The first path point at least ``distance`` along the path (the last one if none).
+
+    With a planning grid, stop earlier at the last point still in straight line of sight
+    of the path's start, so that steering at it never cuts a corner into an obstacle.
+    """
     travelled = 0.0
+    chosen = path[0]
     for (x0, y0), (x1, y1) in zip(path, path[1:]):
+        if planning is not None and not visible(planning, path[0], (x1, y1)):
+            return chosen if chosen is not path[0] else (x1, y1)
+        chosen = (x1, y1)
         travelled += math.hypot(x1 - x0, y1 - y0)
         if travelled >= distance:
-            return x1, y1
+            return chosen
     return path[-1]
+
+
+def descend(field, planning, x, y, max_steps):
+    """Cell centres along the field's steepest descent (8 neighbours) from (x, y)'s free
+    cell, at most ``max_steps`` of them, until no neighbour is lower."""
+    row, col = planning.snapped_cell(x, y)
+    h, w = field.shape
+    points = []
+    for _ in range(max_steps):
+        best, step = field[row, col], None
+        for dr, dc in _NEIGHBOURS:
+            r, c = row + dr, col + dc
+            if 0 <= r < h and 0 <= c < w and field[r, c] < best:
+                best, step = field[r, c], (r, c)
+        if step is None:
+            break
+        row, col = step
+        points.append(planning.cell_center(row, col))
+    return points
 
 
 @dataclass(frozen=True)
@@ -88,32 +127,19 @@ class ExpertPlanner:
     def path(self, x, y, gx, gy):
         """Steepest descent on the goal's field from the robot's cell; [] if unreachable."""
         field = self.field(gx, gy)
-        planning = self.planning
-        row, col = planning.snapped_cell(x, y)
+        row, col = self.planning.snapped_cell(x, y)
         if not math.isfinite(field[row, col]):
             return [], math.inf
-        distance = float(field[row, col])
-        h, w = field.shape
-        points = [planning.cell_center(row, col)]
-        for _ in range(field.size):
-            best, step = field[row, col], None
-            for dr, dc in _NEIGHBOURS:
-                r, c = row + dr, col + dc
-                if 0 <= r < h and 0 <= c < w and field[r, c] < best:
-                    best, step = field[r, c], (r, c)
-            if step is None:
-                break
-            row, col = step
-            points.append(planning.cell_center(row, col))
-        points.append((float(gx), float(gy)))
-        return points, distance
+        points = [self.planning.cell_center(row, col)]
+        points += descend(field, self.planning, x, y, field.size)
+        return points + [(float(gx), float(gy))], float(field[row, col])
 
     def plan(self, x, y, yaw, gx, gy):
         """The path to (gx, gy) and the command a near-optimal system would give now."""
         path, distance = self.path(x, y, gx, gy)
         if not path:
             return Plan([], math.inf, 0.0, 0.0)
-        target = lookahead_point([(x, y)] + path, self.params.lookahead)
+        target = lookahead_point([(x, y)] + path, self.params.lookahead, self.planning)
         v, w = pursuit(x, y, yaw, target, distance, self.params)
         return Plan(path, distance, v, w)
 

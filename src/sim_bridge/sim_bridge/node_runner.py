@@ -27,8 +27,8 @@ def _interrupt(signum, frame):
 def run_node(factory, name, args=None, spin=None):
     """Create the node with ``factory()``, spin it (or ``spin(node)``) until shut down.
 
-    The node may define ``on_shutdown()``, called before it is destroyed. Returns the
-    process exit code.
+    The node may define ``on_shutdown()``, called before it is destroyed, and set
+    ``finished`` to end the spin (a node whose job is done). Returns the exit code.
     """
     rclpy.init(args=args, signal_handler_options=SignalHandlerOptions.NO)
     signal.signal(signal.SIGINT, _interrupt)
@@ -40,7 +40,7 @@ def run_node(factory, name, args=None, spin=None):
         if spin is None:
             executor = SingleThreadedExecutor(context=node.context)
             executor.add_node(node)
-            while node.context.ok():
+            while node.context.ok() and not getattr(node, 'finished', False):
                 executor.spin_once(timeout_sec=_WAKE_PERIOD)
         else:
             spin(node)

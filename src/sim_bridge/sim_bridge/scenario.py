@@ -184,11 +184,22 @@ class OperatorPause(_Strict):
     speed_factor: Annotated[Num, Field(ge=0, le=1)] = 0.0
 
 
+class RandomLegs(_Strict):
+    count: Annotated[int, Field(strict=True, ge=1)]
+
+
 class TaskSpec(_Strict):
     clicks: StrictBool = False
     reach_distance: Positive = 0.7
-    legs: Annotated[list[LegSpec], Field(min_length=1)]
+    legs: list[LegSpec] = []
+    random_legs: Optional[RandomLegs] = None
     pauses: list[OperatorPause] = []
+
+    @model_validator(mode='after')
+    def _legs_or_random(self):
+        if bool(self.legs) == (self.random_legs is not None):
+            raise ValueError('give either legs (at least one) or random_legs, not both')
+        return self
 
 
 class ScenarioSpec(_Strict):
@@ -311,6 +322,8 @@ def _check_semantics(spec, world, path):
             raise ScenarioError(f'{path}: {where}: ({x}, {y}) is inside an obstacle; '
                                 'expected a point in free space')
     if spec.task is not None:
+        if spec.task.random_legs is not None and len(names) < 2:
+            raise ScenarioError(f'{path}: task.random_legs: needs at least two goals')
         for i, leg in enumerate(spec.task.legs):
             if leg.goal not in names:
                 raise ScenarioError(f'{path}: task.legs[{i}].goal: unknown goal '

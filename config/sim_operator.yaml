@@ -1,0 +1,66 @@
+# Defaults of the sim_operator node (mi_control) and its three operator profiles;
+# parameters described in src/mi_control/mi_control/sim_operator_node.py.
+sim_operator:
+  ros__parameters:
+    scenario: config/scenarios/s1b.yaml
+    profile: novice
+    seed: 1
+    rate: 20.0
+    linger: 1.0
+    progress_period: 5.0
+    robot_radius: 0.45
+    map_frame: map
+    # Drives straight to the point, reacts quickly, steady hands.
+    expert:
+      speed: 0.4
+      max_angular: 1.2
+      heading_gain: 2.5
+      turn_in_place: 70.0
+      lookahead: 1.2
+      reaction_delay: 0.5
+      heading_noise: 0.05
+      noise_time: 2.0
+      via_points: 0.0
+      via_spread: 0.0
+      pause_rate: 0.0
+      pause_min: 2.0
+      pause_max: 4.0
+      look_rate: 0.0
+      look_angle: 30.0
+      click_noise: 0.2
+    # Takes its own way round, wavers, slower to react, now and then looks around.
+    novice:
+      speed: 0.38
+      max_angular: 0.9
+      heading_gain: 1.8
+      turn_in_place: 60.0
+      lookahead: 1.0
+      reaction_delay: 1.5
+      heading_noise: 0.15
+      noise_time: 2.5
+      via_points: 1.0
+      via_spread: 1.2
+      pause_rate: 0.5
+      pause_min: 1.0
+      pause_max: 3.0
+      look_rate: 1.0
+      look_angle: 40.0
+      click_noise: 0.4
+    # Pauses and looks around often, reacts late.
+    distracted:
+      speed: 0.4
+      max_angular: 1.0
+      heading_gain: 2.0
+      turn_in_place: 70.0
+      lookahead: 1.2
+      reaction_delay: 2.5
+      heading_noise: 0.2
+      noise_time: 1.5
+      via_points: 1.0
+      via_spread: 0.8
+      pause_rate: 2.0
+      pause_min: 2.0
+      pause_max: 6.0
+      look_rate: 2.0
+      look_angle: 60.0
+      click_noise: 0.5
