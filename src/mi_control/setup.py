@@ -24,6 +24,7 @@ setup(
             'expert_planner = mi_control.expert_planner_node:main',
             'mi_controller = mi_control.mi_controller_node:main',
             'navigator = mi_control.navigator_node:main',
+            'session_recorder = mi_control.session_recorder_node:main',
             'sim_operator = mi_control.sim_operator_node:main',
         ],
     },

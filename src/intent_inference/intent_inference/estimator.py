@@ -1,9 +1,11 @@
 """Intent inference over a stream of poses and clicks, driven by their time stamps.
 
 :class:`IntentEstimator` is what the intent_filter node runs and what the offline
-evaluator re-runs on a recorded session: the same messages in the same order give the
-same beliefs. Updates happen at the first pose of each update period (at the pose's
-stamp); a click counts from its own stamp. No rclpy here.
+evaluator re-runs on a recorded session: the same messages give the same beliefs. Updates
+happen at the first pose of each update period (at the pose's stamp). A click counts from
+its own stamp and joins the filter at the first update stamped after it, so that a click
+and a pose taken at the same instant are combined the same way whichever arrives first.
+No rclpy here.
 """
 from collections import Counter
 from dataclasses import dataclass
@@ -12,7 +14,7 @@ import math
 import numpy as np
 
 from .distance_field import DistanceFields, EuclideanPaths, FieldConfig, PlanningGrid
-from .filter import angle_observation, FilterParams, GoalFilter, PROFILES
+from .filter import angle_observation, FilterParams, GoalFilter, PROFILES, select_goal
 
 PATH_MODELS = ('geodesic', 'euclidean')
 # A pose this much older than the last one means the clock was reset (a new simulation,
@@ -99,6 +101,7 @@ class IntentEstimator:
         self.on_reject = on_reject
         self._next_due = None
         self._last_t = None
+        self._clicks = []
         self.last_update = None
 
     @property
@@ -127,6 +130,7 @@ class IntentEstimator:
     def _stop(self):
         self.filter = None
         self.started = None
+        self._clicks = []
         self._next_due = None
         self.last_update = None
 
@@ -152,8 +156,10 @@ class IntentEstimator:
         elif self.filter is None:
             reason = 'click_before_start'
         else:
-            chosen = self.filter.click(x, y, stamp if stamp > 0 else (self._last_t or 0.0))
+            chosen = select_goal(x, y, self.goals.xy, self.filter.params.click_radius)
             if chosen is not None:
+                t = stamp if stamp > 0 else (self._last_t or 0.0)
+                self._clicks.append((t, x, y))
                 return chosen, None
             reason = 'click_far_from_goals'
         self.reject(reason)
@@ -187,6 +193,9 @@ class IntentEstimator:
         self._next_due += self.period
         if self._next_due <= t:
             self._next_due = t + self.period
+        for click in sorted(c for c in self._clicks if c[0] < t):
+            self.filter.click(click[1], click[2], click[0])
+        self._clicks = [c for c in self._clicks if c[0] >= t]
         lengths = self.paths.model.lookup(x, y)
         phi = angle_observation(x, y, yaw, self.goals.xy)
         belief = self.filter.update(phi, lengths, t)

@@ -101,3 +101,19 @@ def test_geodesic_paths_with_auto_normaliser():
         make_params('nope')
     with pytest.raises(ValueError, match='unexpected keyword'):
         make_params('boir', w_theta=1.0)
+
+
+def test_click_joins_the_first_update_stamped_after_it():
+    est = running()
+    for k in range(4):
+        est.pose(0.0, 0.0, -0.7, 0.25 * k)          # facing C
+    before = est.last_update.belief
+    assert est.click(4.0, 3.4, 1.0) == (0, None)     # stamped with the next update's time
+    same_time = est.pose(0.0, 0.0, -0.7, 1.0)
+    later = est.pose(0.0, 0.0, -0.7, 1.25)
+    # Whichever arrived first, a click and a pose of the same instant: not combined there.
+    other = running()
+    for k in range(5):
+        other.pose(0.0, 0.0, -0.7, 0.25 * k)
+    assert np.array_equal(same_time.belief, other.last_update.belief)
+    assert later.belief[0] > before[0] and later.estimate == 0

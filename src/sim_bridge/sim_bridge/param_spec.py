@@ -12,7 +12,7 @@ import yaml
 
 from .paths import installed_config_dir
 
-_TYPES = (bool, int, float, str)
+_TYPES = (bool, int, float, str, list)   # list: an array of strings
 
 
 class ParameterError(ValueError):
@@ -46,6 +46,12 @@ class Param:
 
     def check(self, value):
         """Return the value, converted where lossless (int to float); raise if invalid."""
+        if self.type is list:
+            if not isinstance(value, (list, tuple)) or \
+                    not all(isinstance(v, str) and v for v in value):
+                raise ParameterError(f"parameter '{self.name}': expected a list of non-empty "
+                                     f'strings, got {value!r}')
+            return list(value)
         if self.type is float and isinstance(value, int) and not isinstance(value, bool):
             value = float(value)
         if not isinstance(value, self.type) or isinstance(value, bool) != (self.type is bool):

@@ -1,0 +1,95 @@
+"""ROS 2 node ``session_recorder``: records a session into a rosbag2-compatible MCAP bag.
+
+Subscribes to the configured contract topics as serialized messages (no conversion on the
+way to disk) with each topic's own QoS, and writes them with their receive time on the
+node's clock (simulated time with use_sim_time). Messages that arrive before the first
+/clock are kept and written at the first clock time. See :mod:`mi_control.bag` for the
+crash safety.
+"""
+from datetime import datetime, timezone
+import sys
+
+from rclpy.clock import Clock, ClockType
+from rclpy.node import Node
+from sim_bridge.node_runner import run_node
+from sim_bridge.param_spec import Param, ParameterError
+from sim_bridge.ros_params import declare_parameters
+
+from .bag import BagWriter
+from .contract import message_class, TOPICS
+from .ros_qos import qos_profile
+
+NODE_NAME = 'session_recorder'
+
+PARAMS = (
+    Param('bag_dir', str, 'Folder the bag folder is created in.'),
+    Param('name', str, 'Bag name (folder <bag_dir>/<name>); empty: session-<UTC time>.'),
+    Param('topics', list, 'Contract topics to record (default: all but the raw camera).'),
+    Param('split_seconds', float, 'Close a bag file and start the next after this much log '
+          'time (s); a kill loses at most the open file\'s last chunk.', 1.0, 3600.0),
+    Param('chunk_kb', int, 'MCAP chunk size (KiB).', 1, 65536),
+    Param('status_period', float, 'Wall seconds between status lines; 0 disables them.',
+          0.0, 3600.0),
+)
+
+
+class SessionRecorderNode(Node):
+    """Writes every message of the recorded topics into the bag."""
+
+    def __init__(self, context=None):
+        super().__init__(NODE_NAME, context=context)
+        p = declare_parameters(self, PARAMS)
+        unknown = [t for t in p['topics'] if t not in TOPICS]
+        if unknown:
+            raise ParameterError(f"parameter 'topics': {unknown} are not contract topics; "
+                                 f'expected some of {sorted(TOPICS)}')
+        name = p['name'] or 'session-' + datetime.now(timezone.utc).strftime('%Y%m%d-%H%M%S')
+        topics = {t: TOPICS[t] for t in p['topics']}
+        self.bag = BagWriter(p['bag_dir'], name, topics, p['split_seconds'],
+                             p['chunk_kb'] * 1024)
+        self._early = []
+        for topic, (type_name, kind) in topics.items():
+            self.create_subscription(message_class(type_name), topic,
+                                     lambda data, t=topic: self._on_message(t, data),
+                                     qos_profile(kind), raw=True)
+        if p['status_period'] > 0:
+            self.create_timer(p['status_period'], self._status,
+                              clock=Clock(clock_type=ClockType.STEADY_TIME))
+        self.get_logger().info(f'recording {len(topics)} topics into {self.bag.directory}')
+
+    def _on_message(self, topic, data):
+        now = self.get_clock().now().nanoseconds
+        if now <= 0:
+            self._early.append((topic, data))
+            return
+        for early_topic, early_data in self._early:
+            self.bag.write(early_topic, early_data, now)
+        self._early.clear()
+        self.bag.write(topic, data, now)
+
+    def _status(self):
+        counts = self.bag.counts
+        self.get_logger().info(f'{sum(counts.values())} messages, {len(self.bag.closed_files)}'
+                               f' closed files; ' + ', '.join(
+                                   f'{t} {n}' for t, n in sorted(counts.items())))
+
+    def on_shutdown(self):
+        self.close_bag()
+
+    def close_bag(self):
+        if self._early:
+            for topic, data in self._early:
+                self.bag.write(topic, data, 0)
+            self._early.clear()
+        self.bag.close()
+        counts = self.bag.counts
+        self.get_logger().info(f'bag {self.bag.directory}: {sum(counts.values())} messages on '
+                               f'{len(counts)} topics')
+
+
+def main(args=None):
+    return run_node(SessionRecorderNode, NODE_NAME, args)
+
+
+if __name__ == '__main__':
+    sys.exit(main())
