@@ -38,3 +38,5 @@ husky_sim:
     laser_frame: laser
     camera_frame: camera
     status_period: 5.0
+    wait_for_subscribers: 0
+    wait_timeout: 30.0

@@ -11,5 +11,5 @@ mi_controller:
     holdoff: 10.0
     exploring_hold: 10.0
     flat_belief: 0.5
-    goal_tolerance: 0.5
+    goal_tolerance: 1.0
     input_timeout: 1.0

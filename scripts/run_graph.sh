@@ -50,63 +50,26 @@ scenario=$(cd "$(dirname "$scenario")" && pwd)/$(basename "$scenario")
 source "$root/scripts/env.sh"
 mkdir -p "$log_dir"
 
-pids=() names=()
-start() {  # start NAME PACKAGE EXECUTABLE [ros args...]
-  local name=$1 package=$2 executable=$3
-  shift 3
-  local cmd=("$root/install/$package/lib/$package/$executable" --ros-args
-             --params-file "$root/config/$executable.yaml" "$@")
-  : > "$log_dir/$name.log"
-  if [ "$quiet" = 1 ]; then
-    "${cmd[@]}" >> "$log_dir/$name.log" 2>&1 &
-  else
-    # The log pipe ignores Ctrl-C so that it outlives the node's own clean shutdown.
-    "${cmd[@]}" > >(trap '' INT TERM; tee -a "$log_dir/$name.log" | sed -u "s/^/[$name] /") \
-      2>&1 &
-  fi
-  pids+=($!) names+=("$name")
-}
-
-stop_all() {
-  trap - INT TERM EXIT
-  local pid
-  for pid in "${pids[@]}"; do kill -INT "$pid" 2>/dev/null || true; done
-  for _ in $(seq 100); do
-    local alive=0
-    for pid in "${pids[@]}"; do kill -0 "$pid" 2>/dev/null && alive=1; done
-    [ $alive = 0 ] && break
-    sleep 0.1
-  done
-  for pid in "${pids[@]}"; do
-    if kill -0 "$pid" 2>/dev/null; then
-      echo "run_graph.sh: $pid did not stop, killing it" >&2
-      kill -KILL "$pid" 2>/dev/null || true
-    fi
-  done
-  wait 2>/dev/null || true
-}
+# shellcheck disable=SC1091
+source "$root/scripts/lib/graph.sh"
 trap 'stop_all; exit 130' INT TERM
 trap stop_all EXIT
 
 common=(-p use_sim_time:=true -p "scenario:=$scenario")
-start husky_sim sim_bridge husky_sim -p "scenario:=$scenario" -p "real_time_factor:=$rtf" \
+start_node husky_sim sim_bridge husky_sim -p "scenario:=$scenario" -p "real_time_factor:=$rtf" \
   -p "camera_enabled:=$camera" -p "seed:=$seed" -p "duration:=$duration" "${extra[@]}"
-start intent_filter intent_inference intent_filter "${common[@]}" "${extra[@]}"
-start expert_planner mi_control expert_planner "${common[@]}" -p "target_source:=$target" \
+start_node intent_filter intent_inference intent_filter "${common[@]}" "${extra[@]}"
+start_node expert_planner mi_control expert_planner "${common[@]}" -p "target_source:=$target" \
   -p "fixed_goal:=$fixed_goal" "${extra[@]}"
-start navigator mi_control navigator -p use_sim_time:=true "${extra[@]}"
-start mi_controller mi_control mi_controller -p use_sim_time:=true \
+start_node navigator mi_control navigator -p use_sim_time:=true "${extra[@]}"
+start_node mi_controller mi_control mi_controller -p use_sim_time:=true \
   -p "controller:=$controller" "${extra[@]}"
-start control_mixer mi_control control_mixer -p use_sim_time:=true -p "initial_loa:=$loa" \
+start_node control_mixer mi_control control_mixer -p use_sim_time:=true -p "initial_loa:=$loa" \
   "${extra[@]}"
 echo "[run_graph] ${#pids[@]} nodes started (ROS_DOMAIN_ID=${ROS_DOMAIN_ID:-0}); logs in $log_dir; Ctrl-C stops them"
 
 # Wait until any node exits (the simulator at the end of --duration, or a failure).
 status=0
 wait -n "${pids[@]}" || status=$?
-for i in "${!pids[@]}"; do
-  if ! kill -0 "${pids[$i]}" 2>/dev/null; then
-    echo "[run_graph] ${names[$i]} exited; stopping the others" >&2
-  fi
-done
+echo "[run_graph] $(first_exited) exited; stopping the others" >&2
 exit $status

@@ -18,8 +18,7 @@ from geometry_msgs.msg import PointStamped, Pose, PoseArray, PoseStamped
 from nav_msgs.msg import OccupancyGrid
 from rclpy.clock import Clock, ClockType
 from rclpy.node import Node
-from rclpy.qos import DurabilityPolicy, QoSProfile, qos_profile_sensor_data, \
-    ReliabilityPolicy
+from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
 from rcl_interfaces.msg import SetParametersResult
 from sim_bridge.node_runner import run_node
 from sim_bridge.param_spec import Param, ParameterError
@@ -145,7 +144,10 @@ class IntentFilterNode(Node):
         self.pub_goal_pose = self.create_publisher(PoseStamped, 'intent/goal_pose', latched)
         self.pub_markers = self.create_publisher(MarkerArray, 'intent/markers', reliable)
         self.create_subscription(OccupancyGrid, 'map', self._on_map, latched)
-        self.create_subscription(PoseStamped, 'pose', self._on_pose, qos_profile_sensor_data)
+        # Best effort like any sensor stream, but a deep queue: every pose the recorder
+        # sees should reach the filter too, so that a replay reproduces its updates.
+        pose_qos = QoSProfile(depth=50, reliability=ReliabilityPolicy.BEST_EFFORT)
+        self.create_subscription(PoseStamped, 'pose', self._on_pose, pose_qos)
         self.create_subscription(PointStamped, 'clicked_point', self._on_click, reliable)
         self.create_subscription(PoseStamped, 'goal_pose', self._on_goal_pose, reliable)
         self.create_subscription(PoseArray, 'intent/set_goals', self._on_set_goals, reliable)

@@ -17,18 +17,13 @@ from rclpy.qos import DurabilityPolicy, QoSProfile, qos_profile_sensor_data, \
     ReliabilityPolicy
 from sim_bridge.node_runner import run_node
 from sim_bridge.param_spec import Param
-from sim_bridge.paths import resolve_config_path
 from sim_bridge.ros_params import declare_parameters
 from std_msgs.msg import Bool, Float32MultiArray, Float64, Int8, Int32
 
-from .fuzzy import FuzzyEngine
-from .mi_core import CONTROLLERS, FuzzyDecision, LOA, MIController, TaskClassifier, \
-    TaskStatus, ThresholdDecision
+from .mi_core import build_controller, CONTROLLERS, LOA, TaskClassifier, TaskStatus
 
 NODE_NAME = 'mi_controller'
 BEGUN_SPEED = 0.05    # m/s: the robot moving this fast means the task has begun
-RULE_BASES = {'fuzzy': 'config/fuzzy/mi_fuzzy.fll',
-              'fuzzy_intent': 'config/fuzzy/mi_fuzzy_intent.fll'}
 
 PARAMS = (
     Param('controller', str, 'threshold, fuzzy, or fuzzy_intent (adds current_loa and task).',
@@ -53,21 +48,6 @@ PARAMS = (
 )
 
 
-def make_controller(p):
-    """The MIController a parameter set describes (shared with the offline evaluator)."""
-    if p['controller'] == 'threshold':
-        decide = ThresholdDecision(p['threshold'])
-    else:
-        path = p['rule_base'] or RULE_BASES[p['controller']]
-        decide = FuzzyDecision(FuzzyEngine.from_fll(resolve_config_path(path)))
-        wants_intent = p['controller'] == 'fuzzy_intent'
-        if decide.intent_aware != wants_intent:
-            raise ValueError(f"parameter 'rule_base': {path} "
-                             f"{'lacks' if wants_intent else 'has'} the current_loa and "
-                             f"task inputs; controller is {p['controller']}")
-    return MIController(decide, p['alpha'], p['init_samples'] or None, p['holdoff'])
-
-
 class MIControllerNode(Node):
     """Decides when the robot takes or gives back control."""
 
@@ -75,7 +55,8 @@ class MIControllerNode(Node):
         super().__init__(NODE_NAME, context=context)
         p = declare_parameters(self, PARAMS)
         self.params = p
-        self.mi = make_controller(p)
+        self.mi = build_controller(p['controller'], p['rule_base'], p['alpha'],
+                                   p['init_samples'], p['threshold'], p['holdoff'])
         self.tasks = TaskClassifier(p['exploring_hold'], p['flat_belief'])
         self.loa = None
         self.status = TaskStatus.IDLE

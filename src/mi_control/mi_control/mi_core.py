@@ -8,6 +8,9 @@ from enum import Enum, IntEnum
 import math
 
 import numpy as np
+from sim_bridge.paths import resolve_config_path
+
+from .fuzzy import FuzzyEngine
 
 ERROR_MAX = 0.1     # m/s; the raw error is clipped to [0, ERROR_MAX]
 
@@ -36,6 +39,8 @@ class TaskStatus(Enum):
 
 
 CONTROLLERS = ('threshold', 'fuzzy', 'fuzzy_intent')
+RULE_BASES = {'fuzzy': 'config/fuzzy/mi_fuzzy.fll',
+              'fuzzy_intent': 'config/fuzzy/mi_fuzzy_intent.fll'}
 
 
 def raw_error(expert_speed, robot_speed):
@@ -176,3 +181,24 @@ class TaskClassifier:
         if t - self._changed < self.hold or self._peak < self.flat:
             return Task.EXPLORING
         return Task.NAVIGATING
+
+
+def build_controller(controller, rule_base='', alpha=0.06, init_samples=0, threshold=0.07,
+                     holdoff=10.0):
+    """The MIController for a controller name (shared by the node and the evaluator).
+
+    ``rule_base`` empty takes the controller's FLL file from config/fuzzy/;
+    ``init_samples`` 0 takes the controller's own (16 fuzzy, 25 threshold).
+    """
+    if controller not in CONTROLLERS:
+        raise ValueError(f'controller must be one of {CONTROLLERS}, got {controller!r}')
+    if controller == 'threshold':
+        decide = ThresholdDecision(threshold)
+    else:
+        path = rule_base or RULE_BASES[controller]
+        decide = FuzzyDecision(FuzzyEngine.from_fll(resolve_config_path(path)))
+        wants_intent = controller == 'fuzzy_intent'
+        if decide.intent_aware != wants_intent:
+            raise ValueError(f"rule base {path} {'lacks' if wants_intent else 'has'} the "
+                             f'current_loa and task inputs; controller is {controller}')
+    return MIController(decide, alpha, init_samples or None, holdoff)

@@ -60,6 +60,8 @@ class NavigatorNode(Node):
         self.create_subscription(PoseStamped, 'pose', self._on_pose, qos_profile_sensor_data)
         self.create_subscription(LaserScan, 'scan', self._on_scan, qos_profile_sensor_data)
         self.create_timer(1.0 / p['rate'], self._on_tick)
+        self.get_logger().info(f"following /expert/path at up to {self._pursuit.v_max} m/s, "
+                               f"stopping {p['stop_distance']} m from laser obstacles")
 
     def _now(self):
         return self.get_clock().now().nanoseconds * 1e-9

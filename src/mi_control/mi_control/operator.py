@@ -49,6 +49,22 @@ class OperatorProfile:
             raise ValueError('operator profile: pause_max must be >= pause_min')
 
 
+def leg_plan(scenario, seed):
+    """(goal index, until, click) per leg of the scenario's task; random legs are drawn
+    from the seed."""
+    task = scenario.task
+    names = [g[0] for g in scenario.goals]
+    if task.random_legs is None:
+        return [(names.index(leg.goal), leg.until,
+                 task.clicks if leg.click is None else leg.click) for leg in task.legs]
+    rng = np.random.default_rng([int(seed), _LEGS])
+    legs, previous = [], None
+    for _ in range(task.random_legs.count):
+        previous = int(rng.choice([i for i in range(len(names)) if i != previous]))
+        legs.append((previous, 'reached', task.clicks))
+    return legs
+
+
 @dataclass(frozen=True)
 class Action:
     """What the operator does at one step."""
@@ -85,7 +101,7 @@ class SimOperator:
         self.names = [g[0] for g in scenario.goals]
         self.goals = np.array([(g[1], g[2]) for g in scenario.goals])
         self.task = task
-        self.legs = self._leg_plan()
+        self.legs = leg_plan(scenario, self.seed)
         self._rng = {k: np.random.default_rng([self.seed, k])
                      for k in (_ROUTE, _NOISE, _PAUSE, _LOOK, _CLICK)}
         self._fields = {}
@@ -98,20 +114,6 @@ class SimOperator:
         self._pause_until = -math.inf
         self._look = None
         self.done = False
-
-    def _leg_plan(self):
-        """(goal index, until, click) per leg; random legs drawn from the seed."""
-        task = self.task
-        if task.random_legs is None:
-            return [(self.names.index(leg.goal), leg.until,
-                     task.clicks if leg.click is None else leg.click) for leg in task.legs]
-        rng = np.random.default_rng([self.seed, _LEGS])
-        legs, previous = [], None
-        for _ in range(task.random_legs.count):
-            choices = [i for i in range(len(self.names)) if i != previous]
-            previous = int(rng.choice(choices))
-            legs.append((previous, 'reached', task.clicks))
-        return legs
 
     @property
     def leg_index(self):

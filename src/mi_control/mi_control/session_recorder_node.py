@@ -20,6 +20,9 @@ from .contract import message_class, TOPICS
 from .ros_qos import qos_profile
 
 NODE_NAME = 'session_recorder'
+# Queue depth of every recorded topic: a burst while a chunk is compressed must not drop
+# messages (a best-effort writer does not resend them).
+RECORD_DEPTH = 200
 
 PARAMS = (
     Param('bag_dir', str, 'Folder the bag folder is created in.'),
@@ -51,7 +54,7 @@ class SessionRecorderNode(Node):
         for topic, (type_name, kind) in topics.items():
             self.create_subscription(message_class(type_name), topic,
                                      lambda data, t=topic: self._on_message(t, data),
-                                     qos_profile(kind), raw=True)
+                                     qos_profile(kind, RECORD_DEPTH), raw=True)
         if p['status_period'] > 0:
             self.create_timer(p['status_period'], self._status,
                               clock=Clock(clock_type=ClockType.STEADY_TIME))

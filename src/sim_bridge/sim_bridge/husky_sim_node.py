@@ -81,6 +81,10 @@ PARAMS = (
     Param('camera_frame', str, 'Frame of the camera topics.'),
     Param('status_period', float, 'Wall seconds between status log lines; 0 disables '
           'them.', 0.0, 3600.0),
+    Param('wait_for_subscribers', int, 'Hold simulated time at 0 until /clock has this many '
+          'subscribers (the graph is up); 0 starts at once.', 0, 1000),
+    Param('wait_timeout', float, 'Wall seconds to wait for them before starting anyway.',
+          0.0, 600.0),
 )
 
 
@@ -274,7 +278,22 @@ class HuskySimNode(Node):
         except ExternalShutdownException:
             pass
 
+    def _wait_for_graph(self):
+        wanted, timeout = self.params['wait_for_subscribers'], self.params['wait_timeout']
+        if wanted <= 0:
+            return
+        deadline = time.monotonic() + timeout
+        while self.context.ok() and self.pub['clock'].get_subscription_count() < wanted:
+            if time.monotonic() > deadline:
+                self.get_logger().warning(
+                    f"starting with {self.pub['clock'].get_subscription_count()} of {wanted} "
+                    f'/clock subscribers after {timeout:g} s')
+                return
+            time.sleep(0.05)
+        self.get_logger().info(f'{wanted} /clock subscribers present: starting the clock')
+
     def _loop(self):
+        self._wait_for_graph()
         p = self.params
         rtf, duration, status_period = p['real_time_factor'], p['duration'], \
             p['status_period']

@@ -1,0 +1,12 @@
+#!/usr/bin/env bash
+# Offline evaluation of session bags, without DDS: re-runs the intent filter (variants) and
+# the MI controller on the recorded inputs; writes evaluation.json, evaluation.md and PNG
+# plots beside each bag (summary.* for a folder of sessions).
+# Usage: scripts/evaluate.sh SESSION_OR_FOLDER... [--variant name:key=value,...]
+#        [--out DIR] [--no-plots] [--summary]
+set -euo pipefail
+root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
+"$root/scripts/setup.sh" >/dev/null
+# shellcheck disable=SC1091
+source "$root/scripts/env.sh"
+exec python -m mi_control.evaluate_cli "$@"

@@ -1,0 +1,78 @@
+# Shared by run_graph.sh and run_session.sh (sourced): start nodes as background processes
+# with their logs, and stop them all cleanly. Needs $root, $log_dir and $quiet set.
+pids=() names=()
+
+# start_node NAME PACKAGE EXECUTABLE [ros args...]: the installed executable with its
+# config/<executable>.yaml, output to $log_dir/NAME.log (and the terminal unless $quiet).
+start_node() {
+  local name=$1 package=$2 executable=$3
+  shift 3
+  local cmd=("$root/install/$package/lib/$package/$executable" --ros-args
+             --params-file "$root/config/$executable.yaml" "$@")
+  : > "$log_dir/$name.log"
+  if [ "$quiet" = 1 ]; then
+    "${cmd[@]}" >> "$log_dir/$name.log" 2>&1 &
+  else
+    # The log pipe ignores Ctrl-C so that it outlives the node's own clean shutdown.
+    "${cmd[@]}" > >(trap '' INT TERM; tee -a "$log_dir/$name.log" | sed -u "s/^/[$name] /") \
+      2>&1 &
+  fi
+  pids+=($!) names+=("$name")
+}
+
+# stop_pids PID...: SIGINT, up to 10 s for a clean exit, then SIGKILL.
+stop_pids() {
+  local pid
+  for pid in "$@"; do kill -INT "$pid" 2>/dev/null || true; done
+  for _ in $(seq 100); do
+    local alive=0
+    for pid in "$@"; do kill -0 "$pid" 2>/dev/null && alive=1; done
+    [ $alive = 0 ] && return 0
+    sleep 0.1
+  done
+  for pid in "$@"; do
+    if kill -0 "$pid" 2>/dev/null; then
+      echo "[graph] $pid did not stop within 10 s, killing it" >&2
+      kill -KILL "$pid" 2>/dev/null || true
+    fi
+  done
+}
+
+stop_all() {
+  trap - INT TERM EXIT
+  [ ${#pids[@]} -gt 0 ] && stop_pids "${pids[@]}"
+  wait 2>/dev/null || true
+}
+
+# pid_of NAME: the PID of a started node.
+pid_of() {
+  local i
+  for i in "${!names[@]}"; do
+    [ "${names[$i]}" = "$1" ] && { echo "${pids[$i]}"; return 0; }
+  done
+  return 1
+}
+
+# first_exited: the name of a node that is no longer running (empty if all run).
+first_exited() {
+  local i
+  for i in "${!pids[@]}"; do
+    kill -0 "${pids[$i]}" 2>/dev/null || { echo "${names[$i]}"; return 0; }
+  done
+}
+
+# wait_ready TIMEOUT NAME...: until each node has logged its first line (the nodes log when
+# their start-up is done), or TIMEOUT seconds.
+wait_ready() {
+  local deadline=$((SECONDS + $1)) name
+  shift
+  for name in "$@"; do
+    until [ -s "$log_dir/$name.log" ]; do
+      if [ $SECONDS -ge $deadline ]; then
+        echo "[graph] $name did not come up within the time allowed" >&2
+        return 1
+      fi
+      sleep 0.1
+    done
+  done
+}

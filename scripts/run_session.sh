@@ -1,0 +1,152 @@
+#!/usr/bin/env bash
+# The main job: a shared-control session, recorded, then evaluated.
+#
+# Runs the set-up (fresh machine: venv, packages, build), starts the whole graph for a
+# scenario - simulator, intent filter, expert planner, navigator, MI controller, control
+# mixer, a simulated (or keyboard) operator and the session recorder - on accelerated
+# simulated time, runs to the end of the operator's task script, stops every node, and
+# evaluates the bag: a summary table, evaluation.json / evaluation.md and plots (PNG) next
+# to the bag in sessions/<name>/.
+#
+# Usage: scripts/run_session.sh [options]
+#   --scenario S        scenario name in config/scenarios/ or a path (default s1b)
+#   --profile P         simulated operator: expert | novice | distracted (default novice)
+#   --seed N            seed of the operator and the simulator (default 1)
+#   --mi C              threshold | fuzzy | fuzzy_intent | off (default fuzzy_intent)
+#   --target T          intent | fixed: what the expert serves (default: intent with
+#                       fuzzy_intent or off, fixed otherwise)
+#   --fixed-goal NAME   goal served with --target fixed (default: the first leg's goal)
+#   --loa N             initial LOA: 0, 1 teleoperation, 2 autonomy (default 1)
+#   --rtf X             simulator real-time factor (default 4)
+#   --camera on|off     render the camera (default on)
+#   --keyboard          drive yourself with the keyboard instead of the simulated operator
+#   --name NAME         session name (default <scenario>-<profile>-<mi>-s<seed>)
+#   --out DIR           where sessions go (default sessions/)
+#   --timeout S         give up after S wall seconds (default 1800)
+#   --no-eval           record only
+set -euo pipefail
+root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
+scenario=s1b profile=novice seed=1 mi=fuzzy_intent target='' fixed_goal='' loa=1 rtf=4.0
+camera=true keyboard=0 name='' out=$root/sessions timeout=1800 evaluate=1
+while [ $# -gt 0 ]; do
+  case $1 in
+    --scenario) scenario=$2; shift 2 ;;
+    --profile) profile=$2; shift 2 ;;
+    --seed) seed=$2; shift 2 ;;
+    --mi) mi=$2; shift 2 ;;
+    --target) target=$2; shift 2 ;;
+    --fixed-goal) fixed_goal=$2; shift 2 ;;
+    --loa) loa=$2; shift 2 ;;
+    --rtf) rtf=$2; shift 2 ;;
+    --camera) [ "$2" = off ] && camera=false || camera=true; shift 2 ;;
+    --keyboard) keyboard=1; shift ;;
+    --name) name=$2; shift 2 ;;
+    --out) out=$2; shift 2 ;;
+    --timeout) timeout=$2; shift 2 ;;
+    --no-eval) evaluate=0; shift ;;
+    -h|--help) sed -n '2,29p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
+    *) echo "run_session.sh: unknown option $1 (see --help)" >&2; exit 2 ;;
+  esac
+done
+case $mi in threshold|fuzzy|fuzzy_intent|off) ;; *)
+  echo "run_session.sh: --mi expects threshold, fuzzy, fuzzy_intent or off, got '$mi'" >&2
+  exit 2 ;;
+esac
+case $profile in expert|novice|distracted) ;; *)
+  echo "run_session.sh: --profile expects expert, novice or distracted, got '$profile'" >&2
+  exit 2 ;;
+esac
+case $rtf in ''|*[!0-9.]*) echo "run_session.sh: --rtf expects a number, got '$rtf'" >&2
+  exit 2 ;;
+esac
+[[ $rtf == *.* ]] || rtf=$rtf.0
+[ -f "$scenario" ] || scenario=$root/config/scenarios/${scenario%.yaml}.yaml
+[ -f "$scenario" ] || { echo "run_session.sh: no scenario $scenario" >&2; exit 2; }
+scenario=$(cd "$(dirname "$scenario")" && pwd)/$(basename "$scenario")
+scenario_name=$(basename "$scenario" .yaml)
+if [ -z "$target" ]; then
+  case $mi in fuzzy_intent|off) target=intent ;; *) target=fixed ;; esac
+fi
+
+"$root/scripts/setup.sh" >/dev/null
+# shellcheck disable=SC1091
+source "$root/scripts/env.sh"
+cd "$root"
+if [ -z "$fixed_goal" ]; then
+  fixed_goal=$(python -m mi_control.session_tool first-goal "$scenario" "$seed")
+fi
+name=${name:-$scenario_name-$( [ $keyboard = 1 ] && echo human || echo "$profile")-$mi-s$seed}
+mkdir -p "$out"
+out=$(cd "$out" && pwd)
+session=$out/$name
+if [ -e "$session" ]; then
+  echo "[session] replacing $session"
+  rm -rf "$session"
+fi
+mkdir -p "$session/logs"
+log_dir=$session/logs quiet=1
+cp "$scenario" "$session/scenario.yaml"
+python -m mi_control.session_tool write-info "$session/session.yaml" \
+  name="$name" scenario="$scenario_name" profile="$( [ $keyboard = 1 ] && echo human || echo "$profile")" \
+  seed="$seed" mi="$mi" target="$target" fixed_goal="$fixed_goal" initial_loa="$loa" \
+  real_time_factor="$rtf" camera="$camera"
+
+# shellcheck disable=SC1091
+source "$root/scripts/lib/graph.sh"
+trap 'stop_all; exit 130' INT TERM
+trap stop_all EXIT
+
+sim_time=(-p use_sim_time:=true)
+echo "[session] $name: scenario $scenario_name, $( [ $keyboard = 1 ] && echo 'keyboard operator' || echo "$profile operator") (seed $seed), MI $mi (expert target $target), real-time factor $rtf, camera $( [ $camera = true ] && echo on || echo off)"
+# The recorder first, so that it is listening when the others come up.
+start_node session_recorder mi_control session_recorder "${sim_time[@]}" -p "bag_dir:=$out" \
+  -p "name:=$name"
+start_node intent_filter intent_inference intent_filter "${sim_time[@]}" -p "scenario:=$scenario"
+if [ "$mi" != off ]; then
+  start_node expert_planner mi_control expert_planner "${sim_time[@]}" -p "scenario:=$scenario" \
+    -p "target_source:=$target" -p "fixed_goal:=$fixed_goal"
+  start_node navigator mi_control navigator "${sim_time[@]}"
+  start_node mi_controller mi_control mi_controller "${sim_time[@]}" -p "controller:=$mi"
+fi
+start_node control_mixer mi_control control_mixer "${sim_time[@]}" -p "initial_loa:=$loa"
+
+status=0
+[ $keyboard = 1 ] || quiet=0 start_node sim_operator mi_control sim_operator "${sim_time[@]}" \
+  -p "scenario:=$scenario" -p "profile:=$profile" -p "seed:=$seed"
+# Simulated time starts once every other node (and the keyboard, which starts below)
+# listens to /clock.
+clock_users=$(( ${#names[@]} + keyboard ))
+start_node husky_sim sim_bridge husky_sim -p "scenario:=$scenario" -p "real_time_factor:=$rtf" \
+  -p "camera_enabled:=$camera" -p "seed:=$seed" -p status_period:=0.0 \
+  -p "wait_for_subscribers:=$clock_users"
+if [ $keyboard = 1 ]; then
+  echo "[session] keyboard operator: drive in this terminal, q ends the session"
+  "$root/install/mi_control/lib/mi_control/keyboard_teleop" --ros-args \
+    --params-file "$root/config/keyboard_teleop.yaml" "${sim_time[@]}" \
+    -p "scenario:=$scenario" || status=$?
+else
+  operator=$(pid_of sim_operator)
+  deadline=$((SECONDS + timeout))
+  while kill -0 "$operator" 2>/dev/null; do
+    if [ -n "$(first_exited)" ] && [ "$(first_exited)" != sim_operator ]; then
+      echo "[session] $(first_exited) stopped unexpectedly; see $log_dir/$(first_exited).log" >&2
+      status=1
+      break
+    fi
+    if [ $SECONDS -ge $deadline ]; then
+      echo "[session] the operator did not finish within $timeout s; stopping" >&2
+      status=1
+      break
+    fi
+    sleep 0.5
+  done
+  wait "$operator" 2>/dev/null || status=$?
+fi
+# The recorder first: the bag then ends with the session, not with nodes shutting down.
+stop_pids "$(pid_of session_recorder)"
+stop_all
+echo "[session] bag: $session"
+if [ $evaluate = 1 ] && [ $status = 0 ]; then
+  python -m mi_control.evaluate_cli "$session" --summary
+fi
+exit $status

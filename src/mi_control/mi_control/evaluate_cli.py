@@ -1,0 +1,167 @@
+"""Offline evaluation of one session bag or a folder of them (scripts/evaluate.sh).
+
+For each session folder: evaluation.json, evaluation.md, belief.png and mi.png beside the
+bag (or under --out). For a folder of sessions: the same for each, plus summary.json and
+summary.md of all of them. Re-runs the intent filter variants given with --variant (by
+default boir, thesis and euclidean) and the MI controller without DDS.
+"""
+import argparse
+import json
+import os
+import sys
+import time
+
+import numpy as np
+
+from .evaluation import _onsets, DEFAULT_VARIANTS, evaluate, Variant
+from .plots import belief_plot, mi_plot
+from .session_data import load_session
+
+
+def _fmt(value, digits=2, unit=''):
+    if value is None:
+        return '-'
+    if isinstance(value, float):
+        return f'{value:.{digits}f}{unit}'
+    return f'{value}{unit}'
+
+
+def markdown(report):
+    """A short Markdown summary of one session's report."""
+    info = report['session']
+    lines = [f"# Session {info.get('name', os.path.basename(report['bag']))}", '',
+             f"Scenario {info.get('scenario', '?')}, operator {info.get('profile', '?')} "
+             f"(seed {info.get('seed', '?')}), MI {info.get('mi', '?')}; "
+             f"{report['duration']:.1f} s simulated.", '']
+    if report['intent']:
+        lines += ['| filter | accuracy (%) | mean delay (s) | unrecognised | log-loss | '
+                  'updates |', '|---|---:|---:|---:|---:|---:|']
+        for name, r in report['intent'].items():
+            lines.append(f"| {name} ({r['config']}) | {_fmt(r['accuracy'], 1)} | "
+                         f"{_fmt(r['mean_delay'])} | {r['unrecognised_segments']} | "
+                         f"{_fmt(r['log_loss'], 3)} | {r['updates']} |")
+        match = report.get('live_vs_offline')
+        if match:
+            lines += ['', f"Offline re-run ({match['variant']}) against the live beliefs: "
+                          f"{match['offline_updates']} / {match['live_updates']} updates, "
+                          f"largest difference {match['max_abs_difference']:.2e}."]
+    mi = report.get('mi') or {}
+    if mi:
+        loa = ', '.join(f'{k} {v:.1f} s' for k, v in mi['time_in_loa'].items())
+        reactions = ', '.join(f"{r['degradation']} at {r['start']:.1f} s: "
+                              f"{_fmt(r['reaction'], 1, ' s')}" for r in mi['reactions'])
+        lines += ['', '| completion (s) | robot switches | operator switches | false switches '
+                      '| collisions | time in LOA |', '|---:|---:|---:|---:|---:|---|',
+                  f"| {_fmt(mi['completion_time'], 1)} | {mi['robot_switches']} | "
+                  f"{mi['operator_switches']} | {mi['false_switches']} | {mi['collisions']} | "
+                  f'{loa} |']
+        if reactions:
+            lines += ['', f'Reaction to degradation: {reactions}.']
+    return '\n'.join(lines) + '\n'
+
+
+def summary_lines(report):
+    """A few lines for the terminal at the end of a session."""
+    out = []
+    for name in ('live', 'boir', 'euclidean'):
+        r = report['intent'].get(name)
+        if r:
+            delays = ', '.join(f"{d['goal']} {d['delay']:.1f} s"
+                               + ('' if d['recognised'] else ' (never recognised)')
+                               for d in r['segments'])
+            out.append(f"  intent {name:<9} accuracy {_fmt(r['accuracy'], 1, ' %')}, "
+                       f"delays {delays or '-'}, log-loss {_fmt(r['log_loss'], 3)}")
+    mi = report.get('mi') or {}
+    if mi:
+        out.append(f"  MI: {mi['robot_switches']} robot-initiated and "
+                   f"{mi['operator_switches']} operator switches, {mi['false_switches']} "
+                   f"false, {mi['collisions']} collisions, task done in "
+                   f"{_fmt(mi['completion_time'], 1, ' s')}")
+    return out
+
+
+def evaluate_one(path, variants, out_dir, plots):
+    start = time.perf_counter()
+    session = load_session(path)
+    report, runs, segs = evaluate(session, variants)
+    compute = time.perf_counter() - start
+    os.makedirs(out_dir, exist_ok=True)
+    with open(os.path.join(out_dir, 'evaluation.json'), 'w', encoding='utf-8') as handle:
+        json.dump(report, handle, indent=1, sort_keys=True)
+        handle.write('\n')
+    with open(os.path.join(out_dir, 'evaluation.md'), 'w', encoding='utf-8') as handle:
+        handle.write(markdown(report))
+    if plots:
+        title = report['session'].get('name', os.path.basename(path))
+        run = runs.get('live') if runs.get('live') is not None and len(runs['live'].times) \
+            else next(iter(runs.values()), None)
+        clicks = [e[2][2] for e in session.events if e[0] == 'click']
+        if run is not None:
+            belief_plot(os.path.join(out_dir, 'belief.png'), run, segs, title, clicks)
+        mi_plot(os.path.join(out_dir, 'mi.png'), session, title, _onsets(session))
+    return report, compute, time.perf_counter() - start
+
+
+def session_folders(path):
+    if os.path.exists(os.path.join(path, 'metadata.yaml')):
+        return [path]
+    return sorted(os.path.join(path, d) for d in os.listdir(path)
+                  if os.path.exists(os.path.join(path, d, 'metadata.yaml')))
+
+
+def main(argv=None):
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument('paths', nargs='+', help='session folders or folders of sessions')
+    parser.add_argument('--variant', action='append', default=[],
+                        help='name:key=value,... e.g. fast:profile=thesis,delta=0.1 '
+                             '(repeatable; default: boir, thesis, euclidean)')
+    parser.add_argument('--out', help='write results here instead of beside each bag')
+    parser.add_argument('--no-plots', action='store_true')
+    parser.add_argument('--summary', action='store_true', help='print a short summary')
+    args = parser.parse_args(argv)
+    try:
+        variants = tuple(Variant.parse(v) for v in args.variant) or DEFAULT_VARIANTS
+    except ValueError as exc:
+        parser.error(str(exc))
+    folders = [f for p in args.paths for f in session_folders(p)]
+    if not folders:
+        parser.error(f'no session bags (metadata.yaml) under {args.paths}')
+    reports, total_sim, total_compute = [], 0.0, 0.0
+    for k, folder in enumerate(folders):
+        out = os.path.join(args.out, os.path.basename(folder)) if args.out else folder
+        report, compute, wall = evaluate_one(folder, variants, out, not args.no_plots)
+        reports.append(report)
+        total_sim += report['duration']
+        total_compute += compute
+        if len(folders) > 1:
+            print(f'[{k + 1}/{len(folders)}] {os.path.basename(folder)}: '
+                  f"{report['duration']:.0f} s in {compute:.2f} s", flush=True)
+        if args.summary:
+            print(f'[evaluate] {folder} ({report["duration"]:.1f} s simulated)')
+            for line in summary_lines(report):
+                print(line)
+            if report['repaired_messages']:
+                print(f"  (recovered {report['repaired_messages']} messages of a bag left "
+                      'by a killed recorder)')
+            print(f'  results: {out}/evaluation.md, evaluation.json'
+                  + ('' if args.no_plots else ', belief.png, mi.png'))
+    speed = total_sim / max(total_compute, 1e-9)
+    print(f'[evaluate] {len(folders)} session(s), {total_sim:.1f} s simulated, evaluated '
+          f'in {total_compute:.2f} s without plots: {speed:.0f}x real time')
+    if len(folders) > 1:
+        base = args.out or (args.paths[0] if len(args.paths) == 1 else '.')
+        with open(os.path.join(base, 'summary.json'), 'w', encoding='utf-8') as handle:
+            json.dump(reports, handle, indent=1, sort_keys=True)
+            handle.write('\n')
+        with open(os.path.join(base, 'summary.md'), 'w', encoding='utf-8') as handle:
+            handle.write('\n'.join(markdown(r) for r in reports))
+        accuracy = [r['intent'].get('live', {}).get('accuracy') for r in reports]
+        accuracy = [a for a in accuracy if a is not None]
+        if accuracy:
+            print(f'[evaluate] live accuracy {np.mean(accuracy):.1f} +- '
+                  f'{np.std(accuracy):.1f} % over {len(accuracy)} sessions')
+    return 0
+
+
+if __name__ == '__main__':
+    sys.exit(main())
