@@ -17,7 +17,7 @@
 #                       fuzzy_intent or off, fixed otherwise)
 #   --fixed-goal NAME   goal served with --target fixed (default: the first leg's goal)
 #   --loa N             initial LOA: 0, 1 teleoperation, 2 autonomy (default 1)
-#   --rtf X             simulator real-time factor (default 4)
+#   --rtf X             simulator real-time factor (default 4; 1 with --keyboard)
 #   --camera on|off     render the camera (default on)
 #   --keyboard          drive yourself with the keyboard instead of the simulated operator
 #   --name NAME         session name (default <scenario>-<profile>-<mi>-s<seed>)
@@ -26,7 +26,7 @@
 #   --no-eval           record only
 set -euo pipefail
 root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
-scenario=s1b profile=novice seed=1 mi=fuzzy_intent target='' fixed_goal='' loa=1 rtf=4.0
+scenario=s1b profile=novice seed=1 mi=fuzzy_intent target='' fixed_goal='' loa=1 rtf=''
 camera=true keyboard=0 name='' out=$root/sessions timeout=1800 evaluate=1
 while [ $# -gt 0 ]; do
   case $1 in
@@ -56,6 +56,7 @@ case $profile in expert|novice|distracted) ;; *)
   echo "run_session.sh: --profile expects expert, novice or distracted, got '$profile'" >&2
   exit 2 ;;
 esac
+[ -n "$rtf" ] || { [ $keyboard = 1 ] && rtf=1.0 || rtf=4.0; }
 case $rtf in ''|*[!0-9.]*) echo "run_session.sh: --rtf expects a number, got '$rtf'" >&2
   exit 2 ;;
 esac

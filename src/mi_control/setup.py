@@ -22,6 +22,7 @@ setup(
         'console_scripts': [
             'control_mixer = mi_control.control_mixer_node:main',
             'expert_planner = mi_control.expert_planner_node:main',
+            'keyboard_teleop = mi_control.keyboard_teleop_node:main',
             'mi_controller = mi_control.mi_controller_node:main',
             'navigator = mi_control.navigator_node:main',
             'session_recorder = mi_control.session_recorder_node:main',
