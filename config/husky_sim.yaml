@@ -38,5 +38,6 @@ husky_sim:
     laser_frame: laser
     camera_frame: camera
     status_period: 5.0
+    start_paused: false
     wait_for_subscribers: 0
     wait_timeout: 30.0

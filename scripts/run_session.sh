@@ -86,7 +86,7 @@ if [ -e "$session" ]; then
 fi
 mkdir -p "$session/logs"
 log_dir=$session/logs quiet=1
-cp "$scenario" "$session/scenario.yaml"
+python -m mi_control.session_tool copy-scenario "$scenario" "$session"
 python -m mi_control.session_tool write-info "$session/session.yaml" \
   name="$name" scenario="$scenario_name" profile="$( [ $keyboard = 1 ] && echo human || echo "$profile")" \
   seed="$seed" mi="$mi" target="$target" fixed_goal="$fixed_goal" initial_loa="$loa" \
@@ -114,12 +114,16 @@ start_node control_mixer mi_control control_mixer "${sim_time[@]}" -p "initial_l
 status=0
 [ $keyboard = 1 ] || quiet=0 start_node sim_operator mi_control sim_operator "${sim_time[@]}" \
   -p "scenario:=$scenario" -p "profile:=$profile" -p "seed:=$seed"
-# Simulated time starts once every other node (and the keyboard, which starts below)
-# listens to /clock.
+# Simulated time starts once every node is up and has what it needs from the map: the
+# simulator starts paused, and is resumed when the others say they are ready.
 clock_users=$(( ${#names[@]} + keyboard ))
 start_node husky_sim sim_bridge husky_sim -p "scenario:=$scenario" -p "real_time_factor:=$rtf" \
   -p "camera_enabled:=$camera" -p "seed:=$seed" -p status_period:=0.0 \
-  -p "wait_for_subscribers:=$clock_users"
+  -p "wait_for_subscribers:=$clock_users" -p start_paused:=true
+wait_ready 60 "${names[@]}"
+wait_logged 60 intent_filter 'path lengths for'
+[ $keyboard = 1 ] || wait_logged 60 sim_operator 'task:'
+python -m mi_control.session_tool resume
 if [ $keyboard = 1 ]; then
   echo "[session] keyboard operator: drive in this terminal, q ends the session"
   "$root/install/mi_control/lib/mi_control/keyboard_teleop" --ros-args \

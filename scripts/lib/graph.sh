@@ -76,3 +76,15 @@ wait_ready() {
     done
   done
 }
+
+# wait_logged TIMEOUT NAME PATTERN: until NAME's log has a line matching PATTERN.
+wait_logged() {
+  local deadline=$((SECONDS + $1))
+  until grep -q -- "$3" "$log_dir/$2.log" 2>/dev/null; do
+    if [ $SECONDS -ge $deadline ]; then
+      echo "[graph] $2 did not log '$3' within the time allowed" >&2
+      return 1
+    fi
+    sleep 0.1
+  done
+}

@@ -80,6 +80,7 @@ class PlanningGrid:
         _, (near_r, near_c) = ndimage.distance_transform_edt(~self.free, return_indices=True)
         self.snap = self.index[near_r, near_c]
         self._near = (near_r, near_c)
+        self._clearance = None
         labels, count = ndimage.label(self.free, structure=np.ones((3, 3)))
         sizes = np.bincount(labels.ravel())[1:]
         self.labels = labels
@@ -114,8 +115,18 @@ class PlanningGrid:
         xs = self.origin_x + (np.arange(self.free.shape[1]) + 0.5) * self.resolution
         return np.meshgrid(xs, ys)
 
-    def geodesic(self, x, y):
-        """Path length from (x, y) to every cell (inf where unreachable), as a 2-D array."""
+    def clearance(self):
+        """Distance (m) from each cell centre to the nearest blocked cell of this grid."""
+        if self._clearance is None:
+            self._clearance = ndimage.distance_transform_edt(self.free) * self.resolution
+        return self._clearance
+
+    def geodesic(self, x, y, speed=None):
+        """Path length from (x, y) to every cell (inf where unreachable), as a 2-D array.
+
+        With ``speed`` (a positive array over the grid) it is the travel time instead:
+        slow cells are avoided where a way round exists.
+        """
         row, col = self.snapped_cell(x, y)
         sx, sy = self.cell_center(row, col)
         if not self.free[self.cell(x, y)]:
@@ -123,9 +134,14 @@ class PlanningGrid:
         xs, ys = self.centers()
         seed = 1.5 * self.resolution
         phi = np.hypot(xs - x, ys - y) - seed
-        dist = skfmm.distance(np.ma.MaskedArray(phi, ~self.free), dx=self.resolution,
-                              order=2)
-        out = np.ma.filled(dist, np.inf) + seed
+        masked = np.ma.MaskedArray(phi, ~self.free)
+        if speed is None:
+            dist = skfmm.distance(masked, dx=self.resolution, order=2)
+            offset = seed
+        else:
+            dist = skfmm.travel_time(masked, speed, dx=self.resolution, order=2)
+            offset = 0.0
+        out = np.ma.filled(dist, np.inf) + offset
         out[~self.free] = np.inf
         return out
 

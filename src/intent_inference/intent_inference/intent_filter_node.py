@@ -152,6 +152,9 @@ class IntentFilterNode(Node):
         self.create_subscription(PoseStamped, 'goal_pose', self._on_goal_pose, reliable)
         self.create_subscription(PoseArray, 'intent/set_goals', self._on_set_goals, reliable)
         self.add_on_set_parameters_callback(self._on_set_parameters)
+        # Built path models are taken in on the executor's thread, on wall time, so that
+        # they are ready before simulated time starts (and between poses).
+        self.create_timer(0.05, self._take_built, clock=Clock(clock_type=ClockType.STEADY_TIME))
         self.pub_goal.publish(Int32(data=-1))
         if p['status_period'] > 0:
             self.create_timer(p['status_period'], self._status,

@@ -15,6 +15,7 @@ import numpy as np
 from .planning import descend, lookahead_point, wrap
 
 _ROUTE, _NOISE, _PAUSE, _LOOK, _LEGS, _CLICK = range(1, 7)
+WALL_COMFORT = 0.6    # m of clearance beyond the inflation below which it slows its route
 
 
 @dataclass(frozen=True)
@@ -105,6 +106,7 @@ class SimOperator:
         self._rng = {k: np.random.default_rng([self.seed, k])
                      for k in (_ROUTE, _NOISE, _PAUSE, _LOOK, _CLICK)}
         self._fields = {}
+        self._speed = np.clip(planning.clearance() / WALL_COMFORT, 0.05, 1.0)
         self._leg = None
         self._index = -1
         self._noise = 0.0
@@ -120,9 +122,11 @@ class SimOperator:
         return self._index
 
     def _field(self, x, y):
+        """Travel time to (x, y) at a speed that drops near obstacles: a person keeps to
+        the middle of a corridor or a door rather than scraping along the wall."""
         key = (round(float(x), 2), round(float(y), 2))
         if key not in self._fields:
-            self._fields[key] = self.planning.geodesic(*key)
+            self._fields[key] = self.planning.geodesic(*key, speed=self._speed)
         return self._fields[key]
 
     def _route(self, x, y, goal):

@@ -1,4 +1,6 @@
 """Small helpers for scripts/run_session.sh (python -m mi_control.session_tool ...)."""
+import os
+import shutil
 import sys
 
 import yaml
@@ -16,6 +18,50 @@ def first_goal(scenario_path, seed):
     return scenario.goals[leg_plan(scenario, int(seed))[0][0]][0]
 
 
+def copy_scenario(source, directory):
+    """Copy a scenario into a session folder as scenario.yaml, with its map file (and the
+    map's image) beside it, so that the session can be evaluated on its own."""
+    with open(source, encoding='utf-8') as handle:
+        data = yaml.safe_load(handle)
+    map_file = (data.get('world') or {}).get('map')
+    if map_file:
+        map_path = map_file if os.path.isabs(map_file) else os.path.join(
+            os.path.dirname(os.path.abspath(source)), map_file)
+        with open(map_path, encoding='utf-8') as handle:
+            image = yaml.safe_load(handle)['image']
+        image_path = image if os.path.isabs(image) else os.path.join(
+            os.path.dirname(map_path), image)
+        shutil.copy(map_path, os.path.join(directory, 'map.yaml'))
+        shutil.copy(image_path, os.path.join(directory, os.path.basename(image_path)))
+        with open(os.path.join(directory, 'map.yaml'), encoding='utf-8') as handle:
+            map_data = yaml.safe_load(handle)
+        map_data['image'] = os.path.basename(image_path)
+        with open(os.path.join(directory, 'map.yaml'), 'w', encoding='utf-8') as handle:
+            yaml.safe_dump(map_data, handle, sort_keys=False)
+        data['world']['map'] = 'map.yaml'
+    with open(os.path.join(directory, 'scenario.yaml'), 'w', encoding='utf-8') as handle:
+        yaml.safe_dump(data, handle, sort_keys=False)
+
+
+def resume(timeout=20.0):
+    """Resume a paused husky_sim (its sim/pause service)."""
+    import rclpy
+    from std_srvs.srv import SetBool
+    rclpy.init()
+    node = rclpy.create_node('session_resume')
+    try:
+        client = node.create_client(SetBool, 'sim/pause')
+        if not client.wait_for_service(timeout_sec=timeout):
+            raise OSError(f'no sim/pause service after {timeout} s')
+        future = client.call_async(SetBool.Request(data=False))
+        rclpy.spin_until_future_complete(node, future, timeout_sec=timeout)
+        if not future.done() or not future.result().success:
+            raise OSError('the simulator did not resume')
+    finally:
+        node.destroy_node()
+        rclpy.try_shutdown()
+
+
 def write_info(path, pairs):
     """session.yaml from key=value pairs (numbers and booleans typed)."""
     info = {}
@@ -31,13 +77,17 @@ def main(argv=None):
     try:
         if argv[:1] == ['first-goal'] and len(argv) == 3:
             print(first_goal(argv[1], argv[2]))
+        elif argv == ['resume']:
+            resume()
+        elif argv[:1] == ['copy-scenario'] and len(argv) == 3:
+            copy_scenario(argv[1], argv[2])
         elif argv[:1] == ['write-info'] and len(argv) >= 2:
             write_info(argv[1], argv[2:])
         else:
-            print('usage: session_tool first-goal SCENARIO SEED | write-info FILE k=v ...',
-                  file=sys.stderr)
+            print('usage: session_tool first-goal SCENARIO SEED | copy-scenario SCENARIO DIR'
+                  ' | write-info FILE k=v ... | resume', file=sys.stderr)
             return 2
-    except ScenarioError as exc:
+    except (ScenarioError, OSError, KeyError) as exc:
         print(exc, file=sys.stderr)
         return 1
     return 0

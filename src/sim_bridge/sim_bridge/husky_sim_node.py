@@ -20,6 +20,7 @@ from rclpy.qos import DurabilityPolicy, QoSProfile, qos_profile_sensor_data, \
 from rosgraph_msgs.msg import Clock
 from sensor_msgs.msg import CameraInfo, CompressedImage, Image, LaserScan
 from std_msgs.msg import UInt32
+from std_srvs.srv import SetBool
 
 from . import runner as rec
 from .camera import CameraConfig
@@ -81,6 +82,7 @@ PARAMS = (
     Param('camera_frame', str, 'Frame of the camera topics.'),
     Param('status_period', float, 'Wall seconds between status log lines; 0 disables '
           'them.', 0.0, 3600.0),
+    Param('start_paused', bool, 'Hold simulated time until resumed with sim/pause (false).'),
     Param('wait_for_subscribers', int, 'Hold simulated time at 0 until /clock has this many '
           'subscribers (the graph is up); 0 starts at once.', 0, 1000),
     Param('wait_timeout', float, 'Wall seconds to wait for them before starting anyway.',
@@ -144,6 +146,10 @@ class HuskySimNode(Node):
                                                             sensor)
         self.create_subscription(Twist, 'cmd_vel', self._on_cmd_vel,
                                  QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE))
+        self._running = threading.Event()
+        if not p['start_paused']:
+            self._running.set()
+        self.create_service(SetBool, 'sim/pause', self._on_pause)
         grid = self.scenario.world.rasterise(p['map_resolution'])
         self.pub['map'].publish(occupancy_to_msg(grid, p['map_frame']))
         self._scan_template = self._make_scan_template()
@@ -191,6 +197,16 @@ class HuskySimNode(Node):
         info.r = [1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0]
         info.p = [fx, 0.0, cx, 0.0, 0.0, fy, cy, 0.0, 0.0, 0.0, 1.0, 0.0]
         return info
+
+    def _on_pause(self, request, response):
+        if request.data:
+            self._running.clear()
+        else:
+            self._running.set()
+        response.success = True
+        response.message = 'paused' if request.data else 'running'
+        self.get_logger().info(f'simulation {response.message} at t={self.runner.time:.2f} s')
+        return response
 
     def _on_cmd_vel(self, msg):
         v, w = msg.linear.x, msg.angular.z
@@ -280,6 +296,8 @@ class HuskySimNode(Node):
 
     def _wait_for_graph(self):
         wanted, timeout = self.params['wait_for_subscribers'], self.params['wait_timeout']
+        if self.params['start_paused']:
+            self.get_logger().info('paused at t=0: resume with the sim/pause service (false)')
         if wanted <= 0:
             return
         deadline = time.monotonic() + timeout
@@ -303,6 +321,10 @@ class HuskySimNode(Node):
         next_status = wall0 + status_period
         status_wall, status_sim = wall0, sim0
         while self.context.ok() and (duration == 0 or runner.time < duration - 1e-9):
+            if not self._running.is_set():
+                self._running.wait(0.1)
+                wall0, sim0 = time.monotonic(), runner.time
+                continue
             try:
                 runner.command(*self._commands.popleft())
             except IndexError:
