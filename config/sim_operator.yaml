@@ -8,6 +8,7 @@ sim_operator:
     rate: 20.0
     linger: 1.0
     progress_period: 5.0
+    max_duration: 900.0
     robot_radius: 0.45
     map_frame: map
     # Drives straight to the point, reacts quickly, steady hands.

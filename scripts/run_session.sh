@@ -73,9 +73,6 @@ fi
 # shellcheck disable=SC1091
 source "$root/scripts/env.sh"
 cd "$root"
-if [ -z "$fixed_goal" ]; then
-  fixed_goal=$(python -m mi_control.session_tool first-goal "$scenario" "$seed")
-fi
 name=${name:-$scenario_name-$( [ $keyboard = 1 ] && echo human || echo "$profile")-$mi-s$seed}
 mkdir -p "$out"
 out=$(cd "$out" && pwd)
@@ -86,11 +83,12 @@ if [ -e "$session" ]; then
 fi
 mkdir -p "$session/logs"
 log_dir=$session/logs quiet=1
-python -m mi_control.session_tool copy-scenario "$scenario" "$session"
-python -m mi_control.session_tool write-info "$session/session.yaml" \
-  name="$name" scenario="$scenario_name" profile="$( [ $keyboard = 1 ] && echo human || echo "$profile")" \
-  seed="$seed" mi="$mi" target="$target" fixed_goal="$fixed_goal" initial_loa="$loa" \
-  real_time_factor="$rtf" camera="$camera"
+assigned=$(python -m mi_control.session_tool prepare "$scenario" "$seed" "$session" \
+  name="$name" scenario="$scenario_name" \
+  profile="$( [ $keyboard = 1 ] && echo human || echo "$profile")" seed="$seed" mi="$mi" \
+  target="$target" fixed_goal="$fixed_goal" initial_loa="$loa" real_time_factor="$rtf" \
+  camera="$camera")
+fixed_goal=${fixed_goal:-$assigned}
 
 # shellcheck disable=SC1091
 source "$root/scripts/lib/graph.sh"

@@ -16,6 +16,11 @@ from .planning import descend, lookahead_point, wrap
 
 _ROUTE, _NOISE, _PAUSE, _LOOK, _LEGS, _CLICK = range(1, 7)
 WALL_COMFORT = 0.6    # m of clearance beyond the inflation below which it slows its route
+LOOK_LIMIT = 4.0      # s: a look-around never lasts longer
+TRUST_WINDOW = 6.0    # s the operator watches autonomy before it takes control back
+TRUST_PROGRESS = 0.5  # the robot must have got this much closer (m) in that time
+VIA_PASSED = 0.6     # m: a via point this close counts as passed
+TELEOP, AUTONOMY = 1, 2
 
 
 @dataclass(frozen=True)
@@ -75,7 +80,8 @@ class Action:
     true_goal: int        # index of the goal it is heading for (-1 before it starts)
     click: tuple = None   # (x, y) clicked this step, or None
     done: bool = False
-    status: str = ''      # driving, reacting, pausing, looking, done
+    status: str = ''      # driving, reacting, pausing, looking, watching, done
+    loa_request: int = None   # an LOA the operator asks for this step, or None
 
 
 @dataclass
@@ -115,6 +121,9 @@ class SimOperator:
         self._click_at = None
         self._pause_until = -math.inf
         self._look = None
+        self._look_until = -math.inf
+        self._watch = []
+        self._reclaimed_at = -math.inf
         self.done = False
 
     @property
@@ -190,9 +199,28 @@ class SimOperator:
             elif self._rng[_LOOK].random() < p.look_rate / 60.0 * dt:
                 side = 1.0 if self._rng[_LOOK].random() < 0.5 else -1.0
                 self._look = [wrap(yaw + side * math.radians(p.look_angle)), yaw]
+                self._look_until = t + LOOK_LIMIT
 
-    def step(self, t, x, y, yaw):
-        """The operator's action at time t for the robot at (x, y, yaw)."""
+    def _watching(self, t, x, y):
+        """While autonomy drives: None if it heads for the operator's goal, else a request
+        to take control back (the robot has not got closer for a while)."""
+        gx, gy = self.goals[self._leg.goal]
+        remaining = self._field(gx, gy)[self.planning.snapped_cell(x, y)]
+        self._watch = [(w, r) for w, r in self._watch if t - w <= TRUST_WINDOW] + \
+            [(t, remaining)]
+        watched = self._watch[-1][0] - self._watch[0][0]
+        stuck = not math.isfinite(remaining) or \
+            self._watch[0][1] - remaining < TRUST_PROGRESS
+        if watched >= TRUST_WINDOW - self.step_dt and stuck and \
+                t - self._reclaimed_at > TRUST_WINDOW:
+            self._reclaimed_at = t
+            self._watch = []
+            return TELEOP
+        return None
+
+    def step(self, t, x, y, yaw, loa=TELEOP):
+        """The operator's action at time t for the robot at (x, y, yaw) with the level of
+        autonomy ``loa``: in teleoperation it drives, under autonomy it watches."""
         if self.done:
             return Action(0.0, 0.0, self._leg.goal if self._leg else -1, done=True,
                           status='done')
@@ -210,6 +238,12 @@ class SimOperator:
             noise = self._rng[_CLICK].normal(0.0, self.profile.click_noise, 2)
             click = (float(gx + noise[0]), float(gy + noise[1]))
         goal = self._leg.goal
+        if loa == AUTONOMY:
+            self._last = (0.0, 0.0)
+            self._look = None
+            return Action(0.0, 0.0, goal, click, status='watching',
+                          loa_request=self._watching(t, x, y))
+        self._watch = []
         if t < self._react_until:
             # Still going the old way while deciding: a person does not turn at once.
             return Action(*self._last, goal, click, status='reacting')
@@ -221,8 +255,9 @@ class SimOperator:
         if self._look is not None:
             target_yaw = self._look[0]
             error = wrap(target_yaw - yaw)
-            if abs(error) < 0.1:
+            if abs(error) < 0.1 or t > self._look_until:
                 self._look.pop(0)
+                self._look_until = t + LOOK_LIMIT
                 if not self._look:
                     self._look = None
             w = math.copysign(min(self.profile.max_angular, 1.5 * abs(error)), error)
@@ -238,7 +273,7 @@ class SimOperator:
         p = self.profile
         waypoints = self._leg.waypoints
         while len(waypoints) > 1 and math.hypot(waypoints[0][0] - x,
-                                                waypoints[0][1] - y) < 1.0:
+                                                waypoints[0][1] - y) < VIA_PASSED:
             waypoints.pop(0)
         wx, wy = waypoints[0]
         field = self._field(wx, wy)

@@ -75,17 +75,19 @@ def write_info(path, pairs):
 def main(argv=None):
     argv = sys.argv[1:] if argv is None else argv
     try:
-        if argv[:1] == ['first-goal'] and len(argv) == 3:
-            print(first_goal(argv[1], argv[2]))
+        if argv[:1] == ['prepare'] and len(argv) >= 4:
+            # prepare SCENARIO SEED SESSION_DIR [k=v ...]: copy the scenario, write
+            # session.yaml (an empty fixed_goal becomes the assigned goal), print that goal.
+            goal = first_goal(argv[1], argv[2])
+            copy_scenario(argv[1], argv[3])
+            write_info(os.path.join(argv[3], 'session.yaml'),
+                       [f'fixed_goal={goal}' if p == 'fixed_goal=' else p for p in argv[4:]])
+            print(goal)
         elif argv == ['resume']:
             resume()
-        elif argv[:1] == ['copy-scenario'] and len(argv) == 3:
-            copy_scenario(argv[1], argv[2])
-        elif argv[:1] == ['write-info'] and len(argv) >= 2:
-            write_info(argv[1], argv[2:])
         else:
-            print('usage: session_tool first-goal SCENARIO SEED | copy-scenario SCENARIO DIR'
-                  ' | write-info FILE k=v ... | resume', file=sys.stderr)
+            print('usage: session_tool prepare SCENARIO SEED DIR [k=v ...] | resume',
+                  file=sys.stderr)
             return 2
     except (ScenarioError, OSError, KeyError) as exc:
         print(exc, file=sys.stderr)

@@ -21,7 +21,7 @@ from sim_bridge.paths import resolve_config_path
 from sim_bridge.ros_convert import msg_to_occupancy, quaternion_to_yaw, to_stamp
 from sim_bridge.ros_params import declare_parameters
 from sim_bridge.scenario import load_scenario
-from std_msgs.msg import Int32
+from std_msgs.msg import Int8, Int32
 
 from .operator import OperatorProfile, SimOperator
 
@@ -51,6 +51,8 @@ PARAMS = (
     Param('linger', float, 'Seconds (simulated) it keeps publishing zero after the task, '
           'before it exits.', 0.0, 60.0),
     Param('progress_period', float, 'Simulated seconds between progress lines.', 0.5, 600.0),
+    Param('max_duration', float, 'Give up the task after this many simulated seconds.',
+          1.0, 1e6),
     Param('robot_radius', float, 'Obstacle inflation of its route planning (m).', 0.0, 3.0),
     Param('map_frame', str, 'Frame of poses and clicks.'),
 ) + tuple(Param(f'{profile}.{f.name}', float, f'Profile {profile}: {_FIELD_HELP[f.name]}.',
@@ -94,6 +96,9 @@ class SimOperatorNode(Node):
             Twist, 'teleop/cmd_vel', QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE))
         self.pub_truth = self.create_publisher(Int32, 'operator/true_goal', latched)
         self.pub_click = self.create_publisher(PointStamped, 'clicked_point', reliable)
+        self.pub_loa = self.create_publisher(Int8, 'mi/loa_request', reliable)
+        self._loa = 1
+        self.create_subscription(Int8, 'mi/loa', self._on_loa, latched)
         self.create_subscription(OccupancyGrid, 'map', self._on_map, latched)
         self.create_subscription(PoseStamped, 'pose', self._on_pose, qos_profile_sensor_data)
         self.create_timer(1.0 / p['rate'], self._on_step)
@@ -117,6 +122,9 @@ class SimOperatorNode(Node):
         legs = ', '.join(self.operator.names[g] for g, _, _ in self.operator.legs)
         self.get_logger().info(f'task: {legs}')
 
+    def _on_loa(self, msg):
+        self._loa = msg.data
+
     def _on_pose(self, msg):
         if msg.header.frame_id != self.params['map_frame']:
             return
@@ -129,7 +137,10 @@ class SimOperatorNode(Node):
         now = self._now()
         if self.operator is None or self._pose is None or now <= 0.0:
             return
-        action = self.operator.step(now, *self._pose)
+        if now >= self.params['max_duration'] and not self.operator.done:
+            self.operator.done = True
+            self.get_logger().warning(f'giving up the task at t={now:.1f} s')
+        action = self.operator.step(now, *self._pose, self._loa)
         cmd = Twist()
         cmd.linear.x, cmd.angular.z = action.linear, action.angular
         self.pub_cmd.publish(cmd)
@@ -139,6 +150,10 @@ class SimOperatorNode(Node):
             leg = self.operator.leg_index
             self.get_logger().info(f'leg {leg + 1}/{len(self.operator.legs)}: heading for '
                                    f'{self.operator.names[action.true_goal]} at t={now:.1f} s')
+        if action.loa_request is not None:
+            self.pub_loa.publish(Int8(data=action.loa_request))
+            self.get_logger().info(f'autonomy is not taking it to its goal: asks for LOA '
+                                   f'{action.loa_request} at t={now:.1f} s')
         if action.click is not None:
             click = PointStamped()
             click.header.frame_id, click.header.stamp = self.params['map_frame'], to_stamp(now)

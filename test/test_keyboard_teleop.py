@@ -1,0 +1,57 @@
+"""keyboard_teleop in a real terminal (a pty): keys drive, click, request LOA, quit."""
+import os
+import pty
+import subprocess
+import time
+
+from geometry_msgs.msg import PointStamped, Twist
+from std_msgs.msg import Int8
+
+from ros_harness import executable, Probe, RELIABLE, WORKSPACE
+
+SCENARIO = os.path.join(WORKSPACE, 'config', 'scenarios', 's1b.yaml')
+
+
+def test_keys_drive_click_request_and_quit():
+    probe = Probe()
+    cmd = probe.subscribe('/teleop/cmd_vel', Twist, RELIABLE)
+    clicks = probe.subscribe('/clicked_point', PointStamped, RELIABLE)
+    requests = probe.subscribe('/mi/loa_request', Int8, RELIABLE)
+    master, slave = pty.openpty()
+    proc = subprocess.Popen([executable('mi_control', 'keyboard_teleop'), '--ros-args', '-p',
+                             f'scenario:={SCENARIO}'], stdin=slave, stdout=slave,
+                            stderr=subprocess.PIPE, start_new_session=True)
+    os.close(slave)
+    try:
+        probe.wait_for(lambda: len(cmd) > 0, 20, 'idle commands')
+        assert cmd.last.linear.x == 0.0
+        os.write(master, b'w')
+        probe.wait_for(lambda: cmd.last.linear.x == 0.4, 5, 'forward at 0.4 m/s')
+        probe.wait_for(lambda: cmd.last.linear.x == 0.0, 5, 'the key to time out')
+        os.write(master, b'\x1b[D')                     # left arrow: turn left
+        probe.wait_for(lambda: cmd.last.angular.z > 0, 5, 'a left turn')
+        os.write(master, b' ')
+        probe.wait_for(lambda: cmd.last.angular.z == 0.0, 5, 'space to stop')
+        os.write(master, b'2')
+        probe.wait_for(lambda: len(clicks) == 1, 5, 'a click on goal 2')
+        assert (clicks.last.point.x, clicks.last.point.y) == (0.0, 3.5)    # B in s1b
+        os.write(master, b'g')
+        probe.wait_for(lambda: len(requests) == 1 and requests.last.data == 2, 5, 'LOA 2')
+        os.write(master, b'9')                          # no goal 9: nothing published
+        time.sleep(0.3)
+        assert len(clicks) == 1
+        os.write(master, b'Q')
+        assert proc.wait(timeout=10) == 0
+        screen = os.read(master, 65536).decode(errors='replace')
+        assert 'no goal 9' in screen and 'clicked goal 2 B' in screen
+    finally:
+        if proc.poll() is None:
+            proc.kill()
+        os.close(master)
+        probe.close()
+
+
+def test_refuses_to_run_without_a_terminal():
+    proc = subprocess.run([executable('mi_control', 'keyboard_teleop')], stdin=subprocess.PIPE,
+                          capture_output=True, text=True, timeout=30)
+    assert proc.returncode != 0 and 'needs a terminal' in proc.stdout + proc.stderr

@@ -1,0 +1,101 @@
+"""The main job end to end: a short accelerated s1b session through run_session.sh, the
+bag read back with rosbags, the summary against evaluate.sh, replay determinism."""
+import json
+import os
+import re
+import subprocess
+
+import numpy as np
+import pytest
+from rosbags.rosbag2 import Reader
+from rosbags.typesys import get_typestore, Stores
+
+from ros_harness import WORKSPACE
+
+SCRIPTS = os.path.join(WORKSPACE, 'scripts')
+RATES = {'/clock': 100, '/pose': 20, '/odom': 50, '/scan': 10, '/camera/camera_info': 10,
+         '/camera/image_raw/compressed': 10, '/intent/belief': 4, '/expert/cmd_vel': 10,
+         '/nav/cmd_vel': 10, '/teleop/cmd_vel': 20, '/mi/error': 5}
+ONCE = ('/map', '/intent/goals', '/intent/goal_names', '/mi/loa', '/sim/collisions')
+
+
+@pytest.fixture(scope='module')
+def session(tmp_path_factory):
+    out = tmp_path_factory.mktemp('sessions')
+    run = subprocess.run([os.path.join(SCRIPTS, 'run_session.sh'), '--scenario', 's1b',
+                          '--profile', 'expert', '--seed', '3', '--rtf', '5', '--out', str(out),
+                          '--name', 'e2e'], capture_output=True, text=True, timeout=600)
+    assert run.returncode == 0, run.stdout[-3000:] + run.stderr[-3000:]
+    return os.path.join(str(out), 'e2e'), run.stdout
+
+
+def test_bag_opens_with_rosbags_with_every_topic_at_a_plausible_count(session):
+    path, _ = session
+    with Reader(path) as reader:
+        counts = {c.topic: c.msgcount for c in reader.connections}
+        duration = reader.duration * 1e-9
+        typestore = get_typestore(Stores.ROS2_JAZZY)
+        first_image = next(raw for c, _, raw in reader.messages()
+                           if c.topic == '/camera/image_raw/compressed')
+        image = typestore.deserialize_cdr(first_image, 'sensor_msgs/msg/CompressedImage')
+    assert 20 < duration < 60
+    assert '/camera/image_raw' not in counts            # raw frames are not recorded
+    for topic, rate in RATES.items():
+        assert counts[topic] == pytest.approx(rate * duration, rel=0.35), topic
+    for topic in ONCE:
+        assert counts[topic] >= 1, topic
+    assert counts['/operator/true_goal'] == 2           # B, then A
+    assert 'jpeg' in image.format and len(image.data) > 1000
+
+
+def test_summary_matches_evaluate_sh(session, tmp_path):
+    path, stdout = session
+    out = subprocess.run([os.path.join(SCRIPTS, 'evaluate.sh'), path, '--out', str(tmp_path),
+                          '--no-plots'], capture_output=True, text=True, timeout=300)
+    assert out.returncode == 0, out.stderr[-2000:]
+    with open(tmp_path / 'e2e' / 'evaluation.json', encoding='utf-8') as handle:
+        report = json.load(handle)
+    live = report['intent']['live']
+    printed = re.search(r'intent live\s+accuracy ([\d.]+) %, delays (.*), log-loss ([\d.]+)',
+                        stdout)
+    assert printed, stdout[-2000:]
+    assert float(printed.group(1)) == pytest.approx(live['accuracy'], abs=0.05)
+    assert float(printed.group(3)) == pytest.approx(live['log_loss'], abs=5e-4)
+    delays = [float(d) for d in re.findall(r' ([\d.]+) s', printed.group(2))]
+    assert delays == pytest.approx([s['delay'] for s in live['segments']], abs=0.05)
+    mi = re.search(r'MI: (\d+) robot-initiated and (\d+) operator switches, (\d+) false, '
+                   r'(\d+) collisions', stdout)
+    expected = [report['mi'][k] for k in ('robot_switches', 'operator_switches',
+                                          'false_switches', 'collisions')]
+    assert [int(v) for v in mi.groups()] == expected
+    assert os.path.exists(os.path.join(path, 'belief.png'))
+    assert os.path.exists(os.path.join(path, 'mi.png'))
+
+
+def test_evaluation_is_deterministic_and_reproduces_the_live_beliefs(session, tmp_path):
+    path, _ = session
+    reports = []
+    for k in range(2):
+        subprocess.run([os.path.join(SCRIPTS, 'evaluate.sh'), path, '--out',
+                        str(tmp_path / str(k)), '--no-plots'], check=True, timeout=300,
+                       capture_output=True)
+        with open(tmp_path / str(k) / 'e2e' / 'evaluation.json', 'rb') as handle:
+            reports.append(handle.read())
+    assert reports[0] == reports[1]
+    match = json.loads(reports[0])['live_vs_offline']
+    assert match['live_updates'] == match['offline_updates'] > 60
+    assert match['max_abs_difference'] < 1e-6
+
+
+def test_offline_filter_reproduces_every_live_update(session):
+    from mi_control.evaluation import replay_intent, Variant
+    from mi_control.session_data import load_session
+    path, _ = session
+    s = load_session(path)
+    run = replay_intent(s, Variant('boir'))
+    live = np.array([b for _, b in s.live_beliefs])
+    assert live.shape == run.beliefs.shape
+    np.testing.assert_allclose(run.beliefs, live, atol=1e-6)
+    # And a different configuration does not (the comparison can fail).
+    other = replay_intent(s, Variant('x', overrides=(('delta', 0.05),)))
+    assert np.abs(other.beliefs - live).max() > 1e-3
