@@ -8,6 +8,7 @@ import math
 import sys
 
 from geometry_msgs.msg import Twist
+from rclpy.duration import Duration
 from rclpy.node import Node
 from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
 from sim_bridge.node_runner import run_node
@@ -112,6 +113,8 @@ class ControlMixerNode(Node):
 
     def on_shutdown(self):
         self.pub_cmd.publish(_twist(0.0, 0.0))
+        # Let the zero reach the robot before the publisher goes away.
+        self.pub_cmd.wait_for_all_acked(Duration(seconds=1.0))
 
 
 def main(args=None):

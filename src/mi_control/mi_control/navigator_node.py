@@ -19,7 +19,8 @@ from sim_bridge.ros_convert import quaternion_to_yaw
 from sim_bridge.ros_params import declare_parameters
 
 from .expert_planner_node import pursuit_params, PURSUIT_PARAMS
-from .planning import clearance_ahead, lookahead_point, pursuit, safe_speed
+from .planning import clear_of_points, clearance_ahead, lookahead_point, pursuit, \
+    safe_speed, scan_points
 
 NODE_NAME = 'navigator'
 
@@ -31,6 +32,8 @@ PARAMS = (
     Param('half_width', float, 'Half the width of the corridor checked ahead (m).',
           0.05, 2.0),
     Param('front', float, 'Distance from base_link to the front bumper (m).', 0.0, 2.0),
+    Param('corner_clearance', float, 'It steers only at path points it sees a way to that '
+          'passes laser returns by this much (m): no cutting corners.', 0.0, 3.0),
     Param('laser_mount_x', float, 'Laser position ahead of base_link (m).', -2.0, 2.0),
     Param('input_timeout', float, 'Seconds without /pose or /scan before it stops.',
           0.05, 10.0),
@@ -80,10 +83,7 @@ class NavigatorNode(Node):
             self._pose = (self._now(), *pose)
 
     def _on_scan(self, msg):
-        p = self.params
-        clear = clearance_ahead(msg.ranges, msg.angle_min, msg.angle_increment,
-                                p['laser_mount_x'], p['half_width'], p['front'])
-        self._scan = (self._now(), clear)
+        self._scan = (self._now(), msg)
 
     def _on_tick(self):
         now, p = self._now(), self.params
@@ -93,11 +93,17 @@ class NavigatorNode(Node):
         cmd = Twist()
         if not stale and self._path:
             _, x, y, yaw = self._pose
+            scan = self._scan[1]
             gx, gy = self._path[-1]
-            target = lookahead_point([(x, y)] + self._path, self._pursuit.lookahead)
+            # Steer at the farthest path point the laser shows a clear way to.
+            points = scan_points(scan.ranges, scan.angle_min, scan.angle_increment,
+                                 p['laser_mount_x'], x, y, yaw)
+            target = lookahead_point([(x, y)] + self._path, self._pursuit.lookahead,
+                                     clear_of_points(points, p['corner_clearance']))
             v, w = pursuit(x, y, yaw, target, math.hypot(gx - x, gy - y), self._pursuit)
-            cmd.linear.x = safe_speed(v, self._scan[1], p['stop_distance'],
-                                      p['slow_distance'])
+            ahead = clearance_ahead(scan.ranges, scan.angle_min, scan.angle_increment,
+                                    p['laser_mount_x'], p['half_width'], p['front'])
+            cmd.linear.x = safe_speed(v, ahead, p['stop_distance'], p['slow_distance'])
             cmd.angular.z = w
         self.pub.publish(cmd)
 

@@ -12,7 +12,7 @@ import math
 
 import numpy as np
 
-from .planning import descend, lookahead_point, wrap
+from .planning import descend, lookahead_point, visible, wrap
 
 _ROUTE, _NOISE, _PAUSE, _LOOK, _LEGS, _CLICK = range(1, 7)
 WALL_COMFORT = 0.6    # m of clearance beyond the inflation below which it slows its route
@@ -279,7 +279,8 @@ class SimOperator:
         field = self._field(wx, wy)
         if math.isfinite(field[self.planning.snapped_cell(x, y)]):
             path = descend(field, self.planning, x, y, 40) + [(wx, wy)]
-            target = lookahead_point([(x, y)] + path, p.lookahead, self.planning)
+            target = lookahead_point([(x, y)] + path, p.lookahead,
+                                     lambda a, b: visible(self.planning, a, b))
         else:
             target = (wx, wy)      # no way round on the map: head straight for it
         decay = math.exp(-self.step_dt / max(p.noise_time, 1e-6))

@@ -63,22 +63,38 @@ def visible(planning, a, b):
     return True
 
 
-def lookahead_point(path, distance, planning=None):
+def lookahead_point(path, distance, clear=None):
     """The first path point at least ``distance`` along the path (the last one if none).
 
-    With a planning grid, stop earlier at the last point still in straight line of sight
-    of the path's start, so that steering at it never cuts a corner into an obstacle.
+    With ``clear(a, b)`` (True when the straight segment a-b is free), stop earlier at the
+    last point still in straight line of sight of the path's start, so that steering at
+    it never cuts a corner into an obstacle.
     """
     travelled = 0.0
     chosen = path[0]
     for (x0, y0), (x1, y1) in zip(path, path[1:]):
-        if planning is not None and not visible(planning, path[0], (x1, y1)):
+        if clear is not None and not clear(path[0], (x1, y1)):
             return chosen if chosen is not path[0] else (x1, y1)
         chosen = (x1, y1)
         travelled += math.hypot(x1 - x0, y1 - y0)
         if travelled >= distance:
             return chosen
     return path[-1]
+
+
+def clear_of_points(points, clearance):
+    """A ``clear(a, b)`` test against obstacle points (n, 2): every point is at least
+    ``clearance`` from the segment."""
+    points = np.asarray(points, dtype=float).reshape(-1, 2)
+
+    def clear(a, b):
+        if not len(points):
+            return True
+        a, b = np.asarray(a, dtype=float), np.asarray(b, dtype=float)
+        d = b - a
+        u = np.clip(((points - a) @ d) / max(float(d @ d), 1e-12), 0.0, 1.0)
+        return bool(np.min(np.hypot(*(points - (a + u[:, None] * d)).T)) >= clearance)
+    return clear
 
 
 def descend(field, planning, x, y, max_steps):
@@ -139,9 +155,21 @@ class ExpertPlanner:
         path, distance = self.path(x, y, gx, gy)
         if not path:
             return Plan([], math.inf, 0.0, 0.0)
-        target = lookahead_point([(x, y)] + path, self.params.lookahead, self.planning)
+        target = lookahead_point([(x, y)] + path, self.params.lookahead,
+                                 lambda a, b: visible(self.planning, a, b))
         v, w = pursuit(x, y, yaw, target, distance, self.params)
         return Plan(path, distance, v, w)
+
+
+def scan_points(ranges, angle_min, angle_increment, mount_x, x, y, yaw):
+    """The finite laser returns as points (n, 2) in the map frame for a robot pose."""
+    r = np.asarray(ranges, dtype=float)
+    angles = angle_min + angle_increment * np.arange(len(r))
+    ok = np.isfinite(r)
+    px = mount_x + r[ok] * np.cos(angles[ok])
+    py = r[ok] * np.sin(angles[ok])
+    c, s = math.cos(yaw), math.sin(yaw)
+    return np.column_stack([x + c * px - s * py, y + s * px + c * py])
 
 
 def clearance_ahead(ranges, angle_min, angle_increment, mount_x, half_width, front):
