@@ -7,7 +7,7 @@ navigator:
     slow_distance: 0.8
     half_width: 0.37
     front: 0.5
-    corner_clearance: 0.5
+    corner_clearance: 0.4
     laser_mount_x: 0.25
     input_timeout: 0.5
     map_frame: map
