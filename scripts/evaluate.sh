@@ -4,9 +4,4 @@
 # plots beside each bag (summary.* for a folder of sessions).
 # Usage: scripts/evaluate.sh SESSION_OR_FOLDER... [--variant name:key=value,...]
 #        [--out DIR] [--no-plots] [--summary]
-set -euo pipefail
-root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
-"$root/scripts/setup.sh" >/dev/null
-# shellcheck disable=SC1091
-source "$root/scripts/env.sh"
-exec python -m mi_control.evaluate_cli "$@"
+exec "$(dirname "${BASH_SOURCE[0]}")/lib/run_module.sh" mi_control.evaluate_cli "$@"

@@ -3,9 +3,8 @@ from dataclasses import dataclass
 import math
 
 import numpy as np
-import yaml
-
 from sim_bridge.scenario import load_scenario, ScenarioError
+from sim_bridge.yaml_io import read_yaml
 
 
 class GoalSetError(ValueError):
@@ -52,13 +51,7 @@ class GoalSet:
 
 def load_goals_file(path):
     """Goals from a YAML file holding ``goals: [{name, x, y}, ...]``."""
-    try:
-        with open(path, encoding='utf-8') as handle:
-            raw = yaml.safe_load(handle)
-    except OSError as exc:
-        raise GoalSetError(f'{path}: cannot read goals file: {exc.strerror}') from exc
-    except yaml.YAMLError as exc:
-        raise GoalSetError(f'{path}: not valid YAML: {exc}') from exc
+    raw = read_yaml(path, 'goals file', GoalSetError)
     if not isinstance(raw, dict) or not isinstance(raw.get('goals'), list):
         raise GoalSetError(f'{path}: expected a mapping with a list under goals:')
     names, xy = [], []
@@ -83,10 +76,9 @@ def load_goals_file(path):
 def load_goals(path):
     """Goals from a goals file or a scenario file (whichever ``path`` holds)."""
     try:
-        with open(path, encoding='utf-8') as handle:
-            raw = yaml.safe_load(handle)
-    except (OSError, yaml.YAMLError):
-        raw = None
+        raw = read_yaml(path, 'goals file', GoalSetError)
+    except GoalSetError:
+        raw = None     # load_goals_file reports it
     if isinstance(raw, dict) and 'world' in raw:
         try:
             scenario = load_scenario(path)

@@ -8,7 +8,8 @@ import os
 
 import cv2
 import numpy as np
-import yaml
+
+from .yaml_io import read_yaml
 
 OCCUPIED = 100
 FREE = 0
@@ -112,13 +113,7 @@ def load_map_yaml(path):
     Supports the ``trinary`` (default), ``scale`` and ``raw`` modes and ``negate``; the
     origin's yaw must be 0. Raises :class:`MapError` naming the file and the field.
     """
-    try:
-        with open(path, encoding='utf-8') as handle:
-            raw = yaml.safe_load(handle)
-    except OSError as exc:
-        raise MapError(f'{path}: cannot read map file: {exc.strerror}') from exc
-    except yaml.YAMLError as exc:
-        raise MapError(f'{path}: not valid YAML: {exc}') from exc
+    raw = read_yaml(path, 'map file', MapError)
     if not isinstance(raw, dict):
         raise MapError(f'{path}: expected a mapping with image, resolution and origin')
     unknown = sorted(set(raw) - _MAP_KEYS)

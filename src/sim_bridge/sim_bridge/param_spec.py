@@ -8,9 +8,8 @@ from dataclasses import dataclass
 import math
 import os
 
-import yaml
-
 from .paths import installed_config_dir
+from .yaml_io import read_yaml
 
 _TYPES = (bool, int, float, str, list)   # list: an array of strings
 
@@ -81,13 +80,7 @@ def _flatten(prefix, tree, out):
 
 def read_parameter_file(path, node_name):
     """Parameters for ``node_name`` in a ROS parameter file, flattened to dotted names."""
-    try:
-        with open(path, encoding='utf-8') as handle:
-            raw = yaml.safe_load(handle) or {}
-    except OSError as exc:
-        raise ParameterError(f'{path}: cannot read parameter file: {exc.strerror}') from exc
-    except yaml.YAMLError as exc:
-        raise ParameterError(f'{path}: not valid YAML: {exc}') from exc
+    raw = read_yaml(path, 'parameter file', ParameterError) or {}
     section = None
     for key in (node_name, '/' + node_name, '/**'):
         if isinstance(raw, dict) and key in raw:

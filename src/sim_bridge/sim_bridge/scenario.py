@@ -11,10 +11,10 @@ from typing import Annotated, Literal, Optional, Union
 
 from pydantic import BaseModel, ConfigDict, Field, StrictBool, ValidationError, \
     model_validator
-import yaml
 
 from .map_io import MapError, load_map_yaml
 from .world import Box, Cylinder, wall_box, World
+from .yaml_io import read_yaml
 
 Num = Annotated[float, Field(strict=True, allow_inf_nan=False)]
 Positive = Annotated[Num, Field(gt=0)]
@@ -350,11 +350,4 @@ def parse_scenario(data, path='<scenario>'):
 
 def load_scenario(path):
     """Read and validate a scenario file; raise :class:`ScenarioError` if it is bad."""
-    try:
-        with open(path, encoding='utf-8') as handle:
-            data = yaml.safe_load(handle)
-    except OSError as exc:
-        raise ScenarioError(f'{path}: cannot read scenario file: {exc.strerror}') from exc
-    except yaml.YAMLError as exc:
-        raise ScenarioError(f'{path}: not valid YAML: {exc}') from exc
-    return parse_scenario(data, path)
+    return parse_scenario(read_yaml(path, 'scenario file', ScenarioError), path)
