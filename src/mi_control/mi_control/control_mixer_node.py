@@ -13,6 +13,7 @@ from rclpy.node import Node
 from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
 from sim_bridge.node_runner import run_node
 from sim_bridge.param_spec import Param
+from sim_bridge.ros_convert import now_seconds
 from sim_bridge.ros_params import declare_parameters
 from std_msgs.msg import Bool, Int8
 
@@ -65,16 +66,13 @@ class ControlMixerNode(Node):
         self.pub_loa.publish(Int8(data=int(self.mixer.loa)))
         self.get_logger().info(f'LOA {self.mixer.loa.name} at start')
 
-    def _now(self):
-        return self.get_clock().now().nanoseconds * 1e-9
-
     def _send(self, command):
         if command is not None:
             self.pub_cmd.publish(_twist(*command))
 
     def _on_command(self, source, msg):
         before = sum(self.mixer.dropped.values())
-        self._send(self.mixer.command(source, msg.linear.x, msg.angular.z, self._now()))
+        self._send(self.mixer.command(source, msg.linear.x, msg.angular.z, now_seconds(self)))
         if sum(self.mixer.dropped.values()) != before:
             total = sum(self.mixer.dropped.values())
             if math.log10(total).is_integer():
@@ -109,7 +107,7 @@ class ControlMixerNode(Node):
         self._changed(zero, 'robot-initiated')
 
     def _on_tick(self):
-        self._send(self.mixer.tick(self._now()))
+        self._send(self.mixer.tick(now_seconds(self)))
 
     def on_shutdown(self):
         self.pub_cmd.publish(_twist(0.0, 0.0))

@@ -17,7 +17,7 @@ from rclpy.qos import DurabilityPolicy, QoSProfile, qos_profile_sensor_data, \
 from sim_bridge.node_runner import run_node
 from sim_bridge.param_spec import Param, ParameterError
 from sim_bridge.paths import resolve_config_path
-from sim_bridge.ros_convert import msg_to_occupancy, quaternion_to_yaw, to_stamp, \
+from sim_bridge.ros_convert import msg_to_occupancy, now_seconds, planar_pose, to_stamp, \
     yaw_to_quaternion
 from sim_bridge.ros_params import declare_parameters
 from sim_bridge.scenario import load_scenario
@@ -107,9 +107,6 @@ class ExpertPlannerNode(Node):
             f"target: {'the intent filter' if self.target is None else p['fixed_goal']}; "
             f'v_max {self._pursuit.v_max} m/s')
 
-    def _now(self):
-        return self.get_clock().now().nanoseconds * 1e-9
-
     def _on_map(self, msg):
         try:
             self.planner = ExpertPlanner(PlanningGrid(msg_to_occupancy(msg), self._field_cfg),
@@ -121,14 +118,12 @@ class ExpertPlannerNode(Node):
         self.get_logger().info('planning on a new map')
 
     def _on_pose(self, msg):
-        if msg.header.frame_id != self.params['map_frame']:
-            self.get_logger().warning(f'ignored /pose in frame {msg.header.frame_id!r}',
-                                      throttle_duration_sec=5.0)
+        pose = planar_pose(msg, self.params['map_frame'])
+        if pose is None:
+            self.get_logger().warning(f'ignored a /pose in frame {msg.header.frame_id!r} or '
+                                      'with non-finite values', throttle_duration_sec=5.0)
             return
-        pos = msg.pose.position
-        pose = (pos.x, pos.y, quaternion_to_yaw(msg.pose.orientation))
-        if all(math.isfinite(v) for v in pose):
-            self._pose = (self._now(), *pose)
+        self._pose = (now_seconds(self), *pose)
 
     def _on_target(self, msg):
         if msg.header.frame_id != self.params['map_frame']:
@@ -141,7 +136,7 @@ class ExpertPlannerNode(Node):
             self.get_logger().info(f'target ({target[0]:.2f}, {target[1]:.2f})')
 
     def _on_tick(self):
-        now = self._now()
+        now = now_seconds(self)
         fresh = self._pose is not None and now - self._pose[0] <= self.params['pose_timeout']
         if self.planner is None or self.target is None or not fresh:
             self.pub_cmd.publish(Twist())

@@ -17,6 +17,7 @@ from rclpy.qos import DurabilityPolicy, QoSProfile, qos_profile_sensor_data, \
     ReliabilityPolicy
 from sim_bridge.node_runner import run_node
 from sim_bridge.param_spec import Param
+from sim_bridge.ros_convert import now_seconds
 from sim_bridge.ros_params import declare_parameters
 from std_msgs.msg import Bool, Float32MultiArray, Float64, Int8, Int32
 
@@ -82,14 +83,11 @@ class MIControllerNode(Node):
         self.get_logger().info(f"{p['controller']} controller, {p['rate']:g} Hz, hold-off "
                                f"{p['holdoff']:g} s")
 
-    def _now(self):
-        return self.get_clock().now().nanoseconds * 1e-9
-
     def _on_expert(self, msg):
-        self._expert = (self._now(), msg.linear.x)
+        self._expert = (now_seconds(self), msg.linear.x)
 
     def _on_odom(self, msg):
-        self._odom = (self._now(), msg.twist.twist.linear.x)
+        self._odom = (now_seconds(self), msg.twist.twist.linear.x)
         if abs(msg.twist.twist.linear.x) > BEGUN_SPEED:
             self._begun = True
 
@@ -101,7 +99,7 @@ class MIControllerNode(Node):
             if msg.poses else None
 
     def _on_goal(self, msg):
-        self.tasks.estimate(self._now(), msg.data)
+        self.tasks.estimate(now_seconds(self), msg.data)
 
     def _on_loa(self, msg):
         try:
@@ -110,7 +108,7 @@ class MIControllerNode(Node):
             self.get_logger().warning(f'ignored /mi/loa {msg.data}')
             return
         if self.loa is not None and loa != self.loa:
-            self.mi.loa_changed(self._now())
+            self.mi.loa_changed(now_seconds(self))
         self.loa = loa
 
     def _task_status(self):
@@ -123,7 +121,7 @@ class MIControllerNode(Node):
             else TaskStatus.ACTIVE
 
     def _on_sample(self):
-        now = self._now()
+        now = now_seconds(self)
         status = self._task_status()
         if status != self.status:
             self.get_logger().info(f'task {status.value}')

@@ -15,7 +15,7 @@ from rclpy.qos import DurabilityPolicy, QoSProfile, qos_profile_sensor_data, \
 from sensor_msgs.msg import LaserScan
 from sim_bridge.node_runner import run_node
 from sim_bridge.param_spec import Param
-from sim_bridge.ros_convert import quaternion_to_yaw
+from sim_bridge.ros_convert import now_seconds, planar_pose
 from sim_bridge.ros_params import declare_parameters
 
 from .expert_planner_node import pursuit_params, PURSUIT_PARAMS
@@ -66,9 +66,6 @@ class NavigatorNode(Node):
         self.get_logger().info(f"following /expert/path at up to {self._pursuit.v_max} m/s, "
                                f"stopping {p['stop_distance']} m from laser obstacles")
 
-    def _now(self):
-        return self.get_clock().now().nanoseconds * 1e-9
-
     def _on_path(self, msg):
         if msg.header.frame_id != self.params['map_frame'] and msg.poses:
             self.get_logger().warning(f'ignored a path in frame {msg.header.frame_id!r}')
@@ -76,17 +73,15 @@ class NavigatorNode(Node):
         self._path = [(p.pose.position.x, p.pose.position.y) for p in msg.poses]
 
     def _on_pose(self, msg):
-        pos = msg.pose.position
-        pose = (pos.x, pos.y, quaternion_to_yaw(msg.pose.orientation))
-        if msg.header.frame_id == self.params['map_frame'] and \
-                all(math.isfinite(v) for v in pose):
-            self._pose = (self._now(), *pose)
+        pose = planar_pose(msg, self.params['map_frame'])
+        if pose is not None:
+            self._pose = (now_seconds(self), *pose)
 
     def _on_scan(self, msg):
-        self._scan = (self._now(), msg)
+        self._scan = (now_seconds(self), msg)
 
     def _on_tick(self):
-        now, p = self._now(), self.params
+        now, p = now_seconds(self), self.params
         timeout = p['input_timeout']
         stale = self._pose is None or self._scan is None or now - self._pose[0] > timeout \
             or now - self._scan[0] > timeout

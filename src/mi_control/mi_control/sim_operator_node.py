@@ -18,7 +18,7 @@ from rclpy.qos import DurabilityPolicy, QoSProfile, qos_profile_sensor_data, \
 from sim_bridge.node_runner import run_node
 from sim_bridge.param_spec import Param, ParameterError
 from sim_bridge.paths import resolve_config_path
-from sim_bridge.ros_convert import msg_to_occupancy, quaternion_to_yaw, to_stamp
+from sim_bridge.ros_convert import msg_to_occupancy, now_seconds, planar_pose, to_stamp
 from sim_bridge.ros_params import declare_parameters
 from sim_bridge.scenario import load_scenario
 from std_msgs.msg import Int8, Int32
@@ -105,9 +105,6 @@ class SimOperatorNode(Node):
         self.get_logger().info(f"{p['profile']} operator (seed {p['seed']}) for scenario "
                                f'{self.scenario.name!r}')
 
-    def _now(self):
-        return self.get_clock().now().nanoseconds * 1e-9
-
     def _on_map(self, msg):
         if self.operator is not None:
             return
@@ -126,15 +123,12 @@ class SimOperatorNode(Node):
         self._loa = msg.data
 
     def _on_pose(self, msg):
-        if msg.header.frame_id != self.params['map_frame']:
-            return
-        pos = msg.pose.position
-        pose = (pos.x, pos.y, quaternion_to_yaw(msg.pose.orientation))
-        if all(math.isfinite(v) for v in pose):
+        pose = planar_pose(msg, self.params['map_frame'])
+        if pose is not None:
             self._pose = pose
 
     def _on_step(self):
-        now = self._now()
+        now = now_seconds(self)
         if self.operator is None or self._pose is None or now <= 0.0:
             return
         if now >= self.params['max_duration'] and not self.operator.done:

@@ -67,3 +67,17 @@ def msg_to_occupancy(msg):
     data = np.asarray(msg.data, dtype=np.int8).reshape(info.height, info.width)
     return OccupancyMap(data, float(info.resolution), float(info.origin.position.x),
                         float(info.origin.position.y))
+
+
+def planar_pose(msg, frame_id):
+    """(x, y, yaw) of a geometry_msgs/PoseStamped in ``frame_id``; None if it is in another
+    frame or not finite."""
+    if msg.header.frame_id != frame_id:
+        return None
+    pose = (msg.pose.position.x, msg.pose.position.y, quaternion_to_yaw(msg.pose.orientation))
+    return pose if all(math.isfinite(v) for v in pose) else None
+
+
+def now_seconds(node):
+    """The node's clock (simulated time with use_sim_time) in seconds."""
+    return node.get_clock().now().nanoseconds * 1e-9
