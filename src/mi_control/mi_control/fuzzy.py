@@ -9,7 +9,6 @@ conjunction and implication, Maximum disjunction and aggregation, LargestOfMaxim
 No rclpy here.
 """
 from dataclasses import dataclass
-import math
 
 import numpy as np
 
@@ -17,29 +16,35 @@ import numpy as np
 _TOLERANCE = 1e-6
 
 
-def membership(kind, params, x):
-    """Membership degrees of ``x`` (array) in a term, with fuzzylite's conventions."""
-    x = np.asarray(x, dtype=float)
+def as_trapezoid(kind, params):
+    """(a, b, c, d) of a term: a triangle is (a, b, b, c), a rectangle (s, s, e, e)."""
+    if kind == 'trapezoid':
+        return tuple(params)
+    if kind == 'triangle':
+        a, b, c = params
+        return a, b, b, c
     if kind == 'rectangle':
         start, end = params
-        out = ((x >= start) & (x <= end)).astype(float)
-    elif kind == 'triangle':
-        a, b, c = params
-        with np.errstate(divide='ignore', invalid='ignore'):
-            rising = np.where(math.isinf(a), 1.0, (x - a) / (b - a))
-            falling = np.where(math.isinf(c), 1.0, (c - x) / (c - b))
-        out = np.where(x < b, rising, np.where(x == b, 1.0, falling))
-        out = np.where((x < a) | (x > c), 0.0, out)
-    elif kind == 'trapezoid':
-        a, b, c, d = params
-        with np.errstate(divide='ignore', invalid='ignore'):
-            rising = np.where(math.isinf(a), 1.0, (x - a) / (b - a))
-            falling = np.where(math.isinf(d), 1.0, (d - x) / (d - c))
-        out = np.where(x < b, rising, np.where(x <= c, 1.0, falling))
-        out = np.where((x < a) | (x > d), 0.0, out)
-    else:
-        raise ValueError(f'unsupported term kind {kind!r}')
+        return start, start, end, end
+    raise ValueError(f'unsupported term kind {kind!r}')
+
+
+def trapezoids(x, a, b, c, d):
+    """Memberships of ``x`` in trapezoids with vertices a <= b <= c <= d (arrays that
+    broadcast against x), with fuzzylite's conventions: 0 outside [a, d], 1 on [b, c],
+    linear on the flanks; an infinite a or d is a shoulder."""
+    x = np.asarray(x, dtype=float)
+    with np.errstate(divide='ignore', invalid='ignore'):
+        rising = np.where(np.isneginf(a), 1.0, (x - a) / (b - a))
+        falling = np.where(np.isposinf(d), 1.0, (d - x) / (d - c))
+    out = np.where(x < b, rising, np.where(x <= c, 1.0, falling))
+    out = np.where((x < a) | (x > d), 0.0, out)
     return np.where(np.isnan(x), np.nan, out)
+
+
+def membership(kind, params, x):
+    """Membership degrees of ``x`` (array) in one term."""
+    return trapezoids(x, *as_trapezoid(kind, params))
 
 
 @dataclass(frozen=True)
@@ -100,6 +105,14 @@ class FuzzyEngine:
         self._consequents = np.array([membership(*output.terms[term], self.samples)
                                       for _, term, _ in rules])
         self._weights = np.array([w for _, _, w in rules])
+        # Per input variable: its terms' vertices as arrays, and each term's column, so
+        # that one vectorised call gives every membership of a variable.
+        self._vertices, self._column = {}, {}
+        for var in inputs:
+            names = list(var.terms)
+            self._vertices[var.name] = np.array(
+                [as_trapezoid(*var.terms[n]) for n in names]).T
+            self._column.update({(var.name, n): k for k, n in enumerate(names)})
 
     @classmethod
     def from_fll(cls, path):
@@ -141,12 +154,12 @@ class FuzzyEngine:
                           conclusions[0].term.name, float(rule.weight)))
         return cls(inputs, output, rules, int(defuzzifier.resolution), engine.name)
 
-    def _degree(self, node, values):
+    def _degree(self, node, mu):
         if node[0] == 'is':
             _, var, term, negated = node
-            mu = membership(*self.inputs[var].terms[term], values[var])
-            return 1.0 - mu if negated else mu
-        left, right = self._degree(node[1], values), self._degree(node[2], values)
+            degree = mu[var][..., self._column[(var, term)]]
+            return 1.0 - degree if negated else degree
+        left, right = self._degree(node[1], mu), self._degree(node[2], mu)
         return np.minimum(left, right) if node[0] == 'and' else np.maximum(left, right)
 
     def evaluate(self, **inputs):
@@ -161,9 +174,10 @@ class FuzzyEngine:
             value = np.asarray(inputs[name], dtype=float)
             values[name] = np.clip(value, var.minimum, var.maximum) if var.lock_range else value
         shape = np.broadcast(*values.values()).shape
-        degrees = np.stack([np.broadcast_to(self._degree(rule[0], values), shape)
-                            for rule in self.rules]) * self._weights.reshape(
-                                (-1,) + (1,) * len(shape))
+        mu = {name: trapezoids(np.broadcast_to(value, shape)[..., None],
+                               *self._vertices[name]) for name, value in values.items()}
+        degrees = np.stack([self._degree(rule[0], mu) for rule in self.rules]) * \
+            self._weights.reshape((-1,) + (1,) * len(shape))
         # Implication (min) then aggregation (max) over the sampled output range.
         fuzzy = np.minimum(degrees[..., None], self._consequents.reshape(
             (len(self.rules),) + (1,) * len(shape) + (-1,))).max(axis=0)
