@@ -7,7 +7,7 @@ import math
 
 import numpy as np
 
-from intent_inference.distance_field import DistanceFields, FieldConfig, PlanningGrid
+from intent_inference.distance_field import FieldConfig
 from intent_inference.estimator import build_paths, IntentEstimator, make_params
 from intent_inference.goals import GoalSet
 
@@ -85,7 +85,6 @@ def replay_intent(session, variant, rate=None, cache=None):
                          'filter running?)')
     params = make_params(variant.profile, **dict(variant.overrides))
     est = IntentEstimator(params, rate)
-    cfg = FieldConfig(robot_radius=variant.robot_radius)
     pending = list(session.goal_sets)
     current = None
     times, beliefs = [], []
@@ -96,14 +95,8 @@ def replay_intent(session, variant, rate=None, cache=None):
                 start, names, xy = pending.pop(0)
                 current = GoalSet(tuple(names), xy)
                 est.set_goals(current)
-                key = (variant.path_model, variant.robot_radius, variant.l_norm_auto,
-                       params.l_norm, xy.tobytes())
-                if cache is None or key not in cache:
-                    paths = build_paths(xy, session.grid, variant.path_model, cfg,
-                                        variant.l_norm_auto, params.l_norm)
-                    if cache is not None:
-                        cache[key] = paths
-                est.set_paths(paths if cache is None else cache[key], current)
+                est.set_paths(_paths(session, xy, variant.path_model, variant.robot_radius,
+                                     variant.l_norm_auto, params.l_norm, cache), current)
             if current is None or frame != 'map':
                 continue
             update = est.pose(x, y, yaw, stamp)
@@ -116,6 +109,19 @@ def replay_intent(session, variant, rate=None, cache=None):
     beliefs = np.asarray(beliefs).reshape(len(times), -1)
     return IntentRun(current.names if current else (), np.asarray(times), beliefs,
                      np.argmax(beliefs, axis=1) if len(times) else np.zeros(0, dtype=int))
+
+
+def _paths(session, xy, path_model, robot_radius, l_norm_auto, l_norm, cache=None):
+    """The path model for goals ``xy`` on the session's map; ``cache`` (a dict) shares one
+    between the variants (and the metrics) that need the same."""
+    key = (path_model, robot_radius, l_norm_auto, l_norm, np.asarray(xy).tobytes())
+    if cache is not None and key in cache:
+        return cache[key]
+    paths = build_paths(np.asarray(xy), session.grid, path_model,
+                        FieldConfig(robot_radius=robot_radius), l_norm_auto, l_norm)
+    if cache is not None:
+        cache[key] = paths
+    return paths
 
 
 def intent_metrics(run, segs):
@@ -230,7 +236,7 @@ def _onsets(session):
     return sorted(out, key=lambda o: o[1])
 
 
-def mi_metrics(session, reach_distance=None):
+def mi_metrics(session, reach_distance=None, cache=None):
     """What the MI did in this session (from the recorded LOA timeline)."""
     scenario = session.scenario
     switches = _switches(session)
@@ -245,7 +251,7 @@ def mi_metrics(session, reach_distance=None):
         close = after[np.hypot(after[:, 1] - gx, after[:, 2] - gy) <= reach]
         if len(close):
             completion = float(close[0, 0] - session.start)
-    false_switches = _false_switches(session, robot)
+    false_switches = _false_switches(session, robot, cache)
     onsets = _onsets(session)
     reactions = []
     for kind, t in onsets:
@@ -265,16 +271,16 @@ def mi_metrics(session, reach_distance=None):
     }
 
 
-def _false_switches(session, robot):
+def _false_switches(session, robot, cache=None):
     """Robot-initiated takeovers while the operator was making deliberate progress: no
     scripted pause, the operator commanding motion, and the geodesic distance to its true
     goal shrinking by 0.3 m or more over the 3 s before."""
     scenario = session.scenario
     if scenario is None or session.grid is None or not session.truth:
         return 0
-    goals = np.array([g[1:] for g in scenario.goals])
-    cfg = FieldConfig(robot_radius=0.45)
-    fields = DistanceFields.build(session.grid, goals, cfg, PlanningGrid(session.grid, cfg))
+    goals = np.array([g[1:] for g in scenario.goals], dtype=float)
+    fields = _paths(session, goals, 'geodesic', Variant('boir').robot_radius, False,
+                    make_params('boir').l_norm, cache).model
     pauses = scenario.task.pauses if scenario.task else []
     count = 0
     for switch in robot:
@@ -328,7 +334,7 @@ def evaluate(session, variants=DEFAULT_VARIANTS, mi_controller=None):
             'variant': variants[0].name, 'live_updates': len(session.live_beliefs),
             'offline_updates': int(len(reference.times)),
             'max_abs_difference': float(diff.max()) if diff.size else 0.0}
-    report['mi'] = mi_metrics(session) if session.loa else {}
+    report['mi'] = mi_metrics(session, cache=cache) if session.loa else {}
     controller = mi_controller or session.info.get('mi')
     if controller and controller != 'off' and session.loa:
         samples = replay_mi(session, controller)

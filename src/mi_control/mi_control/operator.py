@@ -20,6 +20,9 @@ LOOK_LIMIT = 4.0      # s: a look-around never lasts longer
 TRUST_WINDOW = 6.0    # s the operator watches autonomy before it takes control back
 TRUST_PROGRESS = 0.5  # the robot must have got this much closer (m) in that time
 VIA_PASSED = 0.6     # m: a via point this close counts as passed
+STUCK_TIME = 4.0     # s of pushing without getting anywhere before it backs off
+STUCK_DISTANCE = 0.15  # m: "not getting anywhere"
+BACK_OFF = 1.5       # s of reversing (while turning) to get free
 TELEOP, AUTONOMY = 1, 2
 
 
@@ -124,6 +127,9 @@ class SimOperator:
         self._look_until = -math.inf
         self._watch = []
         self._reclaimed_at = -math.inf
+        self._pushing = []
+        self._backing_until = -math.inf
+        self._back_turn = 0.0
         self.done = False
 
     @property
@@ -263,11 +269,30 @@ class SimOperator:
             w = math.copysign(min(self.profile.max_angular, 1.5 * abs(error)), error)
             self._last = (0.0, w)
             return Action(0.0, w, goal, click, status='looking')
+        if t < self._backing_until:
+            self._last = (-0.2, self._back_turn)
+            return Action(-0.2, self._back_turn, goal, click, status='backing off')
         v, w = self._drive(x, y, yaw)
         if scripted is not None:
             v *= scripted
+        if self._stuck(t, x, y, v):
+            # Pushing against something: back off turning, then find a way again.
+            self._backing_until = t + BACK_OFF
+            self._back_turn = 0.6 if self._rng[_ROUTE].random() < 0.5 else -0.6
+            self._leg.waypoints = self._route(x, y, goal)
+            self._pushing = []
         self._last = (v, w)
         return Action(v, w, goal, click, status='driving')
+
+    def _stuck(self, t, x, y, v):
+        """True when it has been commanding forward motion for STUCK_TIME without moving."""
+        if v < 0.1:
+            self._pushing = []
+            return False
+        self._pushing = [p for p in self._pushing if t - p[0] <= STUCK_TIME] + [(t, x, y)]
+        t0, x0, y0 = self._pushing[0]
+        return t - t0 >= STUCK_TIME - self.step_dt and math.hypot(x - x0, y - y0) < \
+            STUCK_DISTANCE
 
     def _drive(self, x, y, yaw):
         p = self.profile

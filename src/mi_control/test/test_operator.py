@@ -140,3 +140,14 @@ def test_bad_profile_refused():
     with pytest.raises(ValueError, match='pause_max'):
         OperatorProfile(pause_min=5.0, pause_max=1.0)
     assert np.isfinite(profile('novice').heading_noise)
+
+
+def test_backs_off_when_pushing_against_something(s1b):
+    scenario, planning = s1b
+    op = SimOperator(scenario, planning, profile('expert'), 1)
+    actions = [op.step(0.05 * k, 0.0, -4.0, math.pi / 2) for k in range(200)]   # never moves
+    statuses = [a.status for a in actions]
+    first = statuses.index('backing off')
+    assert 0.05 * first == pytest.approx(4.0, abs=0.1)
+    backing = [a for a in actions[first:first + 25]]
+    assert all(a.linear < 0 for a in backing[:20])
