@@ -35,6 +35,7 @@ from .filter import LIKELIHOODS, PROFILES
 from .goals import GoalSet, GoalSetError, load_goals
 
 NODE_NAME = 'intent_filter'
+POSE_QUEUE = 1000
 FROM_PROFILE = -1.0
 _OVERRIDES = ('w_phi', 'w_l', 'l_norm', 'delta', 'click_radius', 'click_window', 'click_a',
               'click_tb', 'floor')
@@ -144,9 +145,10 @@ class IntentFilterNode(Node):
         self.pub_goal_pose = self.create_publisher(PoseStamped, 'intent/goal_pose', latched)
         self.pub_markers = self.create_publisher(MarkerArray, 'intent/markers', reliable)
         self.create_subscription(OccupancyGrid, 'map', self._on_map, latched)
-        # Best effort like any sensor stream, but a deep queue: every pose the recorder
-        # sees should reach the filter too, so that a replay reproduces its updates.
-        pose_qos = QoSProfile(depth=50, reliability=ReliabilityPolicy.BEST_EFFORT)
+        # Best effort like any sensor stream, but a queue deep enough that a busy moment
+        # (a loaded machine, a fast simulation) delays poses instead of dropping them:
+        # updates go by the poses' stamps, and a replay must see the same poses.
+        pose_qos = QoSProfile(depth=POSE_QUEUE, reliability=ReliabilityPolicy.BEST_EFFORT)
         self.create_subscription(PoseStamped, 'pose', self._on_pose, pose_qos)
         self.create_subscription(PointStamped, 'clicked_point', self._on_click, reliable)
         self.create_subscription(PoseStamped, 'goal_pose', self._on_goal_pose, reliable)

@@ -22,7 +22,7 @@ from .ros_qos import qos_profile
 NODE_NAME = 'session_recorder'
 # Queue depth of every recorded topic: a burst while a chunk is compressed must not drop
 # messages (a best-effort writer does not resend them).
-RECORD_DEPTH = 200
+RECORD_DEPTH = 1000
 
 PARAMS = (
     Param('bag_dir', str, 'Folder the bag folder is created in.'),
