@@ -90,5 +90,5 @@ def test_zero_command_at_shutdown(mixer):
     send_until(probe, pubs['teleop'], twist(0.5), out, lambda: last_v(out) == 0.5,
                'teleop forwarded')
     pubs['teleop'].publish(twist(0.5))
-    assert node.stop() == 0
+    assert node.stop() == 0, node.output()[-3000:]
     probe.wait_for(lambda: out.last.linear.x == 0.0, 5, 'the final zero')

@@ -274,14 +274,15 @@ class HuskySimNode(Node):
         self._camera_info.header = img.header
         self.pub['camera_info'].publish(self._camera_info)
 
-    def run(self):
-        """Step, publish and pace until shut down or ``duration`` has elapsed."""
+    def run(self, stop):
+        """Step, publish and pace until ``stop`` is set, the context is shut down or
+        ``duration`` has elapsed."""
         executor = SingleThreadedExecutor(context=self.context)
         executor.add_node(self)
         spinner = threading.Thread(target=self._spin, args=(executor,), daemon=True)
         spinner.start()
         try:
-            self._loop()
+            self._loop(stop)
         finally:
             executor.shutdown(timeout_sec=1.0)
             spinner.join(timeout=2.0)
@@ -294,14 +295,15 @@ class HuskySimNode(Node):
         except ExternalShutdownException:
             pass
 
-    def _wait_for_graph(self):
+    def _wait_for_graph(self, stop):
         wanted, timeout = self.params['wait_for_subscribers'], self.params['wait_timeout']
         if self.params['start_paused']:
             self.get_logger().info('paused at t=0: resume with the sim/pause service (false)')
         if wanted <= 0:
             return
         deadline = time.monotonic() + timeout
-        while self.context.ok() and self.pub['clock'].get_subscription_count() < wanted:
+        while self.context.ok() and not stop.is_set() and \
+                self.pub['clock'].get_subscription_count() < wanted:
             if time.monotonic() > deadline:
                 self.get_logger().warning(
                     f"starting with {self.pub['clock'].get_subscription_count()} of {wanted} "
@@ -310,8 +312,8 @@ class HuskySimNode(Node):
             time.sleep(0.05)
         self.get_logger().info(f'{wanted} /clock subscribers present: starting the clock')
 
-    def _loop(self):
-        self._wait_for_graph()
+    def _loop(self, stop):
+        self._wait_for_graph(stop)
         p = self.params
         rtf, duration, status_period = p['real_time_factor'], p['duration'], \
             p['status_period']
@@ -320,7 +322,8 @@ class HuskySimNode(Node):
         started = wall0
         next_status = wall0 + status_period
         status_wall, status_sim = wall0, sim0
-        while self.context.ok() and (duration == 0 or runner.time < duration - 1e-9):
+        while self.context.ok() and not stop.is_set() and \
+                (duration == 0 or runner.time < duration - 1e-9):
             if not self._running.is_set():
                 self._running.wait(0.1)
                 wall0, sim0 = time.monotonic(), runner.time
@@ -329,14 +332,8 @@ class HuskySimNode(Node):
                 runner.command(*self._commands.popleft())
             except IndexError:
                 pass
-            try:
-                for out in runner.step():
-                    self._publish(out)
-            except Exception:
-                # A signal can shut the context down between the check and a publish.
-                if self.context.ok():
-                    raise
-                break
+            for out in runner.step():
+                self._publish(out)
             now = time.monotonic()
             if rtf > 0:
                 ahead = (runner.time - sim0) / rtf - (now - wall0)

@@ -1,11 +1,14 @@
 """The main() every node shares: init, run, clean shutdown, exit code.
 
-SIGINT and SIGTERM both raise KeyboardInterrupt in the main thread (rclpy's own handlers
-are off) while the context is still valid, so a node can still publish on its way out
-(the control mixer's final zero command) before it is destroyed and rclpy is shut down.
+SIGINT and SIGTERM both set a stop flag (rclpy's own handlers are off) that the spin loop
+checks between callbacks, so the context is still valid and a node can still publish on
+its way out (the control mixer's final zero command) before it is destroyed and rclpy is
+shut down. The handler does not raise: a KeyboardInterrupt raised in the middle of a
+message conversion comes out of pybind11 as a RuntimeError and would kill the node.
 A start-up error (bad parameter, bad file) is logged as fatal and gives exit code 1.
 """
 import signal
+import threading
 
 import rclpy
 from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
@@ -16,23 +19,17 @@ from rclpy.signals import SignalHandlerOptions
 _WAKE_PERIOD = 0.1
 
 
-def _interrupt(signum, frame):
-    # Once: a second signal (Ctrl-C reaches the process group, then a launcher's own
-    # SIGINT) must not interrupt the clean shutdown the first one started.
-    signal.signal(signal.SIGINT, signal.SIG_IGN)
-    signal.signal(signal.SIGTERM, signal.SIG_IGN)
-    raise KeyboardInterrupt(signal.Signals(signum).name)
-
-
 def run_node(factory, name, args=None, spin=None):
-    """Create the node with ``factory()``, spin it (or ``spin(node)``) until shut down.
+    """Create the node with ``factory()``, spin it (or ``spin(node, stop)``) until shut down.
 
-    The node may define ``on_shutdown()``, called before it is destroyed, and set
+    ``stop`` is a ``threading.Event`` set by SIGINT or SIGTERM; a custom spin returns once
+    it is set. The node may define ``on_shutdown()``, called before it is destroyed, and set
     ``finished`` to end the spin (a node whose job is done). Returns the exit code.
     """
+    stop = threading.Event()
     rclpy.init(args=args, signal_handler_options=SignalHandlerOptions.NO)
-    signal.signal(signal.SIGINT, _interrupt)
-    signal.signal(signal.SIGTERM, _interrupt)
+    for signum in (signal.SIGINT, signal.SIGTERM):
+        signal.signal(signum, lambda *_: stop.set())
     node = None
     code = 0
     try:
@@ -40,11 +37,11 @@ def run_node(factory, name, args=None, spin=None):
         if spin is None:
             executor = SingleThreadedExecutor(context=node.context)
             executor.add_node(node)
-            while node.context.ok() and not getattr(node, 'finished', False):
+            while node.context.ok() and not (stop.is_set() or getattr(node, 'finished', False)):
                 executor.spin_once(timeout_sec=_WAKE_PERIOD)
-        else:
-            spin(node)
-    except (KeyboardInterrupt, ExternalShutdownException):
+        elif not stop.is_set():
+            spin(node, stop)
+    except ExternalShutdownException:
         pass
     except ValueError as exc:     # ParameterError, ScenarioError, MapError, ... at start
         rclpy.logging.get_logger(name).fatal(str(exc))

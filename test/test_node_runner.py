@@ -1,0 +1,52 @@
+"""run_node's signal handling, in a process of its own: a SIGINT or SIGTERM that arrives
+while a callback runs lets the callback finish, then the node shuts down with code 0."""
+import subprocess
+import sys
+import textwrap
+
+NODE = textwrap.dedent('''
+    import os, signal, sys
+    from rclpy.node import Node
+    from sim_bridge.node_runner import run_node
+
+    class Busy(Node):
+        def __init__(self):
+            super().__init__('busy')
+            if {bad_start}:
+                raise ValueError('bad parameter at start')
+            self.steps = 0
+            self.create_timer(0.01, self.tick)
+
+        def tick(self):
+            if self.steps == 3:
+                os.kill(os.getpid(), signal.{sig})
+            # Work after the signal: a handler that raised would cut this step short.
+            self.steps += sum(1 for _ in range(100000)) // 100000
+
+        def on_shutdown(self):
+            print('shutdown after', self.steps, 'steps', flush=True)
+
+    sys.exit(run_node(Busy, 'busy'))
+''')
+
+
+def run(sig='SIGINT', bad_start=False):
+    proc = subprocess.run(
+        [sys.executable, '-c', NODE.format(sig=sig, bad_start=bad_start)],
+        capture_output=True, text=True, timeout=60)
+    return proc.returncode, proc.stdout + proc.stderr
+
+
+def test_signal_during_a_callback_ends_cleanly():
+    for sig in ('SIGINT', 'SIGTERM'):
+        code, out = run(sig)
+        assert code == 0, out
+        assert 'shutdown after 4 steps' in out, out
+        assert 'Traceback' not in out, out
+
+
+def test_a_start_up_error_gives_code_1_and_names_it():
+    code, out = run(bad_start=True)
+    assert code == 1, out
+    assert 'bad parameter at start' in out
+    assert 'shutdown after' not in out
