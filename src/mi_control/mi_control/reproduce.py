@@ -106,6 +106,17 @@ def run_all(root, out_dir, todo, workers, base_domain, rtf):
     return failed
 
 
+def _progress(items, total, what):
+    """Yield ``items``, printing how far along and how long to go at every tenth."""
+    started = time.monotonic()
+    step = max(1, round(total / 10))
+    for done, item in enumerate(items, 1):
+        if done % step == 0 or done == total:
+            eta = (time.monotonic() - started) / done * (total - done)
+            print(f'  {what}: {done}/{total}, about {eta / 60:.1f} min to go', flush=True)
+        yield item
+
+
 def _session_paths(out_dir, names):
     return [os.path.join(out_dir, n) for n in names
             if os.path.exists(os.path.join(out_dir, n, 'metadata.yaml'))]
@@ -128,7 +139,8 @@ def grid_search(paths, workers):
                                                   if k != 'l_norm_auto'),
                         l_norm_auto=c['l_norm_auto']) for c in combos]
     with ProcessPoolExecutor(workers) as pool:
-        scores = list(pool.map(_accuracy_of, [(v, paths) for v in variants]))
+        scores = list(_progress(pool.map(_accuracy_of, [(v, paths) for v in variants]),
+                                len(variants), 'configurations'))
     best = int(np.argmax(scores))
     return variants[best], scores[best], sorted(zip(scores, [v.describe() for v in variants]),
                                                 reverse=True)[:5]
@@ -152,7 +164,8 @@ def _wilcoxon(a, b):
 def intent_table(out_dir, names, best, search_top, results_dir):
     variants = (Variant('boir'), best, Variant('euclidean', path_model='euclidean'))
     rows, lines, plot_rows = {}, [], []
-    for path in _session_paths(out_dir, names):
+    paths = _session_paths(out_dir, names)
+    for path in _progress(paths, len(paths), 'intent trials evaluated'):
         session = load_session(path)
         report, _, _ = evaluate(session, variants)
         scenario = session.info['scenario']
