@@ -34,6 +34,8 @@ session_recorder:
       - '/mi/decision'
       - '/operator/true_goal'
       - '/sim/collisions'
+    ready_topics: ['/clock', '/pose', '/scan', '/odom', '/intent/goals', '/intent/belief',
+                   '/mi/loa']
     split_seconds: 10.0
     chunk_kb: 64
     status_period: 0.0

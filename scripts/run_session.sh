@@ -120,6 +120,7 @@ start_node husky_sim sim_bridge husky_sim -p "scenario:=$scenario" -p "real_time
   -p "wait_for_subscribers:=$clock_users" -p start_paused:=true
 wait_ready 60 "${names[@]}"
 wait_logged 60 intent_filter 'path lengths for'
+wait_logged 60 session_recorder 'publishers matched on every recorded topic'
 [ $keyboard = 1 ] || wait_logged 60 sim_operator 'task:'
 python -m mi_control.session_tool resume
 if [ $keyboard = 1 ]; then

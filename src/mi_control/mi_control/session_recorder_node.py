@@ -8,6 +8,7 @@ crash safety.
 """
 from datetime import datetime, timezone
 import sys
+import time
 
 from rclpy.clock import Clock, ClockType
 from rclpy.node import Node
@@ -23,6 +24,8 @@ NODE_NAME = 'session_recorder'
 # Queue depth of every recorded topic: a burst while a chunk is compressed must not drop
 # messages (a best-effort writer does not resend them).
 RECORD_DEPTH = 1000
+# Wall seconds between reports of topics still without a publisher at start.
+READY_REPORT = 10.0
 
 PARAMS = (
     Param('bag_dir', str, 'Folder the bag folder is created in.'),
@@ -31,6 +34,8 @@ PARAMS = (
     Param('split_seconds', float, 'Close a bag file and start the next after this much log '
           'time (s); a kill loses at most the open file\'s last chunk.', 1.0, 3600.0),
     Param('chunk_kb', int, 'MCAP chunk size (KiB).', 1, 65536),
+    Param('ready_topics', list, 'Recorded topics that must have a matched publisher before '
+          'the recorder logs that it is ready (scripts start simulated time after that).'),
     Param('status_period', float, 'Wall seconds between status lines; 0 disables them.',
           0.0, 3600.0),
 )
@@ -50,15 +55,43 @@ class SessionRecorderNode(Node):
         topics = {t: TOPICS[t] for t in p['topics']}
         self.bag = BagWriter(p['bag_dir'], name, topics, p['split_seconds'],
                              p['chunk_kb'] * 1024)
+        unrecorded = [t for t in p['ready_topics'] if t not in topics]
+        if unrecorded:
+            raise ParameterError(f"parameter 'ready_topics': {unrecorded} are not recorded; "
+                                 f"expected some of the 'topics' parameter")
         self._early = []
-        for topic, (type_name, kind) in topics.items():
-            self.create_subscription(message_class(type_name), topic,
-                                     lambda data, t=topic: self._on_message(t, data),
-                                     qos_profile(kind, RECORD_DEPTH), raw=True)
+        self._subs = {topic: self.create_subscription(
+            message_class(type_name), topic, lambda data, t=topic: self._on_message(t, data),
+            qos_profile(kind, RECORD_DEPTH), raw=True)
+            for topic, (type_name, kind) in topics.items()}
+        self._ready_topics = p['ready_topics']
+        self._waiting_since, self._next_report = time.monotonic(), READY_REPORT
+        self._ready_timer = self.create_timer(0.1, self._check_ready,
+                                              clock=Clock(clock_type=ClockType.STEADY_TIME))
         if p['status_period'] > 0:
             self.create_timer(p['status_period'], self._status,
                               clock=Clock(clock_type=ClockType.STEADY_TIME))
         self.get_logger().info(f'recording {len(topics)} topics into {self.bag.directory}')
+
+    def unmatched(self):
+        """Recorded topics whose publishers are not all matched yet: every ready topic
+        needs one, every other topic as many as the graph shows."""
+        return sorted(t for t, sub in self._subs.items()
+                      if sub.get_publisher_count() < max(int(t in self._ready_topics),
+                                                         self.count_publishers(t)))
+
+    def _check_ready(self):
+        # A publisher matched late loses what it published before (reliable volatile
+        # topics are not resent): the session starts only once every one is matched.
+        missing = self.unmatched()
+        waited = time.monotonic() - self._waiting_since
+        if not missing:
+            self._ready_timer.cancel()
+            self.get_logger().info(f'publishers matched on every recorded topic after '
+                                   f'{waited:.1f} s: ready')
+        elif waited >= self._next_report:
+            self._next_report += READY_REPORT
+            self.get_logger().warning(f'still waiting for publishers on {missing}')
 
     def _on_message(self, topic, data):
         now = self.get_clock().now().nanoseconds

@@ -1,0 +1,45 @@
+"""The recorder reports ready only once every recorded topic's publishers are matched, so
+that a session started after that line loses nothing at its beginning."""
+import os
+import time
+
+from ros_harness import NodeProcess
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+READY = 'publishers matched on every recorded topic'
+
+
+def wait_output(node, text, timeout):
+    deadline = time.monotonic() + timeout
+    while text not in node.output():
+        assert node.proc.poll() is None, node.output()
+        assert time.monotonic() < deadline, f'no {text!r} in:\n{node.output()}'
+        time.sleep(0.1)
+
+
+def test_ready_waits_for_the_publishers(tmp_path):
+    recorder = NodeProcess('mi_control', 'session_recorder', {
+        'bag_dir': str(tmp_path), 'name': 'ready', 'use_sim_time': True,
+        'ready_topics': "['/clock', '/pose']"})
+    sim = None
+    try:
+        wait_output(recorder, 'recording', 20)
+        time.sleep(2.0)
+        assert READY not in recorder.output()
+        sim = NodeProcess('sim_bridge', 'husky_sim', {
+            'scenario': os.path.join(HERE, 'scenarios', 'facing_wall.yaml'),
+            'camera_enabled': False, 'start_paused': True})
+        wait_output(recorder, READY, 30)
+    finally:
+        if sim is not None:
+            assert sim.stop() == 0, sim.output()
+        assert recorder.stop() == 0, recorder.output()
+
+
+def test_a_ready_topic_that_is_not_recorded_is_refused(tmp_path):
+    recorder = NodeProcess('mi_control', 'session_recorder', {
+        'bag_dir': str(tmp_path), 'name': 'refused', 'topics': "['/clock']",
+        'ready_topics': "['/pose']"})
+    assert recorder.wait(timeout=30) == 1
+    assert "parameter 'ready_topics'" in recorder.output()
+    assert "['/pose'] are not recorded" in recorder.output()
