@@ -10,7 +10,6 @@ import sys
 from geometry_msgs.msg import Twist
 from rclpy.duration import Duration
 from rclpy.node import Node
-from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
 from sim_bridge.node_runner import run_node
 from sim_bridge.param_spec import Param
 from sim_bridge.ros_convert import now_seconds
@@ -19,6 +18,7 @@ from std_msgs.msg import Bool, Int8
 
 from .mi_core import LOA
 from .mixer import ControlMixer, Source
+from .ros_qos import topic_qos
 
 NODE_NAME = 'control_mixer'
 
@@ -49,19 +49,16 @@ class ControlMixerNode(Node):
         self.mixer = ControlMixer((Source('teleop', LOA.TELEOP, timeout),
                                    Source('nav', LOA.AUTONOMY, timeout)),
                                   LOA(p['initial_loa']), p['max_linear'], p['max_angular'])
-        command_qos = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE)
-        latched = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE,
-                             durability=DurabilityPolicy.TRANSIENT_LOCAL)
-        self.pub_cmd = self.create_publisher(Twist, 'cmd_vel', command_qos)
-        self.pub_loa = self.create_publisher(Int8, 'mi/loa', latched)
-        self.create_subscription(Twist, 'teleop/cmd_vel',
-                                 lambda m: self._on_command('teleop', m), command_qos)
-        self.create_subscription(Twist, 'nav/cmd_vel',
-                                 lambda m: self._on_command('nav', m), command_qos)
+        self.pub_cmd = self.create_publisher(Twist, 'cmd_vel', topic_qos('cmd_vel'))
+        self.pub_loa = self.create_publisher(Int8, 'mi/loa', topic_qos('mi/loa'))
+        for source in ('teleop', 'nav'):
+            self.create_subscription(Twist, f'{source}/cmd_vel',
+                                     lambda m, s=source: self._on_command(s, m),
+                                     topic_qos(f'{source}/cmd_vel'))
         self.create_subscription(Int8, 'mi/loa_request', self._on_request,
-                                 QoSProfile(depth=10, reliability=ReliabilityPolicy.RELIABLE))
+                                 topic_qos('mi/loa_request'))
         self.create_subscription(Bool, 'mi/loa_change', self._on_change,
-                                 QoSProfile(depth=10, reliability=ReliabilityPolicy.RELIABLE))
+                                 topic_qos('mi/loa_change'))
         self.create_timer(1.0 / p['deadman_rate'], self._on_tick)
         self.pub_loa.publish(Int8(data=int(self.mixer.loa)))
         self.get_logger().info(f'LOA {self.mixer.loa.name} at start')

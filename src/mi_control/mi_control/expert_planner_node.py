@@ -12,8 +12,6 @@ from geometry_msgs.msg import PoseStamped, Twist
 from intent_inference.distance_field import FieldConfig, MapUnusable, PlanningGrid
 from nav_msgs.msg import OccupancyGrid, Path
 from rclpy.node import Node
-from rclpy.qos import DurabilityPolicy, QoSProfile, qos_profile_sensor_data, \
-    ReliabilityPolicy
 from sim_bridge.node_runner import run_node
 from sim_bridge.param_spec import Param, ParameterError
 from sim_bridge.paths import resolve_config_path
@@ -23,6 +21,7 @@ from sim_bridge.ros_params import declare_parameters
 from sim_bridge.scenario import load_scenario
 
 from .planning import ExpertPlanner, PursuitParams
+from .ros_qos import topic_qos
 
 NODE_NAME = 'expert_planner'
 
@@ -93,15 +92,13 @@ class ExpertPlannerNode(Node):
         self.planner = None
         self._pose = None
         self._next_path = -math.inf
-        latched = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE,
-                             durability=DurabilityPolicy.TRANSIENT_LOCAL)
-        self.pub_cmd = self.create_publisher(
-            Twist, 'expert/cmd_vel', QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE))
-        self.pub_path = self.create_publisher(Path, 'expert/path', latched)
-        self.create_subscription(OccupancyGrid, 'map', self._on_map, latched)
-        self.create_subscription(PoseStamped, 'pose', self._on_pose, qos_profile_sensor_data)
+        self.pub_cmd = self.create_publisher(Twist, 'expert/cmd_vel', topic_qos('expert/cmd_vel'))
+        self.pub_path = self.create_publisher(Path, 'expert/path', topic_qos('expert/path'))
+        self.create_subscription(OccupancyGrid, 'map', self._on_map, topic_qos('map'))
+        self.create_subscription(PoseStamped, 'pose', self._on_pose, topic_qos('pose'))
         if p['target_source'] == 'intent':
-            self.create_subscription(PoseStamped, 'intent/goal_pose', self._on_target, latched)
+            self.create_subscription(PoseStamped, 'intent/goal_pose', self._on_target,
+                                     topic_qos('intent/goal_pose'))
         self.create_timer(1.0 / p['rate'], self._on_tick)
         self.get_logger().info(
             f"target: {'the intent filter' if self.target is None else p['fixed_goal']}; "

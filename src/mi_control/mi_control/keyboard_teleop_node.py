@@ -14,7 +14,6 @@ import tty
 from geometry_msgs.msg import PointStamped, PoseArray, Twist
 from rclpy.clock import Clock, ClockType
 from rclpy.node import Node
-from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
 from sim_bridge.node_runner import run_node
 from sim_bridge.param_spec import Param
 from sim_bridge.paths import resolve_config_path
@@ -23,6 +22,7 @@ from sim_bridge.scenario import load_scenario
 from std_msgs.msg import Int8, String
 
 from .keyboard import HELP, KeyMap, split_keys
+from .ros_qos import operator_publishers, topic_qos
 
 NODE_NAME = 'keyboard_teleop'
 
@@ -59,16 +59,12 @@ class KeyboardTeleopNode(Node):
         self._held_until = 0.0
         self._saved = termios.tcgetattr(self.stream.fileno())
         tty.setcbreak(self.stream.fileno())
-        latched = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE,
-                             durability=DurabilityPolicy.TRANSIENT_LOCAL)
-        reliable = QoSProfile(depth=10, reliability=ReliabilityPolicy.RELIABLE)
-        self.pub_cmd = self.create_publisher(
-            Twist, 'teleop/cmd_vel', QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE))
-        self.pub_click = self.create_publisher(PointStamped, 'clicked_point', reliable)
-        self.pub_loa = self.create_publisher(Int8, 'mi/loa_request', reliable)
+        self.pub_cmd, self.pub_click, self.pub_loa = operator_publishers(self)
         if not self.goals:
-            self.create_subscription(PoseArray, 'intent/goals', self._on_goals, latched)
-            self.create_subscription(String, 'intent/goal_names', self._on_names, latched)
+            self.create_subscription(PoseArray, 'intent/goals', self._on_goals,
+                                     topic_qos('intent/goals'))
+            self.create_subscription(String, 'intent/goal_names', self._on_names,
+                                     topic_qos('intent/goal_names'))
         self.create_timer(1.0 / p['rate'], self._on_tick,
                           clock=Clock(clock_type=ClockType.STEADY_TIME))
         self._say(HELP)

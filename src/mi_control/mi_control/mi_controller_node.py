@@ -13,8 +13,6 @@ import sys
 from geometry_msgs.msg import PoseStamped, Twist
 from nav_msgs.msg import Odometry, Path
 from rclpy.node import Node
-from rclpy.qos import DurabilityPolicy, QoSProfile, qos_profile_sensor_data, \
-    ReliabilityPolicy
 from sim_bridge.node_runner import run_node
 from sim_bridge.param_spec import Param
 from sim_bridge.ros_convert import now_seconds
@@ -22,6 +20,7 @@ from sim_bridge.ros_params import declare_parameters
 from std_msgs.msg import Bool, Float32MultiArray, Float64, Int8, Int32
 
 from .mi_core import build_controller, CONTROLLERS, LOA, TaskClassifier, TaskStatus
+from .ros_qos import topic_qos
 
 NODE_NAME = 'mi_controller'
 BEGUN_SPEED = 0.05    # m/s: the robot moving this fast means the task has begun
@@ -64,21 +63,15 @@ class MIControllerNode(Node):
         self._expert = self._odom = self._pose = None
         self._goal = None
         self._begun = False
-        reliable = QoSProfile(depth=10, reliability=ReliabilityPolicy.RELIABLE)
-        latched = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE,
-                             durability=DurabilityPolicy.TRANSIENT_LOCAL)
-        self.pub = {name: self.create_publisher(Float64, f'mi/{name}', reliable)
+        self.pub = {name: self.create_publisher(Float64, f'mi/{name}', topic_qos(f'mi/{name}'))
                     for name in ('error', 'error_ema', 'decision')}
-        self.pub_change = self.create_publisher(Bool, 'mi/loa_change', reliable)
-        self.create_subscription(Twist, 'expert/cmd_vel', self._on_expert,
-                                 QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE))
-        self.create_subscription(Odometry, 'odom', self._on_odom, qos_profile_sensor_data)
-        self.create_subscription(PoseStamped, 'pose', self._on_pose, qos_profile_sensor_data)
-        self.create_subscription(Path, 'expert/path', self._on_path, latched)
-        self.create_subscription(Int8, 'mi/loa', self._on_loa, latched)
-        self.create_subscription(Int32, 'intent/goal', self._on_goal, latched)
-        self.create_subscription(Float32MultiArray, 'intent/belief',
-                                 lambda m: self.tasks.belief(m.data), reliable)
+        self.pub_change = self.create_publisher(Bool, 'mi/loa_change', topic_qos('mi/loa_change'))
+        for msg_type, topic, callback in (
+                (Twist, 'expert/cmd_vel', self._on_expert), (Odometry, 'odom', self._on_odom),
+                (PoseStamped, 'pose', self._on_pose), (Path, 'expert/path', self._on_path),
+                (Int8, 'mi/loa', self._on_loa), (Int32, 'intent/goal', self._on_goal),
+                (Float32MultiArray, 'intent/belief', lambda m: self.tasks.belief(m.data))):
+            self.create_subscription(msg_type, topic, callback, topic_qos(topic))
         self.create_timer(1.0 / p['rate'], self._on_sample)
         self.get_logger().info(f"{p['controller']} controller, {p['rate']:g} Hz, hold-off "
                                f"{p['holdoff']:g} s")

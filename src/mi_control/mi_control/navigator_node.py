@@ -10,8 +10,6 @@ import sys
 from geometry_msgs.msg import PoseStamped, Twist
 from nav_msgs.msg import Path
 from rclpy.node import Node
-from rclpy.qos import DurabilityPolicy, QoSProfile, qos_profile_sensor_data, \
-    ReliabilityPolicy
 from sensor_msgs.msg import LaserScan
 from sim_bridge.node_runner import run_node
 from sim_bridge.param_spec import Param
@@ -21,6 +19,7 @@ from sim_bridge.ros_params import declare_parameters
 from .expert_planner_node import pursuit_params, PURSUIT_PARAMS
 from .planning import clear_of_points, clearance_ahead, lookahead_point, pursuit, \
     safe_speed, scan_points
+from .ros_qos import topic_qos
 
 NODE_NAME = 'navigator'
 
@@ -55,13 +54,10 @@ class NavigatorNode(Node):
         self._path = []
         self._pose = None
         self._scan = None
-        self.pub = self.create_publisher(
-            Twist, 'nav/cmd_vel', QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE))
-        latched = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE,
-                             durability=DurabilityPolicy.TRANSIENT_LOCAL)
-        self.create_subscription(Path, 'expert/path', self._on_path, latched)
-        self.create_subscription(PoseStamped, 'pose', self._on_pose, qos_profile_sensor_data)
-        self.create_subscription(LaserScan, 'scan', self._on_scan, qos_profile_sensor_data)
+        self.pub = self.create_publisher(Twist, 'nav/cmd_vel', topic_qos('nav/cmd_vel'))
+        self.create_subscription(Path, 'expert/path', self._on_path, topic_qos('expert/path'))
+        self.create_subscription(PoseStamped, 'pose', self._on_pose, topic_qos('pose'))
+        self.create_subscription(LaserScan, 'scan', self._on_scan, topic_qos('scan'))
         self.create_timer(1.0 / p['rate'], self._on_tick)
         self.get_logger().info(f"following /expert/path at up to {self._pursuit.v_max} m/s, "
                                f"stopping {p['stop_distance']} m from laser obstacles")

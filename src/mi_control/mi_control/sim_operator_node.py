@@ -13,8 +13,6 @@ from geometry_msgs.msg import PointStamped, PoseStamped, Twist
 from intent_inference.distance_field import FieldConfig, MapUnusable, PlanningGrid
 from nav_msgs.msg import OccupancyGrid
 from rclpy.node import Node
-from rclpy.qos import DurabilityPolicy, QoSProfile, qos_profile_sensor_data, \
-    ReliabilityPolicy
 from sim_bridge.node_runner import run_node
 from sim_bridge.param_spec import Param, ParameterError
 from sim_bridge.paths import resolve_config_path
@@ -24,6 +22,7 @@ from sim_bridge.scenario import load_scenario
 from std_msgs.msg import Int8, Int32
 
 from .operator import OperatorProfile, SimOperator
+from .ros_qos import operator_publishers, topic_qos
 
 NODE_NAME = 'sim_operator'
 PROFILES = ('expert', 'novice', 'distracted')
@@ -89,18 +88,13 @@ class SimOperatorNode(Node):
         self._done_at = None
         self._next_progress = 0.0
         self._true_goal = None
-        latched = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE,
-                             durability=DurabilityPolicy.TRANSIENT_LOCAL)
-        reliable = QoSProfile(depth=10, reliability=ReliabilityPolicy.RELIABLE)
-        self.pub_cmd = self.create_publisher(
-            Twist, 'teleop/cmd_vel', QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE))
-        self.pub_truth = self.create_publisher(Int32, 'operator/true_goal', latched)
-        self.pub_click = self.create_publisher(PointStamped, 'clicked_point', reliable)
-        self.pub_loa = self.create_publisher(Int8, 'mi/loa_request', reliable)
+        self.pub_cmd, self.pub_click, self.pub_loa = operator_publishers(self)
+        self.pub_truth = self.create_publisher(Int32, 'operator/true_goal',
+                                               topic_qos('operator/true_goal'))
         self._loa = 1
-        self.create_subscription(Int8, 'mi/loa', self._on_loa, latched)
-        self.create_subscription(OccupancyGrid, 'map', self._on_map, latched)
-        self.create_subscription(PoseStamped, 'pose', self._on_pose, qos_profile_sensor_data)
+        self.create_subscription(Int8, 'mi/loa', self._on_loa, topic_qos('mi/loa'))
+        self.create_subscription(OccupancyGrid, 'map', self._on_map, topic_qos('map'))
+        self.create_subscription(PoseStamped, 'pose', self._on_pose, topic_qos('pose'))
         self.create_timer(1.0 / p['rate'], self._on_step)
         self.get_logger().info(f"{p['profile']} operator (seed {p['seed']}) for scenario "
                                f'{self.scenario.name!r}')
