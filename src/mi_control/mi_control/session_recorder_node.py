@@ -73,7 +73,7 @@ class SessionRecorderNode(Node):
                               clock=Clock(clock_type=ClockType.STEADY_TIME))
         self.get_logger().info(f'recording {len(topics)} topics into {self.bag.directory}')
 
-    def unmatched(self):
+    def _unmatched(self):
         """Recorded topics whose publishers are not all matched yet: every ready topic
         needs one, every other topic as many as the graph shows."""
         return sorted(t for t, sub in self._subs.items()
@@ -83,7 +83,7 @@ class SessionRecorderNode(Node):
     def _check_ready(self):
         # A publisher matched late loses what it published before (reliable volatile
         # topics are not resent): the session starts only once every one is matched.
-        missing = self.unmatched()
+        missing = self._unmatched()
         waited = time.monotonic() - self._waiting_since
         if not missing:
             self._ready_timer.cancel()

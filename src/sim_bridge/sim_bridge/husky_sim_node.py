@@ -310,7 +310,8 @@ class HuskySimNode(Node):
                     f'/clock subscribers after {timeout:g} s')
                 return
             time.sleep(0.05)
-        self.get_logger().info(f'{wanted} /clock subscribers present: starting the clock')
+        if not stop.is_set():
+            self.get_logger().info(f'{wanted} /clock subscribers present: starting the clock')
 
     def _loop(self, stop):
         self._wait_for_graph(stop)
