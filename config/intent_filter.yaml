@@ -1,21 +1,29 @@
 # Defaults of the intent_filter node (intent_inference). Every parameter is described,
 # with its allowed range, in src/intent_inference/intent_inference/intent_filter_node.py.
-# -1 for a filter constant takes the profile's value (boir: the original code).
+# -1 for a filter constant takes the profile's value (progress: the default; boir: the
+# original code; thesis: the thesis text's weights).
 intent_filter:
   ros__parameters:
     scenario: config/scenarios/wall_and_boxes.yaml
     goals_file: ''
-    profile: boir
+    profile: progress
     likelihood: ''
+    angle_model: ''
     w_phi: -1.0
     w_l: -1.0
     l_norm: -1.0
     delta: -1.0
+    angle_speed: -1.0
+    beta: -1.0
+    near_radius: -1.0
+    near_weight: -1.0
+    evidence_period: -1.0
     click_radius: -1.0
     click_window: -1.0
     click_a: -1.0
     click_tb: -1.0
     floor: -1.0
+    click_latency: 0.2
     update_rate: -1.0
     path_model: geodesic
     robot_radius: 0.45

@@ -13,6 +13,7 @@
 #   --profile P         simulated operator: expert | novice | distracted (default novice)
 #   --seed N            seed of the operator and the simulator (default 1)
 #   --mi C              threshold | fuzzy | fuzzy_intent | off (default fuzzy_intent)
+#   --intent P          intent filter profile: progress | boir | thesis (default progress)
 #   --target T          intent | fixed: what the expert serves (default: intent with
 #                       fuzzy_intent or off, fixed otherwise)
 #   --fixed-goal NAME   goal served with --target fixed (default: the first leg's goal)
@@ -26,7 +27,8 @@
 #   --no-eval           record only
 set -euo pipefail
 root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
-scenario=s1b profile=novice seed=1 mi=fuzzy_intent target='' fixed_goal='' loa=1 rtf=''
+scenario=s1b profile=novice seed=1 mi=fuzzy_intent intent=progress target='' fixed_goal=''
+loa=1 rtf=''
 camera=true keyboard=0 name='' out=$root/sessions timeout=1800 evaluate=1
 while [ $# -gt 0 ]; do
   case $1 in
@@ -34,6 +36,7 @@ while [ $# -gt 0 ]; do
     --profile) profile=$2; shift 2 ;;
     --seed) seed=$2; shift 2 ;;
     --mi) mi=$2; shift 2 ;;
+    --intent) intent=$2; shift 2 ;;
     --target) target=$2; shift 2 ;;
     --fixed-goal) fixed_goal=$2; shift 2 ;;
     --loa) loa=$2; shift 2 ;;
@@ -44,12 +47,16 @@ while [ $# -gt 0 ]; do
     --out) out=$2; shift 2 ;;
     --timeout) timeout=$2; shift 2 ;;
     --no-eval) evaluate=0; shift ;;
-    -h|--help) sed -n '2,29p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
+    -h|--help) sed -n '2,30p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
     *) echo "run_session.sh: unknown option $1 (see --help)" >&2; exit 2 ;;
   esac
 done
 case $mi in threshold|fuzzy|fuzzy_intent|off) ;; *)
   echo "run_session.sh: --mi expects threshold, fuzzy, fuzzy_intent or off, got '$mi'" >&2
+  exit 2 ;;
+esac
+case $intent in progress|boir|thesis) ;; *)
+  echo "run_session.sh: --intent expects progress, boir or thesis, got '$intent'" >&2
   exit 2 ;;
 esac
 case $profile in expert|novice|distracted) ;; *)
@@ -86,7 +93,7 @@ log_dir=$session/logs quiet=1
 assigned=$(python -m mi_control.session_tool prepare "$scenario" "$seed" "$session" \
   name="$name" scenario="$scenario_name" \
   profile="$( [ $keyboard = 1 ] && echo human || echo "$profile")" seed="$seed" mi="$mi" \
-  target="$target" fixed_goal="$fixed_goal" initial_loa="$loa" real_time_factor="$rtf" \
+  intent_profile="$intent" target="$target" fixed_goal="$fixed_goal" initial_loa="$loa" real_time_factor="$rtf" \
   camera="$camera")
 fixed_goal=${fixed_goal:-$assigned}
 
@@ -100,7 +107,8 @@ echo "[session] $name: scenario $scenario_name, $( [ $keyboard = 1 ] && echo 'ke
 # The recorder first, so that it is listening when the others come up.
 start_node session_recorder mi_control session_recorder "${sim_time[@]}" -p "bag_dir:=$out" \
   -p "name:=$name"
-start_node intent_filter intent_inference intent_filter "${sim_time[@]}" -p "scenario:=$scenario"
+start_node intent_filter intent_inference intent_filter "${sim_time[@]}" -p "scenario:=$scenario" \
+  -p "profile:=$intent"
 if [ "$mi" != off ]; then
   start_node expert_planner mi_control expert_planner "${sim_time[@]}" -p "scenario:=$scenario" \
     -p "target_source:=$target" -p "fixed_goal:=$fixed_goal"

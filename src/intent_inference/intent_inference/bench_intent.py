@@ -2,11 +2,14 @@
 
 For N goals (3, 10, 100, 1000 by default) at random free places of the arena:
 - distance-field build time (total and per goal);
-- the filter step alone, the whole estimator update (field lookups, angles, filter) and
-  the node's /pose callback (message in, belief and goal out; markers off and on);
-- the baseline in the same run: per update, one shortest-path search per goal on the same
-  inflated planning grid (scipy's Dijkstra from the robot's cell), as the original called
-  move_base's planner once per goal per update.
+- the filter step alone and the whole estimator update (field lookups, angles, filter),
+  for the original's constants (boir) and the default progress profile (which also reads
+  the path direction of every goal), and the node's /pose callback (message in, belief and
+  goal out; markers off and on);
+- two baselines in the same run, on the same inflated planning grid with scipy's
+  Dijkstra: one search per goal per update, as the original called move_base's planner
+  once per goal per update; and the honest one, a single search from the robot's cell per
+  update, which gives all N path lengths at once.
 Medians and 99th percentiles. Run through ``scripts/bench_intent.sh``.
 """
 import argparse
@@ -139,21 +142,22 @@ def main(argv=None):
         fields = DistanceFields.build(grid, goals.xy, cfg, planning)
         build = time.perf_counter() - start
         positions = trajectory(planning, args.updates, rng)
-        filt = GoalFilter(goals.xy, make_params('boir'))
         obs = [(angle_observation(x, y, yaw, goals.xy), fields.lookup(x, y), 0.25 * k)
                for k, (x, y, yaw) in enumerate(positions)]
-        step = time_calls(filt.update, obs)
-        est = IntentEstimator(make_params('boir'), rate=50.0)
-        est.set_goals(goals)
-        est.set_paths(Paths(fields, 25.0), goals)
-        update = time_calls(est.pose, [(x, y, yaw, 0.02 * k)
-                                       for k, (x, y, yaw) in enumerate(positions)])
+        step, update = {}, {}
+        for profile in ('boir', 'progress'):
+            step[profile] = time_calls(GoalFilter(goals.xy, make_params(profile)).update, obs)
+            est = IntentEstimator(make_params(profile), rate=50.0)
+            est.set_goals(goals)
+            est.set_paths(Paths(fields, 25.0), goals)
+            update[profile] = time_calls(est.pose, [(x, y, yaw, 0.02 * k)
+                                                    for k, (x, y, yaw) in enumerate(positions)])
         paths = Paths(fields, 25.0)
         callback = node_callback_times(goals, paths, positions[:500], False)
         callback_markers = node_callback_times(goals, paths, positions[:200], True) \
             if n <= 100 else None
         goal_nodes = [planning.snap[planning.cell(x, y)] for x, y in goals.xy]
-        baseline = []
+        baseline, single = [], []
         budget_end = time.perf_counter() + args.baseline_seconds
         for x, y, _ in positions:
             robot = planning.snap[planning.cell(x, y)]
@@ -161,34 +165,48 @@ def main(argv=None):
             for goal in goal_nodes:
                 dijkstra(graph, indices=robot)[goal]
             baseline.append(time.perf_counter() - start)
+            start = time.perf_counter()
+            dijkstra(graph, indices=robot)[goal_nodes]
+            single.append(time.perf_counter() - start)
             if len(baseline) >= 3 and time.perf_counter() > budget_end:
                 break
-        row = dict(n=n, build=build, per_goal=build / n, step=statistics.median(step),
-                   update=statistics.median(update), update99=percentile(update, 99),
+        row = dict(n=n, build=build, per_goal=build / n,
+                   step=statistics.median(step['boir']),
+                   step_p=statistics.median(step['progress']),
+                   step_p99=percentile(step['progress'], 99),
+                   update=statistics.median(update['boir']),
+                   update_p=statistics.median(update['progress']),
+                   update_p99=percentile(update['progress'], 99),
                    cb=statistics.median(callback), cb99=percentile(callback, 99),
                    cbm=statistics.median(callback_markers) if callback_markers else None,
-                   base=statistics.median(baseline), base_runs=len(baseline))
+                   base=statistics.median(baseline), base_runs=len(baseline),
+                   single=statistics.median(single))
         rows.append(row)
-        print(f'  N={n}: fields {build:.2f} s, update {row["update"] * 1e6:.0f} us, baseline '
-              f'{row["base"] * 1e3:.1f} ms ({len(baseline)} updates)', flush=True)
+        print(f'  N={n}: fields {build:.2f} s, progress update {row["update_p"] * 1e6:.0f} us, '
+              f'baselines {row["base"] * 1e3:.1f} / {row["single"] * 1e3:.1f} ms '
+              f'({len(baseline)} updates)', flush=True)
     print()
-    print('| N | field build (s) | per goal (ms) | filter step (us) | update median / p99 (us) '
+    print('| N | field build (s) | per goal (ms) | filter step boir / progress median '
+          '(p99 progress) (us) | update boir / progress median (p99 progress) (us) '
           '| node callback median / p99 (us) | markers published too (us) '
-          '| baseline: planner per goal (ms/update) | speed-up |')
-    print('|---:|---:|---:|---:|---:|---:|---:|---:|---:|')
+          '| baseline: planner per goal (ms/update) | baseline: one search per update '
+          '(ms/update) | speed-up vs one search |')
+    print('|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|')
     for r in rows:
         markers = f'{r["cbm"] * 1e6:.0f}' if r['cbm'] is not None else '-'
         print(f'| {r["n"]} | {r["build"]:.2f} | {r["per_goal"] * 1e3:.1f} | '
-              f'{r["step"] * 1e6:.1f} | {r["update"] * 1e6:.0f} / {r["update99"] * 1e6:.0f} | '
-              f'{r["cb"] * 1e6:.0f} / {r["cb99"] * 1e6:.0f} | {markers} | '
-              f'{r["base"] * 1e3:.1f} (median of {r["base_runs"]}) | '
-              f'{r["base"] / r["update"]:.0f}x |')
+              f'{r["step"] * 1e6:.1f} / {r["step_p"] * 1e6:.1f} ({r["step_p99"] * 1e6:.1f}) | '
+              f'{r["update"] * 1e6:.0f} / {r["update_p"] * 1e6:.0f} '
+              f'({r["update_p99"] * 1e6:.0f}) | {r["cb"] * 1e6:.0f} / {r["cb99"] * 1e6:.0f} | '
+              f'{markers} | {r["base"] * 1e3:.1f} (median of {r["base_runs"]}) | '
+              f'{r["single"] * 1e3:.1f} | {r["single"] / r["update_p"]:.0f}x |')
     print()
     print('Robot path: 1 m/s through free space, one update per 2 cm. Update: field lookups + '
-          'angles + filter step (IntentEstimator.pose). Node callback: PoseStamped in, belief '
-          '(and goal on change) published; markers are published at marker_rate (2 Hz by '
-          'default), their cost is the column beside. Baseline: N Dijkstra searches on the '
-          'same graph per update (no early exit; an A* with early exit would do about half).')
+          'angles + filter step (IntentEstimator.pose; progress also reads each goal\'s '
+          'path direction). Node callback (default profile): PoseStamped in, belief (and '
+          'goal on change) published; markers are published at marker_rate (2 Hz by '
+          'default), their cost is the column beside. Baselines: Dijkstra on the same '
+          'graph, no early exit (an A* with early exit would do about half).')
     return 0
 
 

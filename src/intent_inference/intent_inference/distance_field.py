@@ -202,6 +202,40 @@ class DistanceFields:
         row, col = self.planning.cell(x, y)
         return self._values[self.planning.snap[row, col]].astype(np.float64)
 
+    def bearings(self, x, y):
+        """Direction (rad, map frame) of the shortest path to each goal from (x, y): the
+        descent of each goal's field at the nearest free cell (central differences, one-
+        sided beside an obstacle), or the straight line where the field gives none (at a
+        goal, or where it cannot be reached)."""
+        pl = self.planning
+        row, col = pl.snapped_cell(x, y)
+        h, w = pl.shape
+        unreachable = self.cfg.unreachable_length
+
+        def at(r, c):
+            if 0 <= r < h and 0 <= c < w and pl.free[r, c]:
+                value = self._values[pl.index[r, c]].astype(np.float64)
+                return np.where(value < unreachable, value, np.nan)
+            return None
+
+        centre = at(row, col)
+        slopes = []
+        for (r0, c0), (r1, c1) in (((row, col - 1), (row, col + 1)),
+                                   ((row - 1, col), (row + 1, col))):
+            low, high = at(r0, c0), at(r1, c1)
+            if low is not None and high is not None:
+                slopes.append((high - low) / (2 * pl.resolution))
+            elif high is not None:
+                slopes.append((high - centre) / pl.resolution)
+            elif low is not None:
+                slopes.append((centre - low) / pl.resolution)
+            else:
+                slopes.append(np.zeros(self.n))
+        gx, gy = slopes
+        straight = np.arctan2(self.goals[:, 1] - y, self.goals[:, 0] - x)
+        usable = np.isfinite(gx) & np.isfinite(gy) & (np.hypot(gx, gy) > 0.5)
+        return np.where(usable, np.arctan2(-gy, -gx), straight)
+
     def field(self, i):
         """Goal i's field as a 2-D array over the planning grid (inf where blocked)."""
         out = np.full(self.planning.shape, np.inf)
@@ -223,3 +257,7 @@ class EuclideanPaths:
 
     def lookup(self, x, y):
         return np.hypot(self.goals[:, 0] - x, self.goals[:, 1] - y)
+
+    def bearings(self, x, y):
+        """Direction (rad) of the straight line from (x, y) to each goal."""
+        return np.arctan2(self.goals[:, 1] - y, self.goals[:, 0] - x)

@@ -1,10 +1,20 @@
-"""Intent inference over a stream of poses and clicks, driven by their time stamps.
+"""Intent inference over a stream of poses, clicks and LOA changes, driven by time stamps.
 
 :class:`IntentEstimator` is what the intent_filter node runs and what the offline
 evaluator re-runs on a recorded session: the same messages give the same beliefs. Updates
-happen at the first pose of each update period (at the pose's stamp). A click counts from
-its own stamp and joins the filter at the first update stamped after it, so that a click
-and a pose taken at the same instant are combined the same way whichever arrives first.
+happen at the first pose of each update period (at the pose's stamp).
+
+A click counts from its own stamp and joins the first update stamped more than
+``click_latency`` after it, so that a click and the poses around it give the same belief
+whichever arrives first (a click later than that is applied at the next update and
+counted as ``click_late``). A click stamped 0, or more than ``CLICK_MAX_SKEW`` away from
+the poses' time (a wall-clock tool against simulated time), is clamped to the poses' time
+with a count (``click_stamp_clamped``), never queued for a time that will not come.
+
+While autonomy drives (LOA 2) the robot's motion says nothing about the operator's goal:
+those updates hold the belief (no transition, no pose evidence; clicks still apply), and
+the progress term restarts from where the operator takes over. An LOA change takes effect
+at the updates stamped after the later of its arrival time and the last pose's stamp.
 No rclpy here.
 """
 from collections import Counter
@@ -14,9 +24,13 @@ import math
 import numpy as np
 
 from .distance_field import DistanceFields, EuclideanPaths, FieldConfig, PlanningGrid
-from .filter import angle_observation, FilterParams, GoalFilter, PROFILES, select_goal
+from .filter import angle_observation, FilterParams, GoalFilter, heading_error, PROFILES, \
+    select_goal
 
 PATH_MODELS = ('geodesic', 'euclidean')
+AUTONOMY = 2                 # /mi/loa: autonomy drives
+CLICK_MAX_SKEW = 1.0         # s: a click stamped further than this from the poses' time
+MAX_PENDING_CLICKS = 100     # clicks waiting for their update; the oldest goes beyond
 # A pose this much older than the last one means the clock was reset (a new simulation,
 # a replay started again): the filter restarts instead of discarding everything.
 TIME_JUMP = 1.0
@@ -76,37 +90,52 @@ class Update:
     belief: np.ndarray
     estimate: int
     path_lengths: np.ndarray
+    held: bool = False
 
 
 class IntentEstimator:
-    """The goal filter fed from time-stamped poses and clicks.
+    """The goal filter fed from time-stamped poses, clicks and LOA changes.
 
     The filter runs once goals and their path model are both set (:meth:`set_goals`,
     :meth:`set_paths`); ``started`` is then the stamp of its first update. Input that
     cannot be used is counted in ``rejected`` by reason (and passed to ``on_reject(reason,
-    count)`` when given), never raised.
+    count)`` when given), never raised; input used after an adjustment (a clamped stamp, a
+    late click) is counted in ``adjusted``.
     """
 
-    def __init__(self, params=None, rate=None, on_reject=None):
+    def __init__(self, params=None, rate=None, on_reject=None, click_latency=0.2):
         self.params = params or FilterParams()
         self.rate = rate if rate is not None else self.params.rate
         if not (math.isfinite(self.rate) and 0 < self.rate <= 1000):
             raise ValueError(f'update rate must be in (0, 1000] Hz, got {self.rate}')
+        if not (math.isfinite(click_latency) and 0 <= click_latency <= CLICK_MAX_SKEW):
+            raise ValueError(f'click_latency must be in [0, {CLICK_MAX_SKEW}] s, got '
+                             f'{click_latency}')
         self.period = 1.0 / self.rate
+        self.click_latency = float(click_latency)
         self.goals = None
         self.paths = None
         self.filter = None
         self.started = None
         self.rejected = Counter()
+        self.adjusted = Counter()
         self.on_reject = on_reject
         self._next_due = None
         self._last_t = None
+        self._last_update_t = None
         self._clicks = []
+        self._loa = [(-math.inf, None)]
+        self._held = False
         self.last_update = None
 
     @property
     def running(self):
         return self.filter is not None
+
+    @property
+    def now(self):
+        """The poses' time: the stamp of the last pose taken (None before any)."""
+        return self._last_t
 
     def set_goals(self, goals):
         """Replace the goal set (a GoalSet); the filter waits for matching paths."""
@@ -132,6 +161,7 @@ class IntentEstimator:
         self.started = None
         self._clicks = []
         self._next_due = None
+        self._last_update_t = None
         self.last_update = None
 
     def reject(self, reason):
@@ -146,6 +176,24 @@ class IntentEstimator:
         self.started = t
         self._next_due = t
 
+    def loa(self, level, t):
+        """The level of autonomy became ``level`` at time ``t`` (its arrival, on the poses'
+        clock); updates stamped after the later of ``t`` and the last pose's stamp see it."""
+        if not math.isfinite(t):
+            self.reject('loa_non_finite')
+            return
+        if self._last_t is not None:
+            t = max(t, self._last_t)
+        if self._loa[-1][0] > t:
+            t = self._loa[-1][0]
+        self._loa.append((t, int(level)))
+
+    def _loa_at(self, t):
+        """The LOA in effect for an update stamped ``t``; drops entries no longer needed."""
+        while len(self._loa) > 1 and self._loa[1][0] < t:
+            self._loa.pop(0)
+        return self._loa[0][1]
+
     def click(self, x, y, stamp, frame_ok=True):
         """A click at (x, y) stamped ``stamp`` (0: now); returns (goal index, None) or
         (None, reason), the reason also counted in ``rejected``."""
@@ -158,12 +206,27 @@ class IntentEstimator:
         else:
             chosen = select_goal(x, y, self.goals.xy, self.filter.params.click_radius)
             if chosen is not None:
-                t = stamp if stamp > 0 else (self._last_t or 0.0)
-                self._clicks.append((t, x, y))
+                self._clicks.append((self._click_time(stamp), x, y))
+                if len(self._clicks) > MAX_PENDING_CLICKS:
+                    self._clicks.sort()
+                    del self._clicks[0]
+                    self.adjusted['click_queue_full'] += 1
                 return chosen, None
             reason = 'click_far_from_goals'
         self.reject(reason)
         return None, reason
+
+    def _click_time(self, stamp):
+        """The time a click counts from: its stamp, or the poses' time if the stamp is 0 or
+        too far from it (another clock), or if its update has already gone by (late)."""
+        now = self._last_t
+        if stamp <= 0 or abs(stamp - now) > CLICK_MAX_SKEW:
+            self.adjusted['click_stamp_clamped'] += 1
+            return now
+        if self._last_update_t is not None and stamp + self.click_latency < \
+                self._last_update_t:
+            self.adjusted['click_late'] += 1
+        return stamp
 
     def pose(self, x, y, yaw, t):
         """A pose stamped ``t``; returns an :class:`Update` when one falls due, else None."""
@@ -174,6 +237,8 @@ class IntentEstimator:
             if t < self._last_t - TIME_JUMP:
                 self.reject('time_jump_back')
                 self._last_t = t
+                self._loa = self._loa[-1:]
+                self._loa[0] = (-math.inf, self._loa[0][1])
                 if self.filter is not None:
                     self._stop()
             else:
@@ -188,16 +253,29 @@ class IntentEstimator:
             return None
         if self.filter is None:
             self._start(t)
+        held = self._loa_at(t) == AUTONOMY
+        if self._held and not held:
+            self.filter.restart_progress(self.paths.model.lookup(x, y))
+        self._held = held
         if t < self._next_due - 1e-9:
             return None
         self._next_due += self.period
         if self._next_due <= t:
             self._next_due = t + self.period
-        for click in sorted(c for c in self._clicks if c[0] < t):
+        due = [c for c in self._clicks if c[0] + self.click_latency < t]
+        for click in sorted(due):
             self.filter.click(click[1], click[2], click[0])
-        self._clicks = [c for c in self._clicks if c[0] >= t]
+        self._clicks = [c for c in self._clicks if c[0] + self.click_latency >= t]
         lengths = self.paths.model.lookup(x, y)
-        phi = angle_observation(x, y, yaw, self.goals.xy)
-        belief = self.filter.update(phi, lengths, t)
-        self.last_update = Update(t, x, y, yaw, belief, self.filter.estimate, lengths)
+        if self.filter.params.angle_model == 'path':
+            phi = heading_error(self.paths.model.bearings(x, y), yaw)
+        else:
+            phi = angle_observation(x, y, yaw, self.goals.xy)
+        previous = self.last_update
+        speed = None
+        if previous is not None and t > previous.t:
+            speed = math.hypot(x - previous.x, y - previous.y) / (t - previous.t)
+        belief = self.filter.update(phi, lengths, t, held=held, speed=speed)
+        self._last_update_t = t
+        self.last_update = Update(t, x, y, yaw, belief, self.filter.estimate, lengths, held)
         return self.last_update

@@ -10,17 +10,44 @@ import math
 import numpy as np
 
 LIKELIHOODS = ('product', 'mixture')
+ANGLE_MODELS = ('straight', 'path')
+# s: a longer gap between two updates weighs as this long; a pose stream that stalls must
+# not turn one observation into a flood of evidence.
+MAX_GAP = 1.0
 
 
 @dataclass(frozen=True)
 class FilterParams:
-    """Every constant of the filter. Defaults are the original code's (profile ``boir``)."""
+    """Every constant of the filter. Defaults are the original code's (profile ``boir``).
+
+    The product likelihood multiplies, per goal: the angle term ``exp(-(phi/pi)/w_phi)``
+    (``angle_model`` ``straight``: the angle to the goal, as the original; ``path``: to
+    the first step of the shortest path), weighed by ``min(1, speed / angle_speed)`` when
+    ``angle_speed`` > 0, since the heading of a robot that stands still (an operator
+    looking around) says little about where it is going; the length term
+    ``exp(-(L/L_norm)/w_L)`` (the original's, which favours the nearest goal; ``w_l`` 0
+    leaves it out); the progress term ``exp(beta * (L(x_prev) - L(x_now)))``, the
+    maximum-entropy cost-to-go model (Dragan & Srinivasa 2012), which favours the goals
+    the operator gets closer to; and the proximity term
+    ``exp(near_weight * max(0, 1 - L/near_radius))``, which only acts within
+    ``near_radius`` metres of a goal. With ``evidence_period`` > 0 the angle, length,
+    proximity and click terms and the transition are rates: an update ``dt`` seconds after
+    the last weighs ``dt / evidence_period`` periods, so the belief does not depend on the
+    update rate (the progress term needs no such scaling: it sums to ``beta * (L(start) -
+    L(now))`` at any rate). 0 weighs every update as one period, as the original.
+    """
 
     w_phi: float = 0.6
     w_l: float = 0.4
     l_norm: float = 25.0
     delta: float = 0.2
     likelihood: str = 'product'
+    angle_model: str = 'straight'
+    angle_speed: float = 0.0
+    beta: float = 0.0
+    near_radius: float = 0.0
+    near_weight: float = 0.0
+    evidence_period: float = 0.0
     click_radius: float = 4.0
     click_window: float = 10.0
     click_a: float = 0.95
@@ -29,19 +56,25 @@ class FilterParams:
     rate: float = 4.0
 
     def __post_init__(self):
+        choices = {'likelihood': LIKELIHOODS, 'angle_model': ANGLE_MODELS}
         for f in fields(self):
             value = getattr(self, f.name)
-            if f.name == 'likelihood':
-                if value not in LIKELIHOODS:
-                    raise ValueError(f'likelihood must be one of {LIKELIHOODS}, got {value!r}')
+            if f.name in choices:
+                if value not in choices[f.name]:
+                    raise ValueError(f'{f.name} must be one of {choices[f.name]}, got '
+                                     f'{value!r}')
                 continue
             if isinstance(value, bool) or not isinstance(value, (int, float)) \
                     or not math.isfinite(value):
                 raise ValueError(f'{f.name} must be a finite number, got {value!r}')
-        positive = ('w_phi', 'w_l', 'l_norm', 'click_radius', 'click_window', 'rate')
+        positive = ('w_phi', 'l_norm', 'click_radius', 'click_window', 'rate')
         for name in positive:
             if getattr(self, name) <= 0:
                 raise ValueError(f'{name} must be positive, got {getattr(self, name)}')
+        for name in ('w_l', 'angle_speed', 'beta', 'near_radius', 'near_weight',
+                     'evidence_period'):
+            if getattr(self, name) < 0:
+                raise ValueError(f'{name} must be >= 0, got {getattr(self, name)}')
         if not 0 <= self.delta < 1:
             raise ValueError(f'delta must be in [0, 1), got {self.delta}')
         if not 0 <= self.click_tb <= self.click_a <= 1:
@@ -49,6 +82,9 @@ class FilterParams:
                              f'{self.click_tb} and {self.click_a}')
         if not 0 <= self.floor < 1e-2:
             raise ValueError(f'floor must be in [0, 0.01), got {self.floor}')
+        if self.likelihood == 'mixture' and (self.beta > 0 or self.near_weight > 0):
+            raise ValueError("the progress and proximity terms combine as a product: "
+                             "likelihood 'mixture' needs beta 0 and near_weight 0")
 
     def with_overrides(self, **overrides):
         """A copy with some constants replaced (unknown names raise TypeError)."""
@@ -60,23 +96,54 @@ PROFILES = {
     'boir': FilterParams(),
     # The thesis text's weights.
     'thesis': FilterParams(w_phi=0.65, w_l=0.35),
+    # The default: progress toward a goal, not nearness (no length term), the angle to
+    # the path rather than through walls, heading evidence only while moving, a longer
+    # memory (Delta), rates per 0.25 s (the original's update period) so that 4 Hz and
+    # 20 Hz agree. Chosen by a grid search on the seeds 1-2 trials (reproduce.py).
+    'progress': FilterParams(w_phi=0.6, w_l=0.0, angle_model='path', angle_speed=0.2,
+                             beta=10.0, delta=0.02, evidence_period=0.25),
 }
 
 
 def angle_observation(x, y, yaw, goals):
     """phi_i: absolute angle between the heading and the direction to each goal, [0, pi]."""
     goals = np.asarray(goals, dtype=float)
-    bearing = np.arctan2(goals[:, 1] - y, goals[:, 0] - x)
-    return np.abs((bearing - yaw + np.pi) % (2 * np.pi) - np.pi)
+    return heading_error(np.arctan2(goals[:, 1] - y, goals[:, 0] - x), yaw)
+
+
+def heading_error(bearings, yaw):
+    """Absolute angle between the heading ``yaw`` and each bearing, in [0, pi]."""
+    return np.abs((np.asarray(bearings, dtype=float) - yaw + np.pi) % (2 * np.pi) - np.pi)
 
 
 def likelihood(phi, path_length, params):
-    """P(z | g_i) for every goal, from angles ``phi`` and path lengths."""
+    """P(z | g_i) of the angle and length terms for every goal (the original's form)."""
     a = np.asarray(phi, dtype=float) / np.pi
     b = np.asarray(path_length, dtype=float) / params.l_norm
     if params.likelihood == 'product':
-        return np.exp(-a / params.w_phi) * np.exp(-b / params.w_l)
+        return np.exp(-a / params.w_phi) * (np.exp(-b / params.w_l) if params.w_l else 1.0)
     return params.w_phi * np.exp(-a) + params.w_l * np.exp(-b)
+
+
+def log_likelihood(phi, path_length, previous, periods, params, speed=None):
+    """log P(z | g_i) of the product form, up to a constant shared by every goal.
+
+    The angle, length and proximity terms weigh ``periods`` evidence periods (the angle
+    term less at a ``speed`` below ``angle_speed``: not at all without a speed); the
+    progress term is ``beta * (previous - path_length)`` (none without a previous reading).
+    """
+    length = np.asarray(path_length, dtype=float)
+    heading = periods
+    if params.angle_speed > 0:
+        heading *= min(1.0, speed / params.angle_speed) if speed is not None else 0.0
+    out = -heading / params.w_phi * np.asarray(phi, dtype=float) / np.pi
+    if params.w_l > 0:
+        out -= periods / params.w_l * length / params.l_norm
+    if params.beta > 0 and previous is not None:
+        out += params.beta * (previous - length)
+    if params.near_radius > 0 and params.near_weight > 0:
+        out += periods * params.near_weight * np.maximum(0.0, 1.0 - length / params.near_radius)
+    return out
 
 
 def transition_matrix(n, delta):
@@ -90,12 +157,20 @@ def transition_matrix(n, delta):
     return t
 
 
-def predict(belief, delta):
-    """T @ belief in O(N), using the matrix's structure (same result as the product)."""
+def predict(belief, delta, periods=1.0):
+    """T^periods @ belief in O(N), using the matrix's structure.
+
+    T = lam I + (1 - lam) U with U the uniform mixing matrix and lam = 1 - N delta / (N - 1),
+    so T^k = lam^k I + (1 - lam^k) U also for a fractional k (lam clipped at 0: a delta
+    so large that one period overshoots uniform mixes fully).
+    """
     n = len(belief)
     if n == 1:
         return belief.copy()
-    return (1 - delta) * belief + delta / (n - 1) * (belief.sum() - belief)
+    if periods == 1.0:
+        return (1 - delta) * belief + delta / (n - 1) * (belief.sum() - belief)
+    keep = max(0.0, 1.0 - n * delta / (n - 1)) ** periods
+    return keep * belief + (1.0 - keep) * belief.sum() / n
 
 
 def select_goal(x, y, goals, radius):
@@ -129,7 +204,8 @@ class GoalFilter:
     """Belief over N goals, updated from observations and clicks.
 
     ``update`` takes each goal's angle and path length at time ``t`` (seconds); ``click``
-    records an explicit choice that weighs in for ``click_window`` seconds.
+    records an explicit choice that weighs in for ``click_window`` seconds. An update with
+    ``held=True`` (the operator is not driving) keeps the belief: only a click changes it.
     """
 
     def __init__(self, goals, params=None):
@@ -152,6 +228,8 @@ class GoalFilter:
         self.clicked = None
         self.t_click = None
         self.updates = 0
+        self._last_t = None
+        self._last_lengths = None
 
     @property
     def estimate(self):
@@ -167,8 +245,21 @@ class GoalFilter:
             self.clicked, self.t_click = chosen, float(t)
         return chosen
 
-    def update(self, phi, path_length, t):
-        """One recursive update; returns the new belief (a copy)."""
+    def restart_progress(self, path_length):
+        """Count progress from here on (the operator takes over where autonomy left off)."""
+        self._last_lengths = np.asarray(path_length, dtype=float)
+
+    def _periods(self, t):
+        """How many evidence periods this update stands for (1 per update without rates)."""
+        p = self.params
+        if p.evidence_period <= 0:
+            return 1.0
+        dt = 1.0 / p.rate if self._last_t is None else min(max(t - self._last_t, 0.0), MAX_GAP)
+        return dt / p.evidence_period
+
+    def update(self, phi, path_length, t, held=False, speed=None):
+        """One recursive update; returns the new belief (a copy). ``speed`` (m/s, since the
+        last update) weighs the angle term when ``angle_speed`` is set."""
         phi = np.asarray(phi, dtype=float)
         path_length = np.asarray(path_length, dtype=float)
         if phi.shape != (self.n,) or path_length.shape != (self.n,):
@@ -177,13 +268,28 @@ class GoalFilter:
         if not (np.isfinite(phi).all() and np.isfinite(path_length).all()):
             raise ValueError('angles and path lengths must be finite')
         p = self.params
-        posterior = likelihood(phi, path_length, p) * predict(self.belief, p.delta) * \
-            click_terms(self.n, self.clicked, self.t_click, t, p)
+        periods = self._periods(t)
+        clicks = click_terms(self.n, self.clicked, self.t_click, t, p)
+        if periods != 1.0:
+            clicks = clicks ** periods
+        if held:
+            prior, evidence = self.belief, np.ones(self.n)
+        else:
+            prior = predict(self.belief, p.delta, periods)
+            if p.likelihood == 'product':
+                log_lik = log_likelihood(phi, path_length, self._last_lengths, periods, p,
+                                         speed)
+                evidence = np.exp(log_lik - log_lik.max())
+            else:
+                evidence = likelihood(phi, path_length, p)
+        posterior = evidence * prior * clicks
         total = posterior.sum()
         if not total > 0:
             # Every term underflowed: keep the prediction rather than divide by zero.
-            posterior, total = predict(self.belief, p.delta), 1.0
+            posterior, total = prior.copy(), prior.sum()
         posterior = np.maximum(posterior / total, p.floor)
         self.belief = posterior / posterior.sum()
         self.updates += 1
+        self._last_t = float(t)
+        self._last_lengths = path_length
         return self.belief.copy()

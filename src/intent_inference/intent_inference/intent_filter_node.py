@@ -26,18 +26,21 @@ from sim_bridge.paths import resolve_config_path
 from sim_bridge.ros_convert import from_stamp, msg_to_occupancy, quaternion_to_yaw, \
     to_stamp, typed_array, yaw_to_quaternion
 from sim_bridge.ros_params import declare_parameters
-from std_msgs.msg import ColorRGBA, Float32MultiArray, Int32, MultiArrayDimension, String
+from std_msgs.msg import ColorRGBA, Float32MultiArray, Int32, Int8, MultiArrayDimension, \
+    String
 from visualization_msgs.msg import Marker, MarkerArray
 
 from .distance_field import FieldConfig
-from .estimator import build_paths, IntentEstimator, make_params, PATH_MODELS
-from .filter import LIKELIHOODS, PROFILES
+from .estimator import AUTONOMY, build_paths, CLICK_MAX_SKEW, IntentEstimator, make_params, \
+    PATH_MODELS
+from .filter import ANGLE_MODELS, LIKELIHOODS, PROFILES
 from .goals import GoalSet, GoalSetError, load_goals
 
 NODE_NAME = 'intent_filter'
 POSE_QUEUE = 1000
 FROM_PROFILE = -1.0
-_OVERRIDES = ('w_phi', 'w_l', 'l_norm', 'delta', 'click_radius', 'click_window', 'click_a',
+_OVERRIDES = ('w_phi', 'w_l', 'l_norm', 'delta', 'angle_speed', 'beta', 'near_radius',
+              'near_weight', 'evidence_period', 'click_radius', 'click_window', 'click_a',
               'click_tb', 'floor')
 _PROFILE_NOTE = ' -1 takes the profile\'s value.'
 
@@ -45,16 +48,33 @@ PARAMS = (
     Param('scenario', str, 'Scenario file whose goals to use (empty: goals_file).'),
     Param('goals_file', str, 'Goals YAML (goals: [{name, x, y}]) used when scenario is '
           'empty; may be set at run time (the belief resets).', read_only=False),
-    Param('profile', str, 'Named constants: boir (the original code) or thesis.',
+    Param('profile', str, 'Named constants: progress (progress toward each goal), boir (the '
+          'original code) or thesis (the thesis text\'s weights).',
           choices=tuple(sorted(PROFILES))),
     Param('likelihood', str, 'Likelihood form; empty takes the profile\'s.',
           choices=('',) + LIKELIHOODS),
+    Param('angle_model', str, 'Angle observation: straight (to the goal, the original) or '
+          'path (to the first step of the shortest path); empty takes the profile\'s.',
+          choices=('',) + ANGLE_MODELS),
     Param('w_phi', float, 'Weight of the angle observation.' + _PROFILE_NOTE, -1.0, 100.0),
-    Param('w_l', float, 'Weight of the path-length observation.' + _PROFILE_NOTE, -1.0,
-          100.0),
+    Param('w_l', float, 'Weight of the path-length term (larger is weaker; 0 leaves it out).'
+          + _PROFILE_NOTE, -1.0, 100.0),
     Param('l_norm', float, 'Path-length normaliser (m); 0: the map\'s free-space '
           'diameter.' + _PROFILE_NOTE, -1.0, 1e5),
-    Param('delta', float, 'Transition probability Delta.' + _PROFILE_NOTE, -1.0, 0.99),
+    Param('delta', float, 'Transition probability Delta (per evidence period).' +
+          _PROFILE_NOTE, -1.0, 0.99),
+    Param('angle_speed', float, 'The angle term weighs fully from this speed (m/s) and less '
+          'below it: a robot standing still (an operator looking around) says little; 0 '
+          'weighs it always (the original).' + _PROFILE_NOTE, -1.0, 10.0),
+    Param('beta', float, 'Progress evidence per metre of path-length progress (1/m; '
+          '0 leaves the progress term out).' + _PROFILE_NOTE, -1.0, 100.0),
+    Param('near_radius', float, 'Proximity evidence acts within this path length of a goal '
+          '(m; 0 leaves the proximity term out).' + _PROFILE_NOTE, -1.0, 1000.0),
+    Param('near_weight', float, 'Proximity log-evidence per evidence period at the goal '
+          '(0 leaves the proximity term out).' + _PROFILE_NOTE, -1.0, 100.0),
+    Param('evidence_period', float, 'Seconds one period of angle, proximity and click '
+          'evidence and of transition stands for (0: one update, the original; > 0 makes '
+          'the belief independent of the update rate).' + _PROFILE_NOTE, -1.0, 10.0),
     Param('click_radius', float, 'A click selects the nearest goal within this (m).'
           + _PROFILE_NOTE, -1.0, 1e4),
     Param('click_window', float, 'Seconds a click weighs in.' + _PROFILE_NOTE, -1.0, 3600.0),
@@ -62,6 +82,9 @@ PARAMS = (
     Param('click_tb', float, 'Click term at the end of the window (tB).' + _PROFILE_NOTE,
           -1.0, 1.0),
     Param('floor', float, 'Least belief any goal keeps.' + _PROFILE_NOTE, -1.0, 0.01),
+    Param('click_latency', float, 'A click joins the first update stamped more than this '
+          'after it (s), so that the order in which a click and the poses arrive does not '
+          'matter.', 0.0, CLICK_MAX_SKEW),
     Param('update_rate', float, 'Updates per second (of /pose time); at most the /pose '
           'rate.' + _PROFILE_NOTE, -1.0, 50.0),
     Param('path_model', str, 'geodesic (distance fields on the map) or euclidean (the '
@@ -80,14 +103,22 @@ PARAMS = (
 )
 
 
+_ADJUSTED = {
+    'click_stamp_clamped': 'stamp 0 or from another clock, counted from now',
+    'click_late': 'arrived after its update, counted from the next one',
+    'click_queue_full': 'too many clicks waiting, the oldest dropped',
+}
+
+
 def filter_settings(p):
     """(FilterParams, update rate, l_norm_auto) from the node's parameter values."""
     overrides = {name: p[name] for name in _OVERRIDES if p[name] != FROM_PROFILE}
     l_norm_auto = overrides.get('l_norm') == 0.0
     if l_norm_auto:
         del overrides['l_norm']
-    if p['likelihood']:
-        overrides['likelihood'] = p['likelihood']
+    for name in ('likelihood', 'angle_model'):
+        if p[name]:
+            overrides[name] = p[name]
     for name, value in overrides.items():
         if name != 'l_norm' and value < 0:
             raise ParameterError(f"parameter '{name}': {value} is not allowed; expected -1 "
@@ -121,7 +152,8 @@ class IntentFilterNode(Node):
         p = declare_parameters(self, PARAMS)
         self.params = p
         params, rate, self._l_norm_auto = filter_settings(p)
-        self.estimator = IntentEstimator(params, rate, on_reject=self._log_rejection)
+        self.estimator = IntentEstimator(params, rate, on_reject=self._log_rejection,
+                                         click_latency=p['click_latency'])
         self._field_cfg = FieldConfig(p['robot_radius'], p['unknown_blocked'],
                                       p['planning_resolution'], p['unreachable_length'])
         self._grid = None
@@ -133,6 +165,7 @@ class IntentFilterNode(Node):
         self._announced_start = None
         self._next_markers = -math.inf
         self._marker_cache = None
+        self._held = False
         self.updates = 0
 
         latched = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE,
@@ -153,6 +186,7 @@ class IntentFilterNode(Node):
         self.create_subscription(PointStamped, 'clicked_point', self._on_click, reliable)
         self.create_subscription(PoseStamped, 'goal_pose', self._on_goal_pose, reliable)
         self.create_subscription(PoseArray, 'intent/set_goals', self._on_set_goals, reliable)
+        self.create_subscription(Int8, 'mi/loa', self._on_loa, latched)
         self.add_on_set_parameters_callback(self._on_set_parameters)
         # Built path models are taken in on the executor's thread, on wall time, so that
         # they are ready before simulated time starts (and between poses).
@@ -222,12 +256,30 @@ class IntentFilterNode(Node):
         if update is not None:
             self._publish(update)
 
+    def _on_loa(self, msg):
+        now = self.get_clock().now().nanoseconds * 1e-9
+        self.estimator.loa(msg.data, now)
+        held = msg.data == AUTONOMY
+        if held != self._held:
+            self._held = held
+            self.get_logger().info('autonomy drives: belief held (clicks still count)' if held
+                                   else f'LOA {msg.data}: the operator\'s motion is evidence '
+                                   'again')
+
     def _click(self, x, y, header, what):
         frame_ok = header.frame_id == self.params['map_frame']
-        chosen, reason = self.estimator.click(x, y, from_stamp(header.stamp), frame_ok)
+        before = dict(self.estimator.adjusted)
+        stamp = from_stamp(header.stamp)
+        chosen, reason = self.estimator.click(x, y, stamp, frame_ok)
         if chosen is not None:
             self.get_logger().info(f'{what} at ({x:.2f}, {y:.2f}) selects goal '
                                    f'{self.estimator.goals.names[chosen]}')
+            for kind, count in self.estimator.adjusted.items():
+                if count != before.get(kind, 0):
+                    self.get_logger().warning(
+                        f'{what} stamped {stamp:.3f} s with the poses at '
+                        f'{self.estimator.now:.3f} s: {_ADJUSTED[kind]} ({kind}, {count} so '
+                        'far)')
         else:
             self.get_logger().warning(
                 f'{what} at ({x:.2f}, {y:.2f}) in frame {header.frame_id!r} rejected: {reason} '
@@ -372,7 +424,8 @@ class IntentFilterNode(Node):
         estimate = est.last_update.estimate if est.last_update else -1
         name = est.goals.names[estimate] if estimate >= 0 else 'none'
         self.get_logger().info(f'{self.updates} updates, estimate {name}, rejected '
-                               f'{dict(sorted(est.rejected.items()))}')
+                               f'{dict(sorted(est.rejected.items()))}, adjusted '
+                               f'{dict(sorted(est.adjusted.items()))}')
 
     def destroy_node(self):
         self._builder.shutdown(wait=False, cancel_futures=True)

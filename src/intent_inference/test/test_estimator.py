@@ -50,7 +50,9 @@ def test_click_accepted_rejected_and_counted():
     assert est.click(-1.0, 0.0, 0.1) == (None, 'click_far_from_goals')
     assert est.click(4.0, 3.0, 0.1, frame_ok=False) == (None, 'click_wrong_frame')
     assert est.click(4.0, 3.0, 0.1) == (0, None)
-    assert est.pose(0.0, 0.0, 0.0, 0.25).estimate == 0
+    # It joins the first update stamped more than click_latency (0.2 s) after it.
+    assert est.pose(0.0, 0.0, 0.0, 0.25).estimate == 1
+    assert est.pose(0.0, 0.0, 0.0, 0.5).estimate == 0
     assert est.rejected == {'click_before_start': 1, 'click_far_from_goals': 1,
                             'click_wrong_frame': 1}
 

@@ -8,7 +8,8 @@ import math
 import numpy as np
 
 from intent_inference.distance_field import FieldConfig
-from intent_inference.estimator import build_paths, IntentEstimator, make_params
+from intent_inference.estimator import build_paths, CLICK_MAX_SKEW, IntentEstimator, \
+    make_params
 from intent_inference.goals import GoalSet
 
 from . import metrics
@@ -28,22 +29,23 @@ class Variant:
     overrides: tuple = ()        # ((name, value), ...)
     robot_radius: float = 0.45
     l_norm_auto: bool = False
+    rate: float = None           # updates per second; None: the profile's
 
     @classmethod
     def parse(cls, text):
-        """'name:key=value,key=value' (keys: profile, path_model, robot_radius, l_norm_auto
-        or any filter constant)."""
+        """'name:key=value,key=value' (keys: profile, path_model, robot_radius, l_norm_auto,
+        rate or any filter constant)."""
         name, _, rest = text.partition(':')
         kwargs, overrides = {}, []
         for item in filter(None, rest.split(',')):
             key, _, value = item.partition('=')
             if key in ('profile', 'path_model'):
                 kwargs[key] = value
-            elif key == 'robot_radius':
+            elif key in ('robot_radius', 'rate'):
                 kwargs[key] = float(value)
             elif key == 'l_norm_auto':
                 kwargs[key] = value.lower() in ('1', 'true', 'yes')
-            elif key == 'likelihood':
+            elif key in ('likelihood', 'angle_model'):
                 overrides.append((key, value))
             else:
                 overrides.append((key, float(value)))
@@ -56,10 +58,15 @@ class Variant:
         parts += [f'{k} {v}' for k, v in self.overrides]
         if self.l_norm_auto:
             parts.append('L_norm auto')
+        if self.rate:
+            parts.append(f'{self.rate:g} Hz')
         return ', '.join(parts)
 
 
+# What the evaluator re-runs by default: the node's default profile first, then the
+# original's constants, the thesis text's, and the straight-line baseline.
 DEFAULT_VARIANTS = (
+    Variant('progress', profile='progress'),
     Variant('boir'),
     Variant('thesis', profile='thesis'),
     Variant('euclidean', path_model='euclidean'),
@@ -77,18 +84,18 @@ class IntentRun:
 
 
 def replay_intent(session, variant, rate=None, cache=None):
-    """Re-run the filter on the session's poses and clicks, starting where the live filter
-    started (each /intent/goals stamp). Returns an :class:`IntentRun`. ``cache`` (a dict)
-    shares path models between variants that need the same one."""
+    """Re-run the filter on the session's poses, clicks and LOA changes, starting where the
+    live filter started (each /intent/goals stamp). Returns an :class:`IntentRun`.
+    ``cache`` (a dict) shares path models between variants that need the same one."""
     if not session.goal_sets:
         raise ValueError(f'{session.path}: no /intent/goals in the bag (was the intent '
                          'filter running?)')
     params = make_params(variant.profile, **dict(variant.overrides))
-    est = IntentEstimator(params, rate)
+    est = IntentEstimator(params, rate or variant.rate)
     pending = list(session.goal_sets)
     current = None
     times, beliefs = [], []
-    for kind, _, payload in session.events:
+    for kind, t, payload in in_time_order(session.events, est.click_latency):
         if kind == 'pose':
             (stamp, x, y, yaw), frame = payload
             while pending and stamp >= pending[0][0]:
@@ -106,9 +113,32 @@ def replay_intent(session, variant, rate=None, cache=None):
         elif kind == 'click' and current is not None:
             x, y, stamp, frame = payload
             est.click(x, y, stamp, frame == 'map')
+        elif kind == 'loa':
+            est.loa(payload, t)
     beliefs = np.asarray(beliefs).reshape(len(times), -1)
     return IntentRun(current.names if current else (), np.asarray(times), beliefs,
                      np.argmax(beliefs, axis=1) if len(times) else np.zeros(0, dtype=int))
+
+
+def in_time_order(events, click_latency):
+    """The bag's events with each click moved before the pose that must see it, as the
+    live filter receives a click in time (a bag records messages in the recorder's arrival
+    order, which can put a click after that pose). Clicks whose stamps the filter clamps
+    (0, another clock) stay where they arrived."""
+    where = np.array([k for k, e in enumerate(events) if e[0] == 'pose'], dtype=int)
+    stamps = np.array([events[k][2][0][0] for k in where])
+    keyed = []
+    for k, event in enumerate(events):
+        key = k
+        if event[0] == 'click' and len(where):
+            stamp = event[2][2]
+            before = int(np.searchsorted(where, k)) - 1
+            if stamp > 0 and before >= 0 and abs(stamp - stamps[before]) <= CLICK_MAX_SKEW:
+                first = int(np.searchsorted(stamps, stamp + click_latency, side='right'))
+                if first < len(where) and where[first] < k:
+                    key = where[first] - 0.5
+        keyed.append((key, event))
+    return [e for _, e in sorted(keyed, key=lambda item: item[0])]
 
 
 def _paths(session, xy, path_model, robot_radius, l_norm_auto, l_norm, cache=None):
@@ -323,7 +353,7 @@ def evaluate(session, variants=DEFAULT_VARIANTS, mi_controller=None):
             runs[variant.name] = replay_intent(session, variant, cache=cache)
             report['intent'][variant.name] = {'config': variant.describe(),
                                               **intent_metrics(runs[variant.name], segs)}
-        reference = runs[variants[0].name]
+        reference, compared = _live_reference(session, variants, runs, cache)
         live = live_run(session, reference)
         runs['live'] = live
         report['intent']['live'] = {'config': 'as published by the live node',
@@ -331,7 +361,7 @@ def evaluate(session, variants=DEFAULT_VARIANTS, mi_controller=None):
         diff = np.abs(live.beliefs - reference.beliefs[:len(live.times)]) \
             if len(live.times) else np.zeros(1)
         report['live_vs_offline'] = {
-            'variant': variants[0].name, 'live_updates': len(session.live_beliefs),
+            'variant': compared, 'live_updates': len(session.live_beliefs),
             'offline_updates': int(len(reference.times)),
             'max_abs_difference': float(diff.max()) if diff.size else 0.0}
     report['mi'] = mi_metrics(session, cache=cache) if session.loa else {}
@@ -342,6 +372,19 @@ def evaluate(session, variants=DEFAULT_VARIANTS, mi_controller=None):
             'controller': controller, 'samples': len(samples),
             'switches_open_loop': int(sum(s.switch for s in samples))}
     return _plain(report), runs, segs
+
+
+def _live_reference(session, variants, runs, cache):
+    """The offline run of the live node's configuration (session.yaml's intent_profile;
+    the first variant when the session does not say) and its name."""
+    profile = session.info.get('intent_profile')
+    for variant in variants:
+        if profile is None or (variant.profile == profile and not variant.overrides
+                               and variant.path_model == 'geodesic' and not variant.rate
+                               and not variant.l_norm_auto):
+            return runs[variant.name], variant.name
+    variant = Variant(profile, profile=profile)
+    return replay_intent(session, variant, cache=cache), variant.name
 
 
 def _plain(value):

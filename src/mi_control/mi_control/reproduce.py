@@ -41,11 +41,24 @@ MI_SCENARIOS = {
     'm3_conflict_for_control': {'loa': 1},
 }
 CONTROLLERS = ('threshold', 'fuzzy', 'fuzzy_intent')
+# The grid searched on the seeds 1-2 trials, per profile: the original's constants, and
+# the progress profile's (angle weight, progress per metre, transition, a weak length term,
+# proximity near a goal).
 SEARCH = {
-    'w_phi': (0.3, 0.6, 1.0),
-    'w_l': (0.2, 0.4, 0.8, 1.6),
-    'delta': (0.05, 0.2, 0.35),
-    'l_norm_auto': (False, True),
+    'boir': {
+        'w_phi': (0.3, 0.6, 1.0),
+        'w_l': (0.2, 0.4, 0.8, 1.6),
+        'delta': (0.05, 0.2, 0.35),
+        'l_norm_auto': (False, True),
+    },
+    'progress': {
+        'w_phi': (0.3, 0.6, 1.2),
+        'angle_speed': (0.0, 0.2),
+        'beta': (1.0, 3.0, 10.0),
+        'delta': (0.005, 0.02, 0.05),
+        'w_l': (0.0, 4.0),
+        'near_weight': (0.0, 1.0),
+    },
 }
 
 
@@ -122,28 +135,43 @@ def _session_paths(out_dir, names):
             if os.path.exists(os.path.join(out_dir, n, 'metadata.yaml'))]
 
 
-def _accuracy_of(args):
-    """Mean accuracy of one variant over sessions (for the grid search)."""
-    variant, paths = args
-    values = []
-    for path in paths:
-        session = load_session(path)
-        segs = metrics.segments(session.truth, session.end)
-        values.append(intent_metrics(replay_intent(session, variant), segs)['accuracy'])
-    return float(np.mean(values))
+def _accuracies(args):
+    """Accuracy of each variant on one session (a worker loads and plans it once)."""
+    path, variants = args
+    session = load_session(path)
+    segs = metrics.segments(session.truth, session.end)
+    cache = {}
+    return [intent_metrics(replay_intent(session, v, cache=cache), segs)['accuracy']
+            for v in variants]
+
+
+def search_variants():
+    """Every configuration of the grid, per profile."""
+    out = []
+    for profile, grid in SEARCH.items():
+        for values in itertools.product(*grid.values()):
+            combo = dict(zip(grid, values))
+            out.append(Variant('search', profile=profile,
+                               overrides=tuple((k, v) for k, v in combo.items()
+                                               if k != 'l_norm_auto'),
+                               l_norm_auto=combo.get('l_norm_auto', False)))
+    return out
 
 
 def grid_search(paths, workers):
-    combos = [dict(zip(SEARCH, values)) for values in itertools.product(*SEARCH.values())]
-    variants = [Variant('search', overrides=tuple((k, v) for k, v in c.items()
-                                                  if k != 'l_norm_auto'),
-                        l_norm_auto=c['l_norm_auto']) for c in combos]
+    """The configuration with the best mean accuracy over ``paths``, its score, the best
+    five (score, description) and the best of each profile."""
+    variants = search_variants()
     with ProcessPoolExecutor(workers) as pool:
-        scores = list(_progress(pool.map(_accuracy_of, [(v, paths) for v in variants]),
-                                len(variants), 'configurations'))
+        scores = np.array(list(_progress(pool.map(_accuracies, [(p, variants) for p in paths]),
+                                         len(paths), 'tuning trials searched'))).mean(axis=0)
     best = int(np.argmax(scores))
-    return variants[best], scores[best], sorted(zip(scores, [v.describe() for v in variants]),
-                                                reverse=True)[:5]
+    ranked = sorted(zip(scores, [v.describe() for v in variants]), reverse=True)
+    per_profile = {}
+    for score, variant in zip(scores, variants):
+        if score > per_profile.get(variant.profile, (-1.0,))[0]:
+            per_profile[variant.profile] = (float(score), variant.describe())
+    return variants[best], float(scores[best]), ranked[:5], per_profile
 
 
 def _ms(values, digits=1):
@@ -161,30 +189,67 @@ def _wilcoxon(a, b):
     return f'{stats.wilcoxon(a, b).pvalue:.3g}'
 
 
-def intent_table(out_dir, names, best, search_top, results_dir):
-    variants = (Variant('boir'), best, Variant('euclidean', path_model='euclidean'))
+def _evaluated(args):
+    path, variants = args
+    session = load_session(path)
+    report, _, _ = evaluate(session, variants)
+    return session.info['scenario'], report
+
+
+def _targets(means, thesis):
+    """The issue's targets on the held-out trials, as lines of text."""
+    hard = ('s2', 's4a', 's4b')
+    out = []
+    if all(s in means for s in hard):
+        acc = {k: np.mean([means[s][k][0] for s in hard]) for k in ('boir', 'progress')}
+        delay = {k: np.mean([means[s][k][1] for s in hard]) for k in ('boir', 'progress')}
+        out.append(f'- S2, S4A, S4B: progress {acc["progress"]:.1f} % against boir '
+                   f'{acc["boir"]:.1f} % ({acc["progress"] - acc["boir"]:+.1f} points; target '
+                   f'+10), mean delay {delay["progress"]:.2f} s against {delay["boir"]:.2f} s '
+                   f'(target at most half)')
+    for s in ('s1b', 's3a', 's3b'):
+        if s in means:
+            out.append(f'- {s.upper()}: progress {means[s]["progress"][0]:.1f} % against the '
+                       f'thesis {thesis[s][1][0]:.1f} % (target +5)')
+    worse = [s.upper() for s in means if means[s]['progress'][0] < means[s]['boir'][0]]
+    out.append('- rows where progress is below boir: ' + (', '.join(worse) or 'none'))
+    return out
+
+
+def intent_table(out_dir, names, best, search, results_dir, workers):
+    """The intent table on the held-out trials (seeds 3 and up) of ``names``."""
+    top, per_profile = search
+    default = Variant('progress', profile='progress')
+    fast = Variant('progress_20hz', profile='progress', rate=20.0)
+    variants = (default, Variant('boir'), best, Variant('euclidean', path_model='euclidean'),
+                fast)
     rows, lines, plot_rows = {}, [], []
-    paths = _session_paths(out_dir, names)
-    for path in _progress(paths, len(paths), 'intent trials evaluated'):
-        session = load_session(path)
-        report, _, _ = evaluate(session, variants)
-        scenario = session.info['scenario']
-        rows.setdefault(scenario, []).append(report)
+    paths = [p for p in _session_paths(out_dir, names) if _seed(p) > 2]
+    with ProcessPoolExecutor(workers) as pool:
+        for scenario, report in _progress(pool.map(_evaluated, [(p, variants) for p in paths]),
+                                          len(paths), 'held-out trials evaluated'):
+            rows.setdefault(scenario, []).append(report)
     lines += ['# Intent recognition: this project against the thesis', '',
-              'Each row: 15 trials (3 simulated operator profiles x 5 seeds), mean ± SD. '
-              'The thesis column is the human-operator result in Gazebo (SPEC section 5); '
-              'the others re-run the filter offline on the same recorded sessions:',
-              '', '- **boir**: the original code\'s parameters (w_phi 0.6, w_L 0.4, '
-              'L_norm 25 m, Delta 0.2, 4 Hz), geodesic path lengths (the live node\'s '
-              'configuration in these sessions);',
-              f'- **best**: the best configuration of a grid search on the seeds 1-2 trials '
+              'Each row: the held-out trials (seeds 3-5: 3 simulated operator profiles x 3 '
+              'seeds), mean ± SD; every parameter below was chosen on the seeds 1-2 trials '
+              'only. The thesis column is the human-operator result in Gazebo (SPEC '
+              'section 5); the others re-run the filter offline on the same recorded '
+              'sessions:', '',
+              f'- **progress** (the default): {default.describe()}: the goal the operator '
+              'makes progress toward, angle to the first step of the shortest path, rates '
+              'per 0.25 s;',
+              '- **boir**: the original code\'s parameters (w_phi 0.6, w_L 0.4, L_norm 25 m, '
+              'Delta 0.2, 4 Hz), geodesic path lengths;',
+              f'- **best**: the best configuration of the grid search on the seeds 1-2 trials '
               f'({best.describe()});',
               '- **euclidean**: boir with straight-line distances instead of path lengths.',
-              '', 'p: paired Wilcoxon signed-rank test on the per-trial accuracy against boir.',
-              '', '| scenario | task | thesis acc. (%) | thesis delay (s) | boir acc. (%) | '
-              'boir delay (s) | best acc. (%) | best delay (s) | euclid. acc. (%) | '
-              'euclid. delay (s) | p best | p euclid. |',
-              '|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|']
+              '', 'Delay: mean recognition delay per segment (s). p: paired Wilcoxon '
+              'signed-rank test on the per-trial accuracy against boir.', '',
+              '| scenario | task | thesis acc. (%) | thesis delay (s) | boir acc. (%) | '
+              'boir delay (s) | progress acc. (%) | progress delay (s) | best acc. (%) | '
+              'best delay (s) | euclid. acc. (%) | euclid. delay (s) | p progress | p best |',
+              '|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|']
+    means, extra = {}, []
     for scenario, (task, acc, delay) in THESIS.items():
         reports = rows.get(scenario, [])
         if not reports:
@@ -192,30 +257,48 @@ def intent_table(out_dir, names, best, search_top, results_dir):
         get = {v.name: [r['intent'][v.name] for r in reports] for v in variants}
         acc_of = {k: [x['accuracy'] for x in v] for k, v in get.items()}
         delay_of = {k: [x['mean_delay'] for x in v] for k, v in get.items()}
+        loss_of = {k: [x['log_loss'] for x in v] for k, v in get.items()}
+        means[scenario] = {k: (np.mean(acc_of[k]), np.mean(delay_of[k])) for k in acc_of}
         thesis_delay = f'{delay[0]:.2f} ± {delay[1]:.2f}' if delay else '-'
         lines.append(
             f'| {scenario.upper()} | {task} | {acc[0]:.2f} ± {acc[1]:.2f} | {thesis_delay} | '
-            f"{_ms(acc_of['boir'])} | {_ms(delay_of['boir'], 2)} | {_ms(acc_of[best.name])} | "
-            f"{_ms(delay_of[best.name], 2)} | {_ms(acc_of['euclidean'])} | "
-            f"{_ms(delay_of['euclidean'], 2)} | {_wilcoxon(acc_of['boir'], acc_of[best.name])} "
-            f"| {_wilcoxon(acc_of['boir'], acc_of['euclidean'])} |")
+            f"{_ms(acc_of['boir'])} | {_ms(delay_of['boir'], 2)} | "
+            f"{_ms(acc_of['progress'])} | {_ms(delay_of['progress'], 2)} | "
+            f"{_ms(acc_of[best.name])} | {_ms(delay_of[best.name], 2)} | "
+            f"{_ms(acc_of['euclidean'])} | {_ms(delay_of['euclidean'], 2)} | "
+            f"{_wilcoxon(acc_of['boir'], acc_of['progress'])} | "
+            f"{_wilcoxon(acc_of['boir'], acc_of[best.name])} |")
+        live = [r['live_vs_offline']['max_abs_difference'] for r in reports
+                if 'live_vs_offline' in r]
+        extra.append(f"| {scenario.upper()} | {_ms(loss_of['boir'], 3)} | "
+                     f"{_ms(loss_of['progress'], 3)} | {_ms(acc_of['progress_20hz'])} | "
+                     f"{_ms(delay_of['progress_20hz'], 2)} | "
+                     f"{sum(d < 1e-6 for d in live)}/{len(live)} |")
         plot_rows.append((scenario.upper(), {
-            'thesis': acc, **{k: (np.mean(v), np.std(v)) for k, v in acc_of.items()}}))
+            'thesis': acc, **{k: (np.mean(v), np.std(v)) for k, v in acc_of.items()
+                              if k != 'progress_20hz'}}))
+    lines += ['', 'Log-loss (mean -log10 P(true goal): lower is better calibrated), the '
+              'default at 20 Hz instead of 4 Hz, and the trials whose live beliefs the '
+              'offline re-run reproduces (largest difference below 1e-6):', '',
+              '| scenario | boir log-loss | progress log-loss | progress 20 Hz acc. (%) | '
+              'progress 20 Hz delay (s) | live = offline |', '|---|---:|---:|---:|---:|---:|']
+    lines += extra
+    lines += ['', 'Against the targets (held-out trials):', ''] + _targets(means, THESIS)
     lines += ['', 'Grid search (mean accuracy on the seeds 1-2 trials), best five:', '']
-    lines += [f'- {score:.2f} %: {desc}' for score, desc in search_top]
-    held_out = [r['intent'][best.name]['accuracy'] - r['intent']['boir']['accuracy']
-                for reports in rows.values() for r in reports
-                if r['session'].get('seed', 0) > 2]
-    if held_out:
-        lines += ['', f'On the held-out seeds 3-5 only, best minus boir accuracy: '
-                      f'{np.mean(held_out):+.2f} points on average over {len(held_out)} '
-                      'trials.']
+    lines += [f'- {score:.2f} %: {desc}' for score, desc in top]
+    lines += ['', 'Best of each profile on the seeds 1-2 trials:', '']
+    lines += [f'- {profile}: {score:.2f} % ({desc})'
+              for profile, (score, desc) in sorted(per_profile.items())]
     lines += ['', '![accuracy per scenario](intent_accuracy.png)', '']
     with open(os.path.join(results_dir, 'intent_table.md'), 'w', encoding='utf-8') as handle:
         handle.write('\n'.join(lines))
     bars(os.path.join(results_dir, 'intent_accuracy.png'), plot_rows,
-         'Intent accuracy per scenario (mean ± SD)', 'accuracy (%)')
+         'Intent accuracy per scenario, held-out trials (mean ± SD)', 'accuracy (%)')
     return rows
+
+
+def _seed(path):
+    return int(os.path.basename(path).rsplit('-s', 1)[1])
 
 
 def mi_table(out_dir, names, results_dir):
@@ -294,13 +377,13 @@ def main(argv=None):
     tuning = _session_paths(out_dir, [t['name'] for t in every
                                       if t['mi'] == 'off' and t['seed'] <= 2])
     if tuning:
-        print(f'grid search over {np.prod([len(v) for v in SEARCH.values()])} configurations '
-              f'on {len(tuning)} trials ...', flush=True)
-        best, score, top = grid_search(tuning, args.workers)
+        print(f'grid search over {len(search_variants())} configurations on {len(tuning)} '
+              'trials ...', flush=True)
+        best, score, top, per_profile = grid_search(tuning, args.workers)
         best = Variant('best', best.profile, best.path_model, best.overrides,
                        best.robot_radius, best.l_norm_auto)
         print(f'best: {best.describe()} ({score:.2f} %)', flush=True)
-        intent_table(out_dir, intent_names, best, top, results)
+        intent_table(out_dir, intent_names, best, (top, per_profile), results, args.workers)
     mi_table(out_dir, [t['name'] for t in every if t['mi'] != 'off'], results)
     with open(os.path.join(results, 'trials.json'), 'w', encoding='utf-8') as handle:
         json.dump({'trials': len(every), 'failed': failed}, handle, indent=1)

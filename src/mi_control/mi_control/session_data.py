@@ -128,6 +128,7 @@ def load_session(path):
             s.truth.append((t, int(msg.data)))
         elif topic == '/mi/loa':
             s.loa.append((t, int(msg.data)))
+            s.events.append(('loa', t, int(msg.data)))
         elif topic == '/mi/loa_request':
             s.loa_requests.append((t, int(msg.data)))
         elif topic == '/mi/loa_change':

@@ -62,12 +62,25 @@ def resume(timeout=20.0):
         rclpy.try_shutdown()
 
 
+def _typed(value):
+    """A number or true/false as such, any other text as text (YAML would read 'off' as a
+    boolean)."""
+    if value in ('true', 'false'):
+        return value == 'true'
+    for kind in (int, float):
+        try:
+            return kind(value)
+        except ValueError:
+            pass
+    return value
+
+
 def write_info(path, pairs):
-    """session.yaml from key=value pairs (numbers and booleans typed)."""
+    """session.yaml from key=value pairs (numbers and true/false typed)."""
     info = {}
     for pair in pairs:
         key, _, value = pair.partition('=')
-        info[key] = yaml.safe_load(value) if value else ''
+        info[key] = _typed(value)
     with open(path, 'w', encoding='utf-8') as handle:
         yaml.safe_dump(info, handle, sort_keys=False)
 

@@ -1,0 +1,247 @@
+"""The progress likelihood on hand-made maps: progress, not nearness, names the goal."""
+import math
+
+import numpy as np
+import pytest
+
+from intent_inference.distance_field import DistanceFields, FieldConfig
+from intent_inference.estimator import build_paths, IntentEstimator, make_params, Paths
+from intent_inference.filter import FilterParams, GoalFilter, log_likelihood, PROFILES
+from intent_inference.goals import GoalSet
+from sim_bridge.map_io import OccupancyMap
+
+RES = 0.1
+OPEN = FieldConfig(robot_radius=0.0, resolution=0.0)
+
+
+def occupancy(width, height, walls=()):
+    data = np.zeros((int(round(height / RES)), int(round(width / RES))), dtype=np.int8)
+    for x0, y0, x1, y1 in walls:
+        data[int(round(y0 / RES)):int(round(y1 / RES)),
+             int(round(x0 / RES)):int(round(x1 / RES))] = 100
+    return OccupancyMap(data, RES, 0.0, 0.0)
+
+
+def running(goals, grid, profile='progress', rate=None, **overrides):
+    est = IntentEstimator(make_params(profile, **overrides), rate)
+    est.set_goals(goals)
+    fields = DistanceFields.build(grid, goals.xy, OPEN)
+    est.set_paths(Paths(fields, 25.0), goals)
+    return est, fields
+
+
+def descend(fields, goal, x, y, step=0.02):
+    """Poses (x, y, yaw) down goal's field from (x, y), one per ``step`` metres."""
+    out = []
+    for _ in range(5000):
+        bearing = fields.bearings(x, y)[goal]
+        out.append((x, y, bearing))
+        if fields.lookup(x, y)[goal] < 0.3:
+            break
+        x, y = x + step * math.cos(bearing), y + step * math.sin(bearing)
+    return out
+
+
+def drive(est, poses, speed=0.4, rate=20.0, t0=0.0):
+    """Feed the poses at ``speed`` m/s, sampled at ``rate`` Hz; returns the updates."""
+    step = math.hypot(poses[1][0] - poses[0][0], poses[1][1] - poses[0][1])
+    every = max(1, int(round(speed / rate / step)))
+    updates = []
+    for k, (x, y, yaw) in enumerate(poses[::every]):
+        update = est.pose(x, y, yaw, t0 + k / rate)
+        if update is not None:
+            updates.append(update)
+    return updates
+
+
+def test_progress_term_is_the_difference_of_path_lengths():
+    p = FilterParams(w_l=0.0, beta=2.0, evidence_period=0.25)
+    phi = np.zeros(3)
+    out = log_likelihood(phi, [4.0, 5.5, 9.0], np.array([5.0, 5.0, 9.0]), 1.0, p)
+    assert out - out[2] == pytest.approx([2.0, -1.0, 0.0])
+    # Standing still: no progress evidence at all, only the angle term (equal here).
+    still = log_likelihood(phi, [4.0, 5.5, 9.0], np.array([4.0, 5.5, 9.0]), 1.0, p)
+    assert still == pytest.approx([0.0, 0.0, 0.0])
+    near = FilterParams(w_l=0.0, near_radius=2.0, near_weight=1.5)
+    assert log_likelihood(phi, [0.5, 1.0, 3.0], None, 1.0, near) == \
+        pytest.approx([1.5 * 0.75, 1.5 * 0.5, 0.0])
+
+
+def test_moving_down_a_goals_field_raises_it():
+    grid = occupancy(12.0, 10.0)
+    goals = GoalSet(('A', 'B'), np.array([(10.0, 2.0), (10.0, 8.0)]))
+    for goal in (0, 1):
+        est, fields = running(goals, grid)
+        updates = drive(est, descend(fields, goal, 1.0, 5.0))
+        beliefs = np.array([u.belief[goal] for u in updates])
+        assert beliefs[-1] > 0.9
+        # Rises along the way, not only at the end.
+        assert np.mean(beliefs[len(beliefs) // 2:]) > np.mean(beliefs[:len(beliefs) // 4])
+        assert updates[-1].estimate == goal
+
+
+def test_standing_still_changes_nothing():
+    grid = occupancy(12.0, 10.0)
+    goals = GoalSet(('A', 'B'), np.array([(10.0, 2.0), (10.0, 8.0)]))
+    # Standing still, the progress term adds nothing: the beliefs are those of the same
+    # filter without it, update for update.
+    runs = []
+    for beta in (PROFILES['progress'].beta, 0.0):
+        est, _ = running(goals, grid, beta=beta)
+        runs.append([est.pose(2.0, 5.3, 0.2, 0.05 * k) for k in range(60)])
+    updates = [(a, b) for a, b in zip(*runs) if a is not None]
+    assert len(updates) == 12
+    for with_progress, without in updates:
+        assert np.array_equal(with_progress.belief, without.belief)
+    # Moving, it does add something.
+    moving = []
+    for beta in (PROFILES['progress'].beta, 0.0):
+        est, _ = running(goals, grid, beta=beta)
+        for k in range(61):
+            est.pose(2.0 + 0.02 * k, 5.3 - 0.01 * k, 0.2, 0.05 * k)
+        moving.append(est.last_update.belief)
+    assert not np.allclose(moving[0], moving[1])
+
+
+def test_a_detour_round_a_wall_keeps_the_goal_ahead_of_the_goal_it_passes():
+    # A wall from the south edge to y = 7 at x = 5; G is behind it, P on this side beside
+    # the way up to the wall's end. The operator drives G's shortest path.
+    grid = occupancy(12.0, 10.0, walls=[(4.9, 0.0, 5.1, 7.0)])
+    goals = GoalSet(('G', 'P'), np.array([(8.0, 1.0), (2.0, 6.0)]))
+    est, fields = running(goals, grid)
+    poses = descend(fields, 0, 3.5, 1.0)
+    updates = drive(est, poses)
+    closest = min(updates, key=lambda u: math.hypot(u.x - 2.0, u.y - 6.0))
+    assert math.hypot(closest.x - 2.0, closest.y - 6.0) < 3.0     # it does pass P
+    after_start = [u for u in updates if u.t >= 2.0]
+    assert all(u.estimate == 0 for u in after_start)
+    # The original's path term names the goal it passes: this test can fail.
+    boir, _ = running(goals, grid, profile='boir')
+    assert any(u.estimate == 1 for u in drive(boir, poses))
+
+
+def test_four_and_twenty_hertz_agree():
+    grid = occupancy(12.0, 10.0, walls=[(4.9, 0.0, 5.1, 7.0)])
+    goals = GoalSet(('G', 'P', 'Q'), np.array([(8.0, 1.0), (2.0, 6.0), (10.0, 9.0)]))
+    _, fields = running(goals, grid)
+    poses = descend(fields, 0, 3.5, 1.0)
+    runs = {}
+    for rate in (4.0, 20.0):
+        est, _ = running(goals, grid, rate=rate)
+        runs[rate] = {round(u.t, 6): u for u in drive(est, poses)}
+    common = sorted(set(runs[4.0]) & set(runs[20.0]))
+    assert len(common) > 40
+    diff = [np.abs(runs[4.0][t].belief - runs[20.0][t].belief).max() for t in common]
+    same = [runs[4.0][t].estimate == runs[20.0][t].estimate for t in common]
+    assert np.median(diff) < 0.05 and max(diff) < 0.15
+    assert np.mean(same) >= 0.95
+    # Steady evidence for G, then for P: P takes over after the same time at both rates;
+    # with the original's per-update weighting 20 Hz reacts five times sooner.
+    toward_g, toward_p = np.array([0.2, 1.5, 2.5]), np.array([0.9, 0.6, 2.5])
+    lengths = np.array([6.0, 6.0, 9.0])
+    takeover = {}
+    for period in (0.25, 0.0):
+        for rate in (4.0, 20.0):
+            f = GoalFilter(goals.xy, PROFILES['progress'].with_overrides(
+                evidence_period=period, rate=rate))
+            k = 0
+            while not (k / rate >= 5.0 and f.estimate == 1) and k < 60 * rate:
+                k += 1
+                f.update(toward_g if k / rate < 5.0 else toward_p, lengths, k / rate,
+                         speed=0.4)
+            takeover[period, rate] = k / rate - 5.0
+    assert abs(takeover[0.25, 4.0] - takeover[0.25, 20.0]) <= 0.25
+    assert takeover[0.0, 20.0] < takeover[0.0, 4.0] / 3
+
+
+def test_belief_held_while_autonomy_drives():
+    grid = occupancy(12.0, 10.0)
+    goals = GoalSet(('A', 'B'), np.array([(10.0, 2.0), (10.0, 8.0)]))
+    est, fields = running(goals, grid)
+    towards_a = descend(fields, 0, 1.0, 5.0)
+    updates = drive(est, towards_a[:100])
+    held_at = updates[-1].belief
+    t = updates[-1].t
+    est.loa(2, t)
+    # Autonomy drives toward B: the belief does not move.
+    x, y, _ = towards_a[99]
+    for k in range(1, 41):
+        update = est.pose(x + 0.02 * k, y + 0.05 * k, math.atan2(5, 2), t + 0.05 * k)
+        if update is not None:
+            assert update.held and np.array_equal(update.belief, held_at)
+    # A click still counts while held.
+    est.click(10.0, 8.0, t + 2.1)
+    clicked = est.pose(x + 0.9, y + 2.2, 1.2, t + 2.5)
+    assert clicked.held and clicked.belief[1] > held_at[1]
+    # Back in teleoperation, autonomy's motion is not counted as the operator's progress:
+    # two estimators that differ only in where autonomy drove agree after the handback.
+    a, b = running(goals, grid), running(goals, grid)
+    for est_ in (a[0], b[0]):
+        drive(est_, towards_a[:100])
+        est_.loa(2, t)
+    a[0].pose(x + 2.0, y, 0.0, t + 0.25)
+    b[0].pose(x, y + 2.0, 0.0, t + 0.25)
+    for est_ in (a[0], b[0]):
+        est_.loa(1, t + 0.3)
+        est_.pose(x + 1.0, y + 1.0, 0.5, t + 0.5)
+    assert np.array_equal(a[0].last_update.belief, b[0].last_update.belief)
+
+
+def test_the_same_click_before_or_after_its_pose_gives_the_same_belief():
+    grid = occupancy(12.0, 10.0)
+    goals = GoalSet(('A', 'B'), np.array([(10.0, 2.0), (10.0, 8.0)]))
+    poses = [(1.0 + 0.02 * k, 5.0, 0.0, 0.05 * k) for k in range(100)]
+    streams = []
+    for click_first in (True, False):
+        est, _ = running(goals, grid)
+        beliefs = []
+        for x, y, yaw, t in poses:
+            if click_first and abs(t - 2.0) < 1e-9:
+                est.click(10.0, 8.0, 1.98)
+            update = est.pose(x, y, yaw, t)
+            if not click_first and abs(t - 2.0) < 1e-9:
+                est.click(10.0, 8.0, 1.98)      # stamped before the pose it arrives after
+            if update is not None:
+                beliefs.append(update.belief)
+        assert est.adjusted['click_late'] == 0
+        streams.append(np.array(beliefs))
+    assert np.array_equal(streams[0], streams[1])
+    assert streams[0][-1][1] > 0.5          # the click did count
+
+
+def test_late_and_future_clicks_are_counted_not_queued_forever():
+    grid = occupancy(12.0, 10.0)
+    goals = GoalSet(('A', 'B'), np.array([(10.0, 2.0), (10.0, 8.0)]))
+    est, _ = running(goals, grid)
+    for k in range(21):
+        est.pose(1.0, 5.0, 0.0, 0.05 * k)
+    est.click(10.0, 8.0, 0.3)                          # well behind the poses: late
+    assert est.adjusted['click_late'] == 1
+    est.click(10.0, 8.0, 1.7e9)                        # a wall-clock stamp
+    assert est.adjusted['click_stamp_clamped'] == 1
+    for k in range(21, 40):
+        est.pose(1.0, 5.0, 0.0, 0.05 * k)
+    assert est.filter.clicked == 1 and est.filter.t_click == pytest.approx(1.0)
+    assert est._clicks == []
+    for k in range(150):
+        est.click(10.0, 8.0, 1.95 + 0.001 * k)
+    assert len(est._clicks) <= 100 and est.adjusted['click_queue_full'] == 50
+
+
+def test_profiles_and_their_constants():
+    progress = PROFILES['progress']
+    assert progress.beta > 0 and progress.evidence_period == 0.25
+    assert progress.angle_model == 'path' and progress.w_l == 0
+    assert PROFILES['boir'].beta == 0 and PROFILES['boir'].evidence_period == 0
+    with pytest.raises(ValueError, match='mixture'):
+        FilterParams(likelihood='mixture', beta=1.0)
+    with pytest.raises(ValueError, match='beta must be >= 0'):
+        FilterParams(beta=-1.0)
+    one = GoalFilter([(1.0, 1.0)], progress)
+    assert one.update([0.3], [4.0], 0.0).tolist() == [1.0]
+    many = build_paths(np.random.default_rng(0).uniform(0, 10, (1000, 2)),
+                       path_model='euclidean')
+    f = GoalFilter(many.model.goals, progress)
+    for k in range(10):
+        belief = f.update(np.zeros(1000), many.model.lookup(0.1 * k, 0.0), 0.25 * k)
+    assert belief.sum() == pytest.approx(1.0) and np.isfinite(belief).all()
