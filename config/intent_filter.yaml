@@ -19,6 +19,7 @@ intent_filter:
     near_weight: -1.0
     evidence_period: -1.0
     click_radius: -1.0
+    click_restarts: ''
     click_window: -1.0
     click_a: -1.0
     click_tb: -1.0

@@ -105,7 +105,7 @@ def test_driving_toward_b_names_b_within_two_seconds(graph):
     assert estimate(topics) == 'B'
 
 
-def test_click_near_a_makes_a_the_estimate_at_the_next_update(graph):
+def test_click_near_a_makes_a_the_estimate_at_its_update(graph):
     probe, topics, pubs, intent = graph
     assert estimate(topics) == 'B'
     far = PointStamped()
@@ -124,8 +124,9 @@ def test_click_near_a_makes_a_the_estimate_at_the_next_update(graph):
     drive_toward(probe, topics, pubs['cmd'], GOALS['B'], 1.0)   # still heading for B
     flipped = flip_time(topics, 'A', t_click)
     assert flipped is not None, 'the click did not make A the estimate'
-    # The next update: at most one update period (0.25 s) plus one /pose period later.
-    assert flipped - t_click <= 0.25 + 0.05 + 1e-6
+    # Its update, the first stamped more than click_latency (0.2 s) after it: at most
+    # that plus one update period (0.25 s) and one /pose period later.
+    assert flipped - t_click <= 0.2 + 0.25 + 0.05 + 1e-6
 
 
 def test_click_in_another_frame_is_rejected(graph):

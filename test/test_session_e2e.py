@@ -1,5 +1,6 @@
-"""The main job end to end: a short accelerated s1b session through run_session.sh, the
-bag read back with rosbags, the summary against evaluate.sh, replay determinism."""
+"""The main job end to end: a short accelerated session through run_session.sh (S1B's task
+with a click at the change of goal), the bag read back with rosbags, the summary against
+evaluate.sh, replay determinism, live beliefs reproduced offline, clicks included."""
 import json
 import os
 import re
@@ -13,16 +14,18 @@ from rosbags.typesys import get_typestore, Stores
 from ros_harness import WORKSPACE
 
 SCRIPTS = os.path.join(WORKSPACE, 'scripts')
+SCENARIO = os.path.join(WORKSPACE, 'test', 'scenarios', 'change_with_click.yaml')
 RATES = {'/clock': 100, '/pose': 20, '/odom': 50, '/scan': 10, '/camera/camera_info': 10,
          '/camera/image_raw/compressed': 10, '/intent/belief': 4, '/expert/cmd_vel': 10,
          '/nav/cmd_vel': 10, '/teleop/cmd_vel': 20, '/mi/error': 5}
-ONCE = ('/map', '/intent/goals', '/intent/goal_names', '/mi/loa', '/sim/collisions')
+ONCE = ('/map', '/intent/goals', '/intent/goal_names', '/mi/loa', '/sim/collisions',
+        '/clicked_point')
 
 
 @pytest.fixture(scope='module')
 def session(tmp_path_factory):
     out = tmp_path_factory.mktemp('sessions')
-    run = subprocess.run([os.path.join(SCRIPTS, 'run_session.sh'), '--scenario', 's1b',
+    run = subprocess.run([os.path.join(SCRIPTS, 'run_session.sh'), '--scenario', SCENARIO,
                           '--profile', 'expert', '--seed', '3', '--rtf', '5', '--out', str(out),
                           '--name', 'e2e'], capture_output=True, text=True, timeout=600)
     assert run.returncode == 0, run.stdout[-3000:] + run.stderr[-3000:]
@@ -92,10 +95,16 @@ def test_offline_filter_reproduces_every_live_update(session):
     from mi_control.session_data import load_session
     path, _ = session
     s = load_session(path)
-    run = replay_intent(s, Variant('boir'))
+    assert s.info['intent_profile'] == 'progress'
+    assert [kind for kind, _, _ in s.events].count('click') == 1
+    run = replay_intent(s, Variant('progress', profile='progress'))
     live = np.array([b for _, b in s.live_beliefs])
     assert live.shape == run.beliefs.shape
     np.testing.assert_allclose(run.beliefs, live, atol=1e-6)
-    # And a different configuration does not (the comparison can fail).
-    other = replay_intent(s, Variant('x', overrides=(('delta', 0.05),)))
-    assert np.abs(other.beliefs - live).max() > 1e-3
+    # The click counted: after it, the belief in A rose above every other goal's.
+    t_click = next(payload[2] for kind, _, payload in s.events if kind == 'click')
+    after = run.times > t_click + 0.5
+    assert np.argmax(run.beliefs[after][0]) == 0
+    # And a different configuration does not match (the comparison can fail).
+    for other in (Variant('boir'), Variant('x', profile='progress', overrides=(('delta', 0.05),))):
+        assert np.abs(replay_intent(s, other).beliefs - live).max() > 1e-3

@@ -49,6 +49,7 @@ class FilterParams:
     near_weight: float = 0.0
     evidence_period: float = 0.0
     click_radius: float = 4.0
+    click_restarts: bool = False
     click_window: float = 10.0
     click_a: float = 0.95
     click_tb: float = 0.35
@@ -63,6 +64,10 @@ class FilterParams:
                 if value not in choices[f.name]:
                     raise ValueError(f'{f.name} must be one of {choices[f.name]}, got '
                                      f'{value!r}')
+                continue
+            if f.name == 'click_restarts':
+                if not isinstance(value, bool):
+                    raise ValueError(f'click_restarts must be true or false, got {value!r}')
                 continue
             if isinstance(value, bool) or not isinstance(value, (int, float)) \
                     or not math.isfinite(value):
@@ -99,9 +104,11 @@ PROFILES = {
     # The default: progress toward a goal, not nearness (no length term), the angle to
     # the path rather than through walls, heading evidence only while moving, a longer
     # memory (Delta), rates per 0.25 s (the original's update period) so that 4 Hz and
-    # 20 Hz agree. Chosen by a grid search on the seeds 1-2 trials (reproduce.py).
+    # 20 Hz agree, and a click that sets aside what was inferred before it. Chosen on
+    # the seeds 1-2 trials (reproduce.py's grid search).
     'progress': FilterParams(w_phi=0.6, w_l=0.0, angle_model='path', angle_speed=0.2,
-                             beta=10.0, delta=0.02, evidence_period=0.25),
+                             beta=10.0, delta=0.02, evidence_period=0.25,
+                             click_restarts=True),
 }
 
 
@@ -243,6 +250,10 @@ class GoalFilter:
         chosen = select_goal(x, y, self.goals, self.params.click_radius)
         if chosen is not None:
             self.clicked, self.t_click = chosen, float(t)
+            if self.params.click_restarts:
+                # A click says the operator chose (again): what was inferred before it
+                # no longer weighs against the choice.
+                self.belief = np.full(self.n, 1.0 / self.n)
         return chosen
 
     def restart_progress(self, path_length):

@@ -77,6 +77,9 @@ PARAMS = (
           'the belief independent of the update rate).' + _PROFILE_NOTE, -1.0, 10.0),
     Param('click_radius', float, 'A click selects the nearest goal within this (m).'
           + _PROFILE_NOTE, -1.0, 1e4),
+    Param('click_restarts', str, 'Whether a click resets the belief to uniform before its '
+          'term applies (what was inferred before the choice does not weigh against it); '
+          'empty takes the profile\'s.', choices=('', 'true', 'false')),
     Param('click_window', float, 'Seconds a click weighs in.' + _PROFILE_NOTE, -1.0, 3600.0),
     Param('click_a', float, 'Click term at the click (A).' + _PROFILE_NOTE, -1.0, 1.0),
     Param('click_tb', float, 'Click term at the end of the window (tB).' + _PROFILE_NOTE,
@@ -116,13 +119,15 @@ def filter_settings(p):
     l_norm_auto = overrides.get('l_norm') == 0.0
     if l_norm_auto:
         del overrides['l_norm']
-    for name in ('likelihood', 'angle_model'):
-        if p[name]:
-            overrides[name] = p[name]
     for name, value in overrides.items():
         if name != 'l_norm' and value < 0:
             raise ParameterError(f"parameter '{name}': {value} is not allowed; expected -1 "
                                  '(the profile\'s value) or a value >= 0')
+    for name in ('likelihood', 'angle_model'):
+        if p[name]:
+            overrides[name] = p[name]
+    if p['click_restarts']:
+        overrides['click_restarts'] = p['click_restarts'] == 'true'
     try:
         params = make_params(p['profile'], **overrides)
     except ValueError as exc:

@@ -45,6 +45,8 @@ class Variant:
                 kwargs[key] = float(value)
             elif key == 'l_norm_auto':
                 kwargs[key] = value.lower() in ('1', 'true', 'yes')
+            elif key == 'click_restarts':
+                overrides.append((key, value.lower() in ('1', 'true', 'yes')))
             elif key in ('likelihood', 'angle_model'):
                 overrides.append((key, value))
             else:

@@ -4,7 +4,7 @@ import os
 import numpy as np
 import pytest
 
-from mi_control.evaluation import mi_metrics, Variant
+from mi_control.evaluation import in_time_order, mi_metrics, Variant
 from mi_control.session_data import Session
 from sim_bridge.scenario import load_scenario
 
@@ -55,3 +55,32 @@ def test_variant_parsing():
     assert v.overrides == (('delta', 0.1),)
     with pytest.raises(ValueError):
         Variant.parse(':delta=0.1')
+
+
+def pose(t):
+    return ('pose', t, ((t, 0.0, 0.0, 0.0), 'map'))
+
+
+def test_late_clicks_move_before_the_pose_that_must_see_them():
+    click = ('click', 1.31, (4.0, 3.0, 1.0, 'map'))            # stamped 1.0 s
+    events = [pose(0.95), pose(1.0), pose(1.05), pose(1.1), pose(1.25), pose(1.3), click,
+              pose(1.35)]
+    # With a 0.2 s latency the click counts from the first update stamped after 1.2 s: it
+    # must come before the pose of 1.25 s, whatever the recorder's order.
+    ordered = in_time_order(events, 0.2)
+    assert ordered.index(click) == 4 and ordered[5] == pose(1.25)
+    assert sorted(map(str, ordered)) == sorted(map(str, events))
+    # A click that arrived in time stays where it is.
+    early = [pose(0.95), click, pose(1.0), pose(1.25)]
+    assert in_time_order(early, 0.2) == early
+    # A stamp the filter clamps (0, or another clock) stays where the click arrived.
+    for stamp in (0.0, 1.7e9, 1e-3):
+        odd = ('click', 1.31, (4.0, 3.0, stamp, 'map'))
+        stream = [pose(1.25), pose(1.3), odd, pose(1.35)]
+        assert in_time_order(stream, 0.2) == stream
+
+
+def test_variant_rate_and_click_restarts():
+    v = Variant.parse('x:profile=progress,rate=20,click_restarts=false')
+    assert v.rate == 20.0 and ('click_restarts', False) in v.overrides
+    assert '20 Hz' in v.describe()
