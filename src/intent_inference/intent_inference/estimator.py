@@ -272,10 +272,14 @@ class IntentEstimator:
         else:
             phi = angle_observation(x, y, yaw, self.goals.xy)
         previous = self.last_update
-        speed = None
+        speed, reversing = None, False
         if previous is not None and t > previous.t:
-            speed = math.hypot(x - previous.x, y - previous.y) / (t - previous.t)
-        belief = self.filter.update(phi, lengths, t, held=held, speed=speed)
+            dx, dy = x - previous.x, y - previous.y
+            speed = math.hypot(dx, dy) / (t - previous.t)
+            # Backing away from an obstacle is a manoeuvre, not a change of goal.
+            reversing = dx * math.cos(yaw) + dy * math.sin(yaw) < 0
+        belief = self.filter.update(phi, lengths, t, held=held, speed=speed,
+                                    reversing=reversing)
         self._last_update_t = t
         self.last_update = Update(t, x, y, yaw, belief, self.filter.estimate, lengths, held)
         return self.last_update

@@ -268,9 +268,10 @@ class GoalFilter:
         dt = 1.0 / p.rate if self._last_t is None else min(max(t - self._last_t, 0.0), MAX_GAP)
         return dt / p.evidence_period
 
-    def update(self, phi, path_length, t, held=False, speed=None):
+    def update(self, phi, path_length, t, held=False, speed=None, reversing=False):
         """One recursive update; returns the new belief (a copy). ``speed`` (m/s, since the
-        last update) weighs the angle term when ``angle_speed`` is set."""
+        last update) weighs the angle term when ``angle_speed`` is set; while
+        ``reversing`` (backing away from something) the motion is no progress evidence."""
         phi = np.asarray(phi, dtype=float)
         path_length = np.asarray(path_length, dtype=float)
         if phi.shape != (self.n,) or path_length.shape != (self.n,):
@@ -288,8 +289,8 @@ class GoalFilter:
         else:
             prior = predict(self.belief, p.delta, periods)
             if p.likelihood == 'product':
-                log_lik = log_likelihood(phi, path_length, self._last_lengths, periods, p,
-                                         speed)
+                previous = None if reversing else self._last_lengths
+                log_lik = log_likelihood(phi, path_length, previous, periods, p, speed)
                 evidence = np.exp(log_lik - log_lik.max())
             else:
                 evidence = likelihood(phi, path_length, p)
