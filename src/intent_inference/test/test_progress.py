@@ -245,3 +245,16 @@ def test_profiles_and_their_constants():
     for k in range(10):
         belief = f.update(np.zeros(1000), many.model.lookup(0.1 * k, 0.0), 0.25 * k)
     assert belief.sum() == pytest.approx(1.0) and np.isfinite(belief).all()
+
+
+def test_backing_away_is_no_progress_evidence():
+    grid = occupancy(12.0, 10.0)
+    goals = GoalSet(('A', 'B'), np.array([(10.0, 2.0), (10.0, 8.0)]))
+    runs = []
+    for beta in (PROFILES['progress'].beta, 0.0):
+        est, _ = running(goals, grid, beta=beta)
+        # Facing A, reversing away from it (and toward B's side) at 0.2 m/s.
+        for k in range(41):
+            est.pose(6.0 - 0.01 * k, 3.0 - 0.004 * k, math.atan2(-1.0, 4.0), 0.05 * k)
+        runs.append(est.last_update.belief)
+    assert np.array_equal(runs[0], runs[1])
