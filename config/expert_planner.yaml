@@ -16,6 +16,5 @@ expert_planner:
     rotate_threshold_deg: 75.0
     slow_radius: 1.5
     goal_tolerance: 0.3
-    robot_radius: 0.45
     unknown_blocked: true
     planning_resolution: 0.1

@@ -27,7 +27,6 @@ intent_filter:
     click_latency: 0.2
     update_rate: -1.0
     path_model: geodesic
-    robot_radius: 0.45
     unknown_blocked: true
     planning_resolution: 0.1
     unreachable_length: 1000.0

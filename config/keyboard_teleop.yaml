@@ -1,5 +1,5 @@
-# Defaults of the keyboard_teleop node (mi_control); parameters described in
-# src/mi_control/mi_control/keyboard_teleop_node.py.
+# Defaults of the keyboard_teleop node (teleop_operator); parameters described in
+# src/teleop_operator/teleop_operator/keyboard_teleop_node.py.
 keyboard_teleop:
   ros__parameters:
     scenario: ''

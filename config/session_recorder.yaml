@@ -1,5 +1,5 @@
-# Defaults of the session_recorder node (mi_control); parameters described in
-# src/mi_control/mi_control/session_recorder_node.py. The topics are the contract's
+# Defaults of the session_recorder node (teleop_sessions); parameters described in
+# src/teleop_sessions/teleop_sessions/session_recorder_node.py. The topics are the contract's
 # (mi_control/contract.py) except the raw camera frames.
 session_recorder:
   ros__parameters:

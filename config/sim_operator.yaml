@@ -1,5 +1,5 @@
-# Defaults of the sim_operator node (mi_control) and its three operator profiles;
-# parameters described in src/mi_control/mi_control/sim_operator_node.py.
+# Defaults of the sim_operator node (teleop_operator) and its three operator profiles;
+# parameters described in src/teleop_operator/teleop_operator/sim_operator_node.py.
 sim_operator:
   ros__parameters:
     scenario: config/scenarios/s1b.yaml
@@ -9,7 +9,6 @@ sim_operator:
     linger: 1.0
     progress_period: 5.0
     max_duration: 900.0
-    robot_radius: 0.45
     map_frame: map
     # Drives straight to the point, reacts quickly, steady hands.
     expert:

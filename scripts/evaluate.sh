@@ -4,4 +4,4 @@
 # plots beside each bag (summary.* for a folder of sessions).
 # Usage: scripts/evaluate.sh SESSION_OR_FOLDER... [--variant name:key=value,...]
 #        [--out DIR] [--no-plots] [--summary]
-exec "$(dirname "${BASH_SOURCE[0]}")/lib/run_module.sh" mi_control.evaluate_cli "$@"
+exec "$(dirname "${BASH_SOURCE[0]}")/lib/run_module.sh" teleop_sessions.evaluate_cli "$@"

@@ -11,4 +11,4 @@ root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 "$root/scripts/setup.sh" >/dev/null
 # shellcheck disable=SC1091
 source "$root/scripts/env.sh"
-exec python -m mi_control.reproduce --root "$root" "$@"
+exec python -m teleop_sessions.reproduce --root "$root" "$@"

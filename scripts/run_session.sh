@@ -90,7 +90,7 @@ if [ -e "$session" ]; then
 fi
 mkdir -p "$session/logs"
 log_dir=$session/logs quiet=1
-assigned=$(python -m mi_control.session_tool prepare "$scenario" "$seed" "$session" \
+assigned=$(python -m teleop_sessions.session_tool prepare "$scenario" "$seed" "$session" \
   name="$name" scenario="$scenario_name" \
   profile="$( [ $keyboard = 1 ] && echo human || echo "$profile")" seed="$seed" mi="$mi" \
   intent_profile="$intent" target="$target" fixed_goal="$fixed_goal" initial_loa="$loa" real_time_factor="$rtf" \
@@ -105,7 +105,7 @@ trap stop_all EXIT
 sim_time=(-p use_sim_time:=true)
 echo "[session] $name: scenario $scenario_name, $( [ $keyboard = 1 ] && echo 'keyboard operator' || echo "$profile operator") (seed $seed), MI $mi (expert target $target), real-time factor $rtf, camera $( [ $camera = true ] && echo on || echo off)"
 # The recorder first, so that it is listening when the others come up.
-start_node session_recorder mi_control session_recorder "${sim_time[@]}" -p "bag_dir:=$out" \
+start_node session_recorder teleop_sessions session_recorder "${sim_time[@]}" -p "bag_dir:=$out" \
   -p "name:=$name"
 start_node intent_filter intent_inference intent_filter "${sim_time[@]}" -p "scenario:=$scenario" \
   -p "profile:=$intent"
@@ -118,7 +118,7 @@ fi
 start_node control_mixer mi_control control_mixer "${sim_time[@]}" -p "initial_loa:=$loa"
 
 status=0
-[ $keyboard = 1 ] || quiet=0 start_node sim_operator mi_control sim_operator "${sim_time[@]}" \
+[ $keyboard = 1 ] || quiet=0 start_node sim_operator teleop_operator sim_operator "${sim_time[@]}" \
   -p "scenario:=$scenario" -p "profile:=$profile" -p "seed:=$seed"
 # Simulated time starts once every node is up and has what it needs from the map: the
 # simulator starts paused, and is resumed when the others say they are ready.
@@ -130,10 +130,10 @@ wait_ready 60 "${names[@]}"
 wait_logged 60 intent_filter 'path lengths for'
 wait_logged 60 session_recorder 'publishers matched on every recorded topic'
 [ $keyboard = 1 ] || wait_logged 60 sim_operator 'task:'
-python -m mi_control.session_tool resume
+python -m teleop_sessions.session_tool resume
 if [ $keyboard = 1 ]; then
   echo "[session] keyboard operator: drive in this terminal, q ends the session"
-  "$root/install/mi_control/lib/mi_control/keyboard_teleop" --ros-args \
+  "$root/install/teleop_operator/lib/teleop_operator/keyboard_teleop" --ros-args \
     --params-file "$root/config/keyboard_teleop.yaml" "${sim_time[@]}" \
     -p "scenario:=$scenario" || status=$?
 else
@@ -159,6 +159,6 @@ stop_pids "$(pid_of session_recorder)"
 stop_all
 echo "[session] bag: $session"
 if [ $evaluate = 1 ] && [ $status = 0 ]; then
-  python -m mi_control.evaluate_cli "$session" --summary
+  python -m teleop_sessions.evaluate_cli "$session" --summary
 fi
 exit $status

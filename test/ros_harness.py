@@ -10,15 +10,14 @@ import time
 from ament_index_python.packages import get_package_prefix
 import rclpy
 from rclpy.executors import SingleThreadedExecutor
-from rclpy.qos import DurabilityPolicy, QoSProfile, qos_profile_sensor_data, \
-    ReliabilityPolicy
 from rclpy.signals import SignalHandlerOptions
+from teleop_common import contract
 
-SENSOR = qos_profile_sensor_data
-RELIABLE = QoSProfile(depth=10, reliability=ReliabilityPolicy.RELIABLE)
-LATCHED = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE,
-                     durability=DurabilityPolicy.TRANSIENT_LOCAL)
-CLOCK = QoSProfile(depth=10, reliability=ReliabilityPolicy.BEST_EFFORT)
+# The contract's profiles: a test subscribes as any node of the graph does.
+SENSOR = contract.qos_profile(contract.SENSOR)
+RELIABLE = contract.qos_profile(contract.RELIABLE)
+LATCHED = contract.qos_profile(contract.LATCHED)
+CLOCK = contract.qos_profile(contract.CLOCK, depth=10)
 WORKSPACE = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 
 
@@ -85,10 +84,11 @@ class Probe:
                       f'a subscriber on {publisher.topic_name}')
 
     def close(self):
+        # The spin thread must be out of its wait before the node's handles go.
         self._executor.shutdown(timeout_sec=2.0)
+        self._thread.join(timeout=5.0)
         self.node.destroy_node()
         rclpy.try_shutdown(context=self.context)
-        self._thread.join(timeout=2.0)
 
 
 def executable(package, name):

@@ -18,7 +18,7 @@ def test_keys_drive_click_request_and_quit():
     clicks = probe.subscribe('/clicked_point', PointStamped, RELIABLE)
     requests = probe.subscribe('/mi/loa_request', Int8, RELIABLE)
     master, slave = pty.openpty()
-    proc = subprocess.Popen([executable('mi_control', 'keyboard_teleop'), '--ros-args', '-p',
+    proc = subprocess.Popen([executable('teleop_operator', 'keyboard_teleop'), '--ros-args', '-p',
                              f'scenario:={SCENARIO}'], stdin=slave, stdout=slave,
                             stderr=subprocess.PIPE, start_new_session=True)
     os.close(slave)
@@ -52,6 +52,6 @@ def test_keys_drive_click_request_and_quit():
 
 
 def test_refuses_to_run_without_a_terminal():
-    proc = subprocess.run([executable('mi_control', 'keyboard_teleop')], stdin=subprocess.PIPE,
-                          capture_output=True, text=True, timeout=30)
+    proc = subprocess.run([executable('teleop_operator', 'keyboard_teleop')],
+                          stdin=subprocess.PIPE, capture_output=True, text=True, timeout=30)
     assert proc.returncode != 0 and 'needs a terminal' in proc.stdout + proc.stderr

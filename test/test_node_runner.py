@@ -7,7 +7,7 @@ import textwrap
 NODE = textwrap.dedent('''
     import os, signal, sys
     from rclpy.node import Node
-    from sim_bridge.node_runner import run_node
+    from teleop_common.node_runner import run_node
 
     class Busy(Node):
         def __init__(self):

@@ -6,7 +6,7 @@ import time
 from rosbags.rosbag2 import Reader
 from rosgraph_msgs.msg import Clock
 
-from mi_control.bag import repair_bag
+from teleop_sessions.bag import repair_bag
 from ros_harness import CLOCK, NodeProcess, Probe
 
 HERE = os.path.dirname(os.path.abspath(__file__))
@@ -14,7 +14,7 @@ HERE = os.path.dirname(os.path.abspath(__file__))
 
 def test_recorder_survives_sigkill(tmp_path):
     scenario = os.path.join(HERE, 'scenarios', 'facing_wall.yaml')
-    recorder = NodeProcess('mi_control', 'session_recorder', {
+    recorder = NodeProcess('teleop_sessions', 'session_recorder', {
         'bag_dir': str(tmp_path), 'name': 'killed', 'use_sim_time': True,
         'split_seconds': 2.0, 'chunk_kb': 16})
     sim = NodeProcess('sim_bridge', 'husky_sim', {'scenario': scenario, 'camera_enabled': True,

@@ -18,7 +18,7 @@ def wait_output(node, text, timeout):
 
 
 def test_ready_waits_for_the_publishers(tmp_path):
-    recorder = NodeProcess('mi_control', 'session_recorder', {
+    recorder = NodeProcess('teleop_sessions', 'session_recorder', {
         'bag_dir': str(tmp_path), 'name': 'ready', 'use_sim_time': True,
         'ready_topics': "['/clock', '/pose']"})
     sim = None
@@ -37,7 +37,7 @@ def test_ready_waits_for_the_publishers(tmp_path):
 
 
 def test_a_ready_topic_that_is_not_recorded_is_refused(tmp_path):
-    recorder = NodeProcess('mi_control', 'session_recorder', {
+    recorder = NodeProcess('teleop_sessions', 'session_recorder', {
         'bag_dir': str(tmp_path), 'name': 'refused', 'topics': "['/clock']",
         'ready_topics': "['/pose']"})
     assert recorder.wait(timeout=30) == 1

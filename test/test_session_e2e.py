@@ -91,8 +91,8 @@ def test_evaluation_is_deterministic_and_reproduces_the_live_beliefs(session, tm
 
 
 def test_offline_filter_reproduces_every_live_update(session):
-    from mi_control.evaluation import replay_intent, Variant
-    from mi_control.session_data import load_session
+    from teleop_sessions.evaluation import replay_intent, Variant
+    from teleop_sessions.session_data import load_session
     path, _ = session
     s = load_session(path)
     assert s.info['intent_profile'] == 'progress'

@@ -4,21 +4,20 @@
   <name>intent_inference</name>
   <version>0.1.0</version>
   <description>
-    Operator-intent inference: a recursive Bayesian filter over the known goals from angle, geodesic path-length and click observations, with the intent_filter node.
+    Operator-intent inference: a recursive Bayesian filter over the known goals from angle, geodesic path-length progress and click observations (profiles progress, boir, thesis), with the intent_filter node.
   </description>
   <maintainer email="maintainers@users.noreply.sharedcontrolteleoperation.example">Shared-control maintainers</maintainer>
   <license>Apache-2.0</license>
 
+  <exec_depend>teleop_common</exec_depend>
   <exec_depend>rclpy</exec_depend>
   <exec_depend>rcl_interfaces</exec_depend>
-  <exec_depend>sim_bridge</exec_depend>
   <exec_depend>geometry_msgs</exec_depend>
   <exec_depend>nav_msgs</exec_depend>
   <exec_depend>std_msgs</exec_depend>
   <exec_depend>visualization_msgs</exec_depend>
   <exec_depend>python3-numpy</exec_depend>
   <exec_depend>python3-scipy</exec_depend>
-  <!-- scikit-fmm is installed from PyPI (scripts/setup.sh). -->
 
   <test_depend>python3-pytest</test_depend>
 

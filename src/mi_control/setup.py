@@ -15,18 +15,15 @@ setup(
     zip_safe=True,
     maintainer='Shared-control maintainers',
     maintainer_email='maintainers@users.noreply.sharedcontrolteleoperation.example',
-    description='Mixed-Initiative control, operator tools, recording and evaluation.',
+    description='Expert planner, navigator, MI controllers and control mixer.',
     license='Apache-2.0',
     tests_require=['pytest'],
     entry_points={
         'console_scripts': [
             'control_mixer = mi_control.control_mixer_node:main',
             'expert_planner = mi_control.expert_planner_node:main',
-            'keyboard_teleop = mi_control.keyboard_teleop_node:main',
             'mi_controller = mi_control.mi_controller_node:main',
             'navigator = mi_control.navigator_node:main',
-            'session_recorder = mi_control.session_recorder_node:main',
-            'sim_operator = mi_control.sim_operator_node:main',
         ],
     },
 )

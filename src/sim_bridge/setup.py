@@ -1,19 +1,7 @@
-"""ament_python build of sim_bridge; installs the workspace's config/ into share/."""
-from glob import glob
-import os
-
+"""ament_python build of sim_bridge."""
 from setuptools import find_packages, setup
 
 PACKAGE = 'sim_bridge'
-# Parameter files and scenarios live at the workspace root (config/) so that every node's
-# defaults are in one place; they are installed into this package's share/ so the nodes
-# find them without a checkout.
-CONFIG = os.path.join('..', '..', 'config')
-
-
-def config_files(pattern):
-    return sorted(glob(os.path.join(CONFIG, pattern)))
-
 
 setup(
     name=PACKAGE,
@@ -22,11 +10,6 @@ setup(
     data_files=[
         ('share/ament_index/resource_index/packages', ['resource/' + PACKAGE]),
         ('share/' + PACKAGE, ['package.xml']),
-        ('share/' + PACKAGE + '/config', config_files('*.yaml')),
-        ('share/' + PACKAGE + '/config/scenarios', config_files('scenarios/*.yaml')),
-        ('share/' + PACKAGE + '/config/fuzzy', config_files('fuzzy/*.fll')),
-        ('share/' + PACKAGE + '/config/maps',
-         config_files('maps/*.yaml') + config_files('maps/*.png') + config_files('maps/*.pgm')),
     ],
     install_requires=['setuptools'],
     zip_safe=True,

@@ -22,10 +22,10 @@ import numpy as np
 from scipy.sparse import coo_matrix
 from scipy.sparse.csgraph import dijkstra
 
-from sim_bridge.map_io import load_map_yaml
-from sim_bridge.paths import resolve_config_path
+from teleop_common.map_io import load_map_yaml
+from teleop_common.paths import resolve_config_path
 
-from .distance_field import DistanceFields, FieldConfig, PlanningGrid
+from teleop_common.distance_field import DistanceFields, FieldConfig, PlanningGrid
 from .estimator import IntentEstimator, make_params, Paths
 from .filter import angle_observation, GoalFilter
 from .goals import GoalSet
@@ -88,7 +88,7 @@ def node_callback_times(goals, paths, positions, markers):
     """The intent_filter node's /pose callback, in process, on a fabricated stream."""
     import rclpy
     from geometry_msgs.msg import PoseStamped
-    from sim_bridge.ros_convert import to_stamp, yaw_to_quaternion
+    from teleop_common.ros_convert import to_stamp, yaw_to_quaternion
 
     from .intent_filter_node import IntentFilterNode
 

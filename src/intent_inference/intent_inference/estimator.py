@@ -23,12 +23,13 @@ import math
 
 import numpy as np
 
-from .distance_field import DistanceFields, EuclideanPaths, FieldConfig, PlanningGrid
+from teleop_common.contract import LOA
+from teleop_common.distance_field import EuclideanPaths, FieldConfig, PlanningGrid
+from teleop_common.field_cache import cached_fields
 from .filter import angle_observation, FilterParams, GoalFilter, heading_error, PROFILES, \
     select_goal
 
 PATH_MODELS = ('geodesic', 'euclidean')
-AUTONOMY = 2                 # /mi/loa: autonomy drives
 CLICK_MAX_SKEW = 1.0         # s: a click stamped further than this from the poses' time
 MAX_PENDING_CLICKS = 100     # clicks waiting for their update; the oldest goes beyond
 # A pose this much older than the last one means the clock was reset (a new simulation,
@@ -73,7 +74,7 @@ def build_paths(goals, grid=None, path_model='geodesic', field_cfg=None, l_norm_
     if grid is None:
         raise ValueError('the geodesic path model needs a map')
     planning = PlanningGrid(grid, field_cfg or FieldConfig())
-    fields = DistanceFields.build(grid, goals, field_cfg, planning, progress)
+    fields = cached_fields(grid, goals, field_cfg, planning, progress)
     if l_norm_auto:
         l_norm = planning.diameter()
     return Paths(fields, l_norm, tuple(fields.unreachable))
@@ -253,7 +254,7 @@ class IntentEstimator:
             return None
         if self.filter is None:
             self._start(t)
-        held = self._loa_at(t) == AUTONOMY
+        held = self._loa_at(t) == LOA.AUTONOMY
         if self._held and not held:
             self.filter.restart_progress(self.paths.model.lookup(x, y))
         self._held = held

@@ -3,8 +3,8 @@ from dataclasses import dataclass
 import math
 
 import numpy as np
-from sim_bridge.scenario import load_scenario, ScenarioError
-from sim_bridge.yaml_io import read_yaml
+from teleop_common.scenario import load_scenario, ScenarioError
+from teleop_common.yaml_io import read_yaml
 
 
 class GoalSetError(ValueError):

@@ -18,20 +18,20 @@ from geometry_msgs.msg import PointStamped, Pose, PoseArray, PoseStamped
 from nav_msgs.msg import OccupancyGrid
 from rclpy.clock import Clock, ClockType
 from rclpy.node import Node
-from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
 from rcl_interfaces.msg import SetParametersResult
-from sim_bridge.node_runner import run_node
-from sim_bridge.param_spec import Param, ParameterError
-from sim_bridge.paths import resolve_config_path
-from sim_bridge.ros_convert import from_stamp, msg_to_occupancy, quaternion_to_yaw, \
+from teleop_common.contract import LOA, topic_qos
+from teleop_common.node_runner import run_node
+from teleop_common.param_spec import Param, ParameterError
+from teleop_common.paths import resolve_config_path
+from teleop_common.ros_convert import from_stamp, msg_to_occupancy, quaternion_to_yaw, \
     to_stamp, typed_array, yaw_to_quaternion
-from sim_bridge.ros_params import declare_parameters
+from teleop_common.ros_params import declare_parameters
 from std_msgs.msg import ColorRGBA, Float32MultiArray, Int32, Int8, MultiArrayDimension, \
     String
 from visualization_msgs.msg import Marker, MarkerArray
 
-from .distance_field import FieldConfig
-from .estimator import AUTONOMY, build_paths, CLICK_MAX_SKEW, IntentEstimator, make_params, \
+from teleop_common.distance_field import FieldConfig
+from .estimator import build_paths, CLICK_MAX_SKEW, IntentEstimator, make_params, \
     PATH_MODELS
 from .filter import ANGLE_MODELS, LIKELIHOODS, PROFILES
 from .goals import GoalSet, GoalSetError, load_goals
@@ -92,7 +92,6 @@ PARAMS = (
           'rate.' + _PROFILE_NOTE, -1.0, 50.0),
     Param('path_model', str, 'geodesic (distance fields on the map) or euclidean (the '
           'straight-line baseline).', choices=PATH_MODELS),
-    Param('robot_radius', float, 'Obstacles are inflated by this (m).', 0.0, 3.0),
     Param('unknown_blocked', bool, 'Treat unknown map cells as obstacles.'),
     Param('planning_resolution', float, 'Cell size of the distance fields (m); 0: the '
           'map\'s own.', 0.0, 2.0),
@@ -159,7 +158,7 @@ class IntentFilterNode(Node):
         params, rate, self._l_norm_auto = filter_settings(p)
         self.estimator = IntentEstimator(params, rate, on_reject=self._log_rejection,
                                          click_latency=p['click_latency'])
-        self._field_cfg = FieldConfig(p['robot_radius'], p['unknown_blocked'],
+        self._field_cfg = FieldConfig(None, p['unknown_blocked'],
                                       p['planning_resolution'], p['unreachable_length'])
         self._grid = None
         self._built = deque()
@@ -173,25 +172,24 @@ class IntentFilterNode(Node):
         self._held = False
         self.updates = 0
 
-        latched = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE,
-                             durability=DurabilityPolicy.TRANSIENT_LOCAL)
-        reliable = QoSProfile(depth=10, reliability=ReliabilityPolicy.RELIABLE)
-        self.pub_goals = self.create_publisher(PoseArray, 'intent/goals', latched)
-        self.pub_names = self.create_publisher(String, 'intent/goal_names', latched)
-        self.pub_belief = self.create_publisher(Float32MultiArray, 'intent/belief', reliable)
-        self.pub_goal = self.create_publisher(Int32, 'intent/goal', latched)
-        self.pub_goal_pose = self.create_publisher(PoseStamped, 'intent/goal_pose', latched)
-        self.pub_markers = self.create_publisher(MarkerArray, 'intent/markers', reliable)
-        self.create_subscription(OccupancyGrid, 'map', self._on_map, latched)
+        out = (('goals', PoseArray, 'intent/goals'), ('names', String, 'intent/goal_names'),
+               ('belief', Float32MultiArray, 'intent/belief'), ('goal', Int32, 'intent/goal'),
+               ('goal_pose', PoseStamped, 'intent/goal_pose'),
+               ('markers', MarkerArray, 'intent/markers'))
+        for name, kind, topic in out:
+            setattr(self, 'pub_' + name, self.create_publisher(kind, topic, topic_qos(topic)))
+        self.create_subscription(OccupancyGrid, 'map', self._on_map, topic_qos('map'))
         # Best effort like any sensor stream, but a queue deep enough that a busy moment
         # (a loaded machine, a fast simulation) delays poses instead of dropping them:
         # updates go by the poses' stamps, and a replay must see the same poses.
-        pose_qos = QoSProfile(depth=POSE_QUEUE, reliability=ReliabilityPolicy.BEST_EFFORT)
-        self.create_subscription(PoseStamped, 'pose', self._on_pose, pose_qos)
-        self.create_subscription(PointStamped, 'clicked_point', self._on_click, reliable)
-        self.create_subscription(PoseStamped, 'goal_pose', self._on_goal_pose, reliable)
-        self.create_subscription(PoseArray, 'intent/set_goals', self._on_set_goals, reliable)
-        self.create_subscription(Int8, 'mi/loa', self._on_loa, latched)
+        self.create_subscription(PoseStamped, 'pose', self._on_pose,
+                                 topic_qos('pose', depth=POSE_QUEUE))
+        inputs = ((PointStamped, 'clicked_point', self._on_click),
+                  (PoseStamped, 'goal_pose', self._on_goal_pose),
+                  (PoseArray, 'intent/set_goals', self._on_set_goals),
+                  (Int8, 'mi/loa', self._on_loa))
+        for kind, topic, callback in inputs:
+            self.create_subscription(kind, topic, callback, topic_qos(topic))
         self.add_on_set_parameters_callback(self._on_set_parameters)
         # Built path models are taken in on the executor's thread, on wall time, so that
         # they are ready before simulated time starts (and between poses).
@@ -264,7 +262,7 @@ class IntentFilterNode(Node):
     def _on_loa(self, msg):
         now = self.get_clock().now().nanoseconds * 1e-9
         self.estimator.loa(msg.data, now)
-        held = msg.data == AUTONOMY
+        held = msg.data == LOA.AUTONOMY
         if held != self._held:
             self._held = held
             self.get_logger().info('autonomy drives: belief held (clicks still count)' if held

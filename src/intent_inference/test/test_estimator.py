@@ -6,7 +6,7 @@ import pytest
 
 from intent_inference.estimator import build_paths, IntentEstimator, make_params
 from intent_inference.goals import GoalSet
-from sim_bridge.map_io import OccupancyMap
+from teleop_common.map_io import OccupancyMap
 
 GOALS = GoalSet(('A', 'B', 'C'), np.array([(4.0, 3.5), (4.0, 0.0), (4.0, -3.5)]))
 

@@ -4,11 +4,11 @@ import math
 import numpy as np
 import pytest
 
-from intent_inference.distance_field import DistanceFields, FieldConfig
+from teleop_common.distance_field import DistanceFields, FieldConfig
 from intent_inference.estimator import build_paths, IntentEstimator, make_params, Paths
 from intent_inference.filter import FilterParams, GoalFilter, log_likelihood, PROFILES
 from intent_inference.goals import GoalSet
-from sim_bridge.map_io import OccupancyMap
+from teleop_common.map_io import OccupancyMap
 
 RES = 0.1
 OPEN = FieldConfig(robot_radius=0.0, resolution=0.0)

@@ -20,9 +20,10 @@ from geometry_msgs.msg import Twist
 import numpy as np
 import rclpy
 from rclpy.executors import SingleThreadedExecutor
-from rclpy.qos import QoSProfile, ReliabilityPolicy
+from teleop_common.contract import topic_qos
 
-QOS = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE)
+# The bare pair uses the operator command's QoS, as the mixer's input does.
+QOS = topic_qos('teleop/cmd_vel')
 
 
 def _code(seq):
@@ -113,7 +114,7 @@ def relay_main():
 def fuzzy_costs(calls):
     import fuzzylite as fl
 
-    from sim_bridge.paths import resolve_config_path
+    from teleop_common.paths import resolve_config_path
 
     from .fuzzy import FuzzyEngine
     path = resolve_config_path('config/fuzzy/mi_fuzzy_intent.fll')

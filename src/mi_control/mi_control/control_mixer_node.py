@@ -10,15 +10,14 @@ import sys
 from geometry_msgs.msg import Twist
 from rclpy.duration import Duration
 from rclpy.node import Node
-from sim_bridge.node_runner import run_node
-from sim_bridge.param_spec import Param
-from sim_bridge.ros_convert import now_seconds
-from sim_bridge.ros_params import declare_parameters
+from teleop_common.node_runner import run_node
+from teleop_common.param_spec import Param
+from teleop_common.ros_convert import now_seconds
+from teleop_common.ros_params import declare_parameters
 from std_msgs.msg import Bool, Int8
+from teleop_common.contract import LOA, topic_qos
 
-from .mi_core import LOA
 from .mixer import ControlMixer, Source
-from .ros_qos import topic_qos
 
 NODE_NAME = 'control_mixer'
 

@@ -4,24 +4,35 @@ Plans on the known map only (never the laser) toward the current target goal: th
 filter's most probable goal (``target_source: intent``) or a fixed, operator-assigned
 goal from the scenario (``fixed``, the original behaviour and the comparison baseline).
 Publishes the suggested command on /expert/cmd_vel and the path on /expert/path.
+
+The distance fields of the goal set (/intent/goals, or the scenario's goals) and of any
+other target are built in a worker process from the shared field cache (the intent
+filter's fields when it has built them), never in the command timer: until a target's
+field is ready the suggestion is zero.
 """
+from collections import deque
+from concurrent.futures import ProcessPoolExecutor
 import math
+import multiprocessing
+import signal
 import sys
 
-from geometry_msgs.msg import PoseStamped, Twist
-from intent_inference.distance_field import FieldConfig, MapUnusable, PlanningGrid
+from geometry_msgs.msg import PoseArray, PoseStamped, Twist
 from nav_msgs.msg import OccupancyGrid, Path
+from rclpy.clock import Clock, ClockType
 from rclpy.node import Node
-from sim_bridge.node_runner import run_node
-from sim_bridge.param_spec import Param, ParameterError
-from sim_bridge.paths import resolve_config_path
-from sim_bridge.ros_convert import msg_to_occupancy, now_seconds, planar_pose, to_stamp, \
+from teleop_common.contract import topic_qos
+from teleop_common.distance_field import FieldConfig
+from teleop_common.field_cache import cached_fields
+from teleop_common.node_runner import run_node
+from teleop_common.param_spec import Param, ParameterError
+from teleop_common.paths import resolve_config_path
+from teleop_common.ros_convert import msg_to_occupancy, now_seconds, planar_pose, to_stamp, \
     yaw_to_quaternion
-from sim_bridge.ros_params import declare_parameters
-from sim_bridge.scenario import load_scenario
+from teleop_common.ros_params import declare_parameters
+from teleop_common.scenario import load_scenario
 
 from .planning import ExpertPlanner, PursuitParams
-from .ros_qos import topic_qos
 
 NODE_NAME = 'expert_planner'
 
@@ -40,7 +51,6 @@ PURSUIT_PARAMS = (
     Param('goal_tolerance', float, 'Stop within this distance of the goal (m).', 0.05, 5.0),
 )
 MAP_PARAMS = (
-    Param('robot_radius', float, 'Obstacles are inflated by this (m).', 0.0, 3.0),
     Param('unknown_blocked', bool, 'Treat unknown map cells as obstacles.'),
     Param('planning_resolution', float, 'Cell size of the planning grid (m); 0: the map\'s '
           'own.', 0.0, 2.0),
@@ -66,7 +76,13 @@ def pursuit_params(p):
 
 
 def field_config(p):
-    return FieldConfig(p['robot_radius'], p['unknown_blocked'], p['planning_resolution'])
+    """The planning grid's settings (the inflation is the robot description's)."""
+    return FieldConfig(None, p['unknown_blocked'], p['planning_resolution'])
+
+
+def _ignore_interrupts():
+    """In the field-building worker: the node itself handles Ctrl-C and stops the worker."""
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
 
 
 class ExpertPlannerNode(Node):
@@ -79,6 +95,10 @@ class ExpertPlannerNode(Node):
         self._pursuit = pursuit_params(p)
         self._field_cfg = field_config(p)
         self.target = None
+        self._goal_set = None
+        if p['scenario']:
+            self._goal_set = [(x, y) for _, x, y in
+                              load_scenario(resolve_config_path(p['scenario'])).goals] or None
         if p['target_source'] == 'fixed':
             if not p['scenario']:
                 raise ParameterError("parameter 'scenario': needed when target_source is "
@@ -89,7 +109,13 @@ class ExpertPlannerNode(Node):
                 raise ParameterError(f"parameter 'fixed_goal': {p['fixed_goal']!r} is not a "
                                      f'goal of the scenario; expected one of {sorted(goals)}')
             self.target = goals[p['fixed_goal']]
-        self.planner = None
+        self.planner = ExpertPlanner(self._pursuit)
+        self._grid = None
+        self._generation = 0
+        self._requested = set()
+        self._built = deque()
+        self._builder = ProcessPoolExecutor(1, mp_context=multiprocessing.get_context('spawn'),
+                                            initializer=_ignore_interrupts)
         self._pose = None
         self._next_path = -math.inf
         self.pub_cmd = self.create_publisher(Twist, 'expert/cmd_vel', topic_qos('expert/cmd_vel'))
@@ -99,20 +125,62 @@ class ExpertPlannerNode(Node):
         if p['target_source'] == 'intent':
             self.create_subscription(PoseStamped, 'intent/goal_pose', self._on_target,
                                      topic_qos('intent/goal_pose'))
+            self.create_subscription(PoseArray, 'intent/goals', self._on_goals,
+                                     topic_qos('intent/goals'))
         self.create_timer(1.0 / p['rate'], self._on_tick)
+        # Built fields are taken in on wall time, so that they arrive before simulated
+        # time starts (and between ticks).
+        self.create_timer(0.05, self._take_built, clock=Clock(clock_type=ClockType.STEADY_TIME))
         self.get_logger().info(
             f"target: {'the intent filter' if self.target is None else p['fixed_goal']}; "
             f'v_max {self._pursuit.v_max} m/s')
 
     def _on_map(self, msg):
         try:
-            self.planner = ExpertPlanner(PlanningGrid(msg_to_occupancy(msg), self._field_cfg),
-                                         self._field_cfg, self._pursuit)
-        except (ValueError, MapUnusable) as exc:
+            self._grid = msg_to_occupancy(msg)
+        except ValueError as exc:
             self.get_logger().warning(f'ignored a /map: {exc}')
             return
+        self._generation += 1
+        self._requested = set()
+        self.planner.clear()
         self._next_path = -math.inf
         self.get_logger().info('planning on a new map')
+        self._request(self._goal_set)
+        self._request([self.target] if self.target else None)
+
+    def _on_goals(self, msg):
+        if msg.header.frame_id != self.params['map_frame'] or not msg.poses:
+            return
+        self._goal_set = [(p.position.x, p.position.y) for p in msg.poses]
+        self._request(self._goal_set)
+
+    def _request(self, goals):
+        """Build the fields of ``goals`` in the worker, unless each was asked for already
+        (a goal set is built as one, as the intent filter builds it: one cache entry)."""
+        if self._grid is None or not goals:
+            return
+        keys = {(round(x, 3), round(y, 3)) for x, y in goals}
+        if keys <= self._requested:
+            return
+        self._requested |= keys
+        generation = self._generation
+        future = self._builder.submit(cached_fields, self._grid, goals, self._field_cfg)
+        future.add_done_callback(lambda f: self._built.append((generation, f)))
+
+    def _take_built(self):
+        while self._built:
+            generation, future = self._built.popleft()
+            if generation != self._generation:
+                continue
+            try:
+                fields = future.result()
+            except Exception as exc:  # the worker's error, reported, the target unserved
+                self.get_logger().warning(f'could not build the distance fields: {exc}')
+                continue
+            self.planner.add_fields(fields)
+            self._next_path = -math.inf
+            self.get_logger().info(f'distance fields for {fields.n} goal(s) ready')
 
     def _on_pose(self, msg):
         pose = planar_pose(msg, self.params['map_frame'])
@@ -131,11 +199,12 @@ class ExpertPlannerNode(Node):
             self.target = target
             self._next_path = -math.inf
             self.get_logger().info(f'target ({target[0]:.2f}, {target[1]:.2f})')
+            self._request([target])
 
     def _on_tick(self):
         now = now_seconds(self)
         fresh = self._pose is not None and now - self._pose[0] <= self.params['pose_timeout']
-        if self.planner is None or self.target is None or not fresh:
+        if self.target is None or not fresh or not self.planner.knows(*self.target):
             self.pub_cmd.publish(Twist())
             return
         _, x, y, yaw = self._pose
@@ -160,6 +229,10 @@ class ExpertPlannerNode(Node):
             pose.pose.orientation = yaw_to_quaternion(math.atan2(y1 - y0, x1 - x0))
             msg.poses.append(pose)
         return msg
+
+    def destroy_node(self):
+        self._builder.shutdown(wait=False, cancel_futures=True)
+        return super().destroy_node()
 
 
 def main(args=None):

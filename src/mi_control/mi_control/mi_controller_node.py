@@ -13,14 +13,14 @@ import sys
 from geometry_msgs.msg import PoseStamped, Twist
 from nav_msgs.msg import Odometry, Path
 from rclpy.node import Node
-from sim_bridge.node_runner import run_node
-from sim_bridge.param_spec import Param
-from sim_bridge.ros_convert import now_seconds
-from sim_bridge.ros_params import declare_parameters
+from teleop_common.node_runner import run_node
+from teleop_common.param_spec import Param
+from teleop_common.ros_convert import now_seconds
+from teleop_common.ros_params import declare_parameters
 from std_msgs.msg import Bool, Float32MultiArray, Float64, Int8, Int32
+from teleop_common.contract import LOA, topic_qos
 
-from .mi_core import build_controller, CONTROLLERS, LOA, TaskClassifier, TaskStatus
-from .ros_qos import topic_qos
+from .mi_core import build_controller, CONTROLLERS, TaskClassifier, TaskStatus
 
 NODE_NAME = 'mi_controller'
 BEGUN_SPEED = 0.05    # m/s: the robot moving this fast means the task has begun

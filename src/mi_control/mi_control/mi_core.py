@@ -8,19 +8,13 @@ from enum import Enum, IntEnum
 import math
 
 import numpy as np
-from sim_bridge.paths import resolve_config_path
+from teleop_common.paths import resolve_config_path
+
+from teleop_common.contract import LOA
 
 from .fuzzy import FuzzyEngine
 
 ERROR_MAX = 0.1     # m/s; the raw error is clipped to [0, ERROR_MAX]
-
-
-class LOA(IntEnum):
-    """Level of autonomy, as on /mi/loa."""
-
-    STOP = 0
-    TELEOP = 1
-    AUTONOMY = 2
 
 
 class Task(IntEnum):

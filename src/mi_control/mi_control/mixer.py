@@ -8,7 +8,7 @@ from collections import Counter
 from dataclasses import dataclass
 import math
 
-from .mi_core import LOA
+from teleop_common.contract import LOA
 
 ZERO = (0.0, 0.0)
 

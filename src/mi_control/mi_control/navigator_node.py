@@ -11,15 +11,15 @@ from geometry_msgs.msg import PoseStamped, Twist
 from nav_msgs.msg import Path
 from rclpy.node import Node
 from sensor_msgs.msg import LaserScan
-from sim_bridge.node_runner import run_node
-from sim_bridge.param_spec import Param
-from sim_bridge.ros_convert import now_seconds, planar_pose
-from sim_bridge.ros_params import declare_parameters
+from teleop_common.contract import topic_qos
+from teleop_common.grid_paths import lookahead_point
+from teleop_common.node_runner import run_node
+from teleop_common.param_spec import Param
+from teleop_common.ros_convert import now_seconds, planar_pose
+from teleop_common.ros_params import declare_parameters
 
 from .expert_planner_node import pursuit_params, PURSUIT_PARAMS
-from .planning import clear_of_points, clearance_ahead, lookahead_point, pursuit, \
-    safe_speed, scan_points
-from .ros_qos import topic_qos
+from .planning import clear_of_points, clearance_ahead, pursuit, safe_speed, scan_points
 
 NODE_NAME = 'navigator'
 

@@ -1,21 +1,15 @@
 """The expert's plan and the navigator's safety: paths by steepest descent on a goal's
 distance field, a pursuit command toward a look-ahead point, laser clearance.
 
-Distance fields come from intent_inference (one implementation of the path-length model).
-No rclpy here.
+Distance fields and path helpers come from teleop_common (one implementation of the
+path-length model). No rclpy here.
 """
 from dataclasses import dataclass
 import math
 
 import numpy as np
 
-from intent_inference.distance_field import DistanceFields
-
-_NEIGHBOURS = [(-1, -1), (-1, 0), (-1, 1), (0, -1), (0, 1), (1, -1), (1, 0), (1, 1)]
-
-
-def wrap(angle):
-    return (angle + math.pi) % (2 * math.pi) - math.pi
+from teleop_common.grid_paths import descend, lookahead_point, visible, wrap
 
 
 @dataclass(frozen=True)
@@ -51,37 +45,6 @@ def pursuit(x, y, yaw, target, distance_to_goal, params):
     return max(0.0, v), w
 
 
-def visible(planning, a, b):
-    """True when the straight segment a-b stays in free cells of the planning grid."""
-    steps = max(1, int(math.ceil(math.hypot(b[0] - a[0], b[1] - a[1]) /
-                                 (0.5 * planning.resolution))))
-    for k in range(steps + 1):
-        u = k / steps
-        if not planning.free[planning.cell(a[0] + u * (b[0] - a[0]),
-                                           a[1] + u * (b[1] - a[1]))]:
-            return False
-    return True
-
-
-def lookahead_point(path, distance, clear=None):
-    """The first path point at least ``distance`` along the path (the last one if none).
-
-    With ``clear(a, b)`` (True when the straight segment a-b is free), stop earlier at the
-    last point still in straight line of sight of the path's start, so that steering at
-    it never cuts a corner into an obstacle.
-    """
-    travelled = 0.0
-    chosen = path[0]
-    for (x0, y0), (x1, y1) in zip(path, path[1:]):
-        if clear is not None and not clear(path[0], (x1, y1)):
-            return chosen if chosen is not path[0] else (x1, y1)
-        chosen = (x1, y1)
-        travelled += math.hypot(x1 - x0, y1 - y0)
-        if travelled >= distance:
-            return chosen
-    return path[-1]
-
-
 def clear_of_points(points, clearance):
     """A ``clear(a, b)`` test against obstacle points (n, 2): every point is at least
     ``clearance`` from the segment."""
@@ -97,25 +60,6 @@ def clear_of_points(points, clearance):
     return clear
 
 
-def descend(field, planning, x, y, max_steps):
-    """Cell centres along the field's steepest descent (8 neighbours) from (x, y)'s free
-    cell, at most ``max_steps`` of them, until no neighbour is lower."""
-    row, col = planning.snapped_cell(x, y)
-    h, w = field.shape
-    points = []
-    for _ in range(max_steps):
-        best, step = field[row, col], None
-        for dr, dc in _NEIGHBOURS:
-            r, c = row + dr, col + dc
-            if 0 <= r < h and 0 <= c < w and field[r, c] < best:
-                best, step = field[r, c], (r, c)
-        if step is None:
-            break
-        row, col = step
-        points.append(planning.cell_center(row, col))
-    return points
-
-
 @dataclass(frozen=True)
 class Plan:
     path: list              # [(x, y)] from the robot's free cell to the goal
@@ -125,29 +69,63 @@ class Plan:
 
 
 class ExpertPlanner:
-    """Plans on the known map only: one distance field per target goal (cached)."""
+    """Plans on the known map only, on distance fields built beforehand (one per goal).
 
-    def __init__(self, planning, field_cfg, params=None):
-        self.planning = planning
-        self.field_cfg = field_cfg
+    :meth:`add_fields` gives it the fields of a goal set (or of a single target); a
+    target it has no field for has no plan yet (:meth:`knows` says so), so that building
+    one never happens while a command is due.
+    """
+
+    def __init__(self, params=None):
         self.params = params or PursuitParams()
-        self._fields = {}
+        self._sets = []
+        self._grids = {}
+
+    @property
+    def planning(self):
+        return self._sets[0].planning if self._sets else None
+
+    def add_fields(self, fields):
+        """Use ``fields`` (a :class:`DistanceFields`) too; the newest come first."""
+        self._sets.insert(0, fields)
+
+    def clear(self):
+        """Forget every field (a new map)."""
+        self._sets, self._grids = [], {}
+
+    def knows(self, gx, gy):
+        return self._find(gx, gy) is not None
+
+    def _find(self, gx, gy):
+        for fields in self._sets:
+            d = np.hypot(fields.goals[:, 0] - gx, fields.goals[:, 1] - gy)
+            i = int(np.argmin(d))
+            if d[i] < 1e-3:
+                return fields, i
+        return None
 
     def field(self, gx, gy):
-        key = (round(gx, 3), round(gy, 3))
-        if key not in self._fields:
-            built = DistanceFields.build(None, np.array([key]), self.field_cfg, self.planning)
-            self._fields[key] = built.field(0)
-        return self._fields[key]
+        """The 2-D field of the goal at (gx, gy) (inf where blocked); None if unknown."""
+        found = self._find(gx, gy)
+        if found is None:
+            return None
+        key = (id(found[0]), found[1])
+        if key not in self._grids:
+            self._grids[key] = found[0].field(found[1])
+        return self._grids[key]
 
     def path(self, x, y, gx, gy):
-        """Steepest descent on the goal's field from the robot's cell; [] if unreachable."""
+        """Steepest descent on the goal's field from the robot's cell; [] if unreachable
+        (or no field for the goal yet)."""
         field = self.field(gx, gy)
-        row, col = self.planning.snapped_cell(x, y)
+        if field is None:
+            return [], math.inf
+        planning = self.planning
+        row, col = planning.snapped_cell(x, y)
         if not math.isfinite(field[row, col]):
             return [], math.inf
-        points = [self.planning.cell_center(row, col)]
-        points += descend(field, self.planning, x, y, field.size)
+        points = [planning.cell_center(row, col)]
+        points += descend(field, planning, x, y, field.size)
         return points + [(float(gx), float(gy))], float(field[row, col])
 
     def plan(self, x, y, yaw, gx, gy):

@@ -3,8 +3,9 @@ import math
 
 import pytest
 
-from mi_control.mi_core import ErrorFilter, FuzzyDecision, LOA, MIController, raw_error, \
+from mi_control.mi_core import ErrorFilter, FuzzyDecision, MIController, raw_error, \
     Task, TaskClassifier, ThresholdDecision
+from teleop_common.contract import LOA
 
 
 def test_raw_error_is_clipped():

@@ -1,7 +1,7 @@
 """Control mixer: LOA transitions, zero on change, deadman, dropped commands."""
 import pytest
 
-from mi_control.mi_core import LOA
+from teleop_common.contract import LOA
 from mi_control.mixer import ControlMixer, ZERO
 
 

@@ -4,10 +4,10 @@ import math
 import numpy as np
 import pytest
 
-from intent_inference.distance_field import FieldConfig, PlanningGrid
-from mi_control.planning import clearance_ahead, ExpertPlanner, lookahead_point, \
-    PursuitParams, safe_speed
-from sim_bridge.map_io import OccupancyMap
+from teleop_common.distance_field import DistanceFields, FieldConfig, PlanningGrid
+from mi_control.planning import clearance_ahead, ExpertPlanner, PursuitParams, safe_speed
+from teleop_common.grid_paths import lookahead_point
+from teleop_common.map_io import OccupancyMap
 
 RES = 0.1
 CFG = FieldConfig(robot_radius=0.35, resolution=0.0)
@@ -21,9 +21,11 @@ def corridor():
     return data
 
 
-def planner(data):
+def planner(data, goals=((18.0, 1.5), (8.0, 2.0))):
     grid = OccupancyMap(data, RES, 0.0, 0.0)
-    return ExpertPlanner(PlanningGrid(grid, CFG), CFG), grid
+    expert = ExpertPlanner()
+    expert.add_fields(DistanceFields.build(grid, np.array(goals), CFG, PlanningGrid(grid, CFG)))
+    return expert, grid
 
 
 def test_full_speed_facing_the_goal_on_a_straight_corridor():
@@ -93,3 +95,10 @@ def test_clearance_and_safe_speed():
     assert clearance_ahead(np.full(181, np.nan), angles[0], 0.01, 0.25, 0.4, 0.5) == math.inf
     with pytest.raises(ValueError, match='v_max must be positive'):
         PursuitParams(v_max=0.0)
+
+
+def test_no_plan_for_a_target_without_a_field():
+    expert, _ = planner(corridor(), goals=((18.0, 1.5),))
+    assert expert.knows(18.0, 1.5) and not expert.knows(10.0, 1.5)
+    assert expert.plan(2.0, 1.5, 0.0, 10.0, 1.5).path == []
+    assert expert.plan(2.0, 1.5, 0.0, 18.0, 1.5).path != []

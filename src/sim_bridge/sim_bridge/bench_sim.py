@@ -16,11 +16,11 @@ import sys
 import time
 
 from ament_index_python.packages import get_package_prefix
+from teleop_common.paths import resolve_config_path
+from teleop_common.scenario import load_scenario
 
 from .bullet import connect, load_urdf, pybullet_data
-from .paths import resolve_config_path
 from .runner import RunnerConfig, SimRunner
-from .scenario import load_scenario
 from .sim_core import add_static_mesh, static_meshes
 
 STOPPED = re.compile(r'stopped at t=([\d.]+) s after ([\d.]+) s wall')

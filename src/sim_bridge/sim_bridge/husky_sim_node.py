@@ -15,23 +15,22 @@ from nav_msgs.msg import OccupancyGrid, Odometry
 import cv2
 from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
 from rclpy.node import Node
-from rclpy.qos import DurabilityPolicy, QoSProfile, qos_profile_sensor_data, \
-    ReliabilityPolicy
 from rosgraph_msgs.msg import Clock
 from sensor_msgs.msg import CameraInfo, CompressedImage, Image, LaserScan
 from std_msgs.msg import UInt32
 from std_srvs.srv import SetBool
+from teleop_common.contract import topic_qos
+from teleop_common.node_runner import run_node
+from teleop_common.param_spec import Param, ParameterError
+from teleop_common.paths import resolve_config_path
+from teleop_common.ros_convert import occupancy_to_msg, to_stamp, typed_array, yaw_to_quaternion
+from teleop_common.ros_params import declare_parameters
+from teleop_common.scenario import load_scenario
 
 from . import runner as rec
 from .camera import CameraConfig
 from .kinematics import SkidSteerLimits
-from .node_runner import run_node
-from .param_spec import Param, ParameterError
-from .paths import resolve_config_path
-from .ros_convert import occupancy_to_msg, to_stamp, typed_array, yaw_to_quaternion
-from .ros_params import declare_parameters
 from .runner import RunnerConfig, SimRunner
-from .scenario import load_scenario
 from .sim_core import LaserConfig
 
 NODE_NAME = 'husky_sim'
@@ -126,26 +125,24 @@ class HuskySimNode(Node):
         self.dropped_commands = 0
         self.published = {}
 
-        sensor = qos_profile_sensor_data
-        latched = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE,
-                             durability=DurabilityPolicy.TRANSIENT_LOCAL)
-        clock_qos = QoSProfile(depth=1, reliability=ReliabilityPolicy.BEST_EFFORT)
         self.pub = {
-            'clock': self.create_publisher(Clock, '/clock', clock_qos),
-            'scan': self.create_publisher(LaserScan, 'scan', sensor),
-            'pose': self.create_publisher(PoseStamped, 'pose', sensor),
-            'odom': self.create_publisher(Odometry, 'odom', sensor),
-            'map': self.create_publisher(OccupancyGrid, 'map', latched),
-            'collisions': self.create_publisher(UInt32, 'sim/collisions', latched),
+            'clock': self.create_publisher(Clock, '/clock', topic_qos('clock')),
+            'scan': self.create_publisher(LaserScan, 'scan', topic_qos('scan')),
+            'pose': self.create_publisher(PoseStamped, 'pose', topic_qos('pose')),
+            'odom': self.create_publisher(Odometry, 'odom', topic_qos('odom')),
+            'map': self.create_publisher(OccupancyGrid, 'map', topic_qos('map')),
+            'collisions': self.create_publisher(UInt32, 'sim/collisions',
+                                                topic_qos('sim/collisions')),
         }
         if p['camera_enabled']:
-            self.pub['image'] = self.create_publisher(Image, 'camera/image_raw', sensor)
+            self.pub['image'] = self.create_publisher(Image, 'camera/image_raw',
+                                                      topic_qos('camera/image_raw'))
             self.pub['compressed'] = self.create_publisher(
-                CompressedImage, 'camera/image_raw/compressed', sensor)
-            self.pub['camera_info'] = self.create_publisher(CameraInfo, 'camera/camera_info',
-                                                            sensor)
-        self.create_subscription(Twist, 'cmd_vel', self._on_cmd_vel,
-                                 QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE))
+                CompressedImage, 'camera/image_raw/compressed',
+                topic_qos('camera/image_raw/compressed'))
+            self.pub['camera_info'] = self.create_publisher(
+                CameraInfo, 'camera/camera_info', topic_qos('camera/camera_info'))
+        self.create_subscription(Twist, 'cmd_vel', self._on_cmd_vel, topic_qos('cmd_vel'))
         self._running = threading.Event()
         if not p['start_paused']:
             self._running.set()

@@ -13,7 +13,7 @@ import numpy as np
 
 from .bullet import connect, load_urdf, pybullet, pybullet_data
 from .kinematics import SkidSteer, SkidSteerLimits
-from .world import box_mesh, cylinder_mesh, merge_meshes
+from .meshes import box_mesh, cylinder_mesh, merge_meshes
 
 
 @dataclass(frozen=True)

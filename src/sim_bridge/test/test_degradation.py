@@ -3,7 +3,7 @@ import numpy as np
 import pytest
 
 from sim_bridge.degradation import Degradation
-from sim_bridge.scenario import parse_scenario
+from teleop_common.scenario import parse_scenario
 
 
 def events(*specs):

@@ -5,7 +5,7 @@ import numpy as np
 import pytest
 
 from sim_bridge.runner import Frame, RunnerConfig, Scan, SimRunner
-from sim_bridge.scenario import parse_scenario
+from teleop_common.scenario import parse_scenario
 from sim_bridge.sim_core import HuskySim, LaserConfig
 
 

@@ -1,0 +1,273 @@
+"""Geodesic distance fields: the path length from anywhere in free space to each goal.
+
+Built once per map or goal set, so that an update reads N numbers instead of planning N
+paths. The occupancy grid is inflated by the robot radius, coarsened to the planning
+resolution and cropped to its free space; each goal's field is a fast-marching solution
+of the eikonal equation (scikit-fmm), which measures lengths at any angle, not only along
+the 8 grid directions (Dijkstra on the grid overestimates diagonal-ish paths by up to 8%).
+No rclpy here.
+"""
+from dataclasses import dataclass
+import math
+
+import numpy as np
+from scipy import ndimage
+import skfmm
+
+from .robot import robot
+
+OCCUPIED_THRESHOLD = 50
+
+
+@dataclass(frozen=True)
+class FieldConfig:
+    """How the planning grid is made from an occupancy grid; ``robot_radius`` None takes
+    the robot description's planning radius (config/robot.yaml)."""
+
+    robot_radius: float = None
+    unknown_blocked: bool = True
+    resolution: float = 0.1
+    unreachable_length: float = 1000.0
+
+    def __post_init__(self):
+        if self.robot_radius is None:
+            object.__setattr__(self, 'robot_radius', robot().planning_radius)
+        if not (math.isfinite(self.robot_radius) and self.robot_radius >= 0):
+            raise ValueError(f'robot_radius must be >= 0, got {self.robot_radius}')
+        if not (math.isfinite(self.resolution) and self.resolution >= 0):
+            raise ValueError(f'resolution must be >= 0 (0: the map\'s own), got '
+                             f'{self.resolution}')
+        if not (math.isfinite(self.unreachable_length) and self.unreachable_length > 0):
+            raise ValueError(f'unreachable_length must be positive, got '
+                             f'{self.unreachable_length}')
+
+
+class MapUnusable(ValueError):
+    """A map with no free space to plan in."""
+
+
+class PlanningGrid:
+    """Free cells of an inflated, coarsened, cropped occupancy grid."""
+
+    def __init__(self, grid, cfg):
+        data = np.asarray(grid.data)
+        blocked = data >= OCCUPIED_THRESHOLD
+        if cfg.unknown_blocked:
+            blocked |= data < 0
+        if blocked.all():
+            raise MapUnusable('the map has no free cell (all occupied or unknown)')
+        if cfg.robot_radius > 0:
+            clearance = ndimage.distance_transform_edt(~blocked) * grid.resolution
+            blocked = clearance <= cfg.robot_radius
+        factor = max(1, int(round(cfg.resolution / grid.resolution))) if cfg.resolution else 1
+        if factor > 1:
+            # A coarse cell is blocked when most of its fine cells are: "any" would narrow
+            # every passage by up to a coarse cell on each side and close real doors.
+            h, w = blocked.shape
+            padded = np.ones((-(-h // factor) * factor, -(-w // factor) * factor), dtype=bool)
+            padded[:h, :w] = blocked
+            blocked = padded.reshape(padded.shape[0] // factor, factor,
+                                     padded.shape[1] // factor, factor).mean(axis=(1, 3)) > 0.5
+        free = ~blocked
+        if not free.any():
+            raise MapUnusable(f'no free space is left after inflating by the robot radius '
+                              f'{cfg.robot_radius} m')
+        rows, cols = np.nonzero(free)
+        r0, r1 = max(rows.min() - 1, 0), min(rows.max() + 2, free.shape[0])
+        c0, c1 = max(cols.min() - 1, 0), min(cols.max() + 2, free.shape[1])
+        self.free = free[r0:r1, c0:c1]
+        self.resolution = grid.resolution * factor
+        self.origin_x = grid.origin_x + c0 * self.resolution
+        self.origin_y = grid.origin_y + r0 * self.resolution
+        self.index = np.full(self.free.shape, -1, dtype=np.int32)
+        self.index[self.free] = np.arange(int(self.free.sum()), dtype=np.int32)
+        # For every cell, the nearest free cell: a robot or goal in an inflated cell snaps.
+        _, (near_r, near_c) = ndimage.distance_transform_edt(~self.free, return_indices=True)
+        self.snap = self.index[near_r, near_c]
+        self._near = (near_r, near_c)
+        self._clearance = None
+        labels, count = ndimage.label(self.free, structure=np.ones((3, 3)))
+        sizes = np.bincount(labels.ravel())[1:]
+        self.labels = labels
+        self.main_component = int(np.argmax(sizes)) + 1 if count else 0
+
+    @property
+    def shape(self):
+        return self.free.shape
+
+    @property
+    def free_count(self):
+        return int(self.free.sum())
+
+    def cell(self, x, y):
+        """(row, col) of the cell holding (x, y), clamped to the grid."""
+        h, w = self.free.shape
+        col = min(max(int(math.floor((x - self.origin_x) / self.resolution)), 0), w - 1)
+        row = min(max(int(math.floor((y - self.origin_y) / self.resolution)), 0), h - 1)
+        return row, col
+
+    def cell_center(self, row, col):
+        return (self.origin_x + (col + 0.5) * self.resolution,
+                self.origin_y + (row + 0.5) * self.resolution)
+
+    def snapped_cell(self, x, y):
+        """The free cell nearest to (x, y): (row, col)."""
+        row, col = self.cell(x, y)
+        return int(self._near[0][row, col]), int(self._near[1][row, col])
+
+    def centers(self):
+        ys = self.origin_y + (np.arange(self.free.shape[0]) + 0.5) * self.resolution
+        xs = self.origin_x + (np.arange(self.free.shape[1]) + 0.5) * self.resolution
+        return np.meshgrid(xs, ys)
+
+    def clearance(self):
+        """Distance (m) from each cell centre to the nearest blocked cell of this grid."""
+        if self._clearance is None:
+            self._clearance = ndimage.distance_transform_edt(self.free) * self.resolution
+        return self._clearance
+
+    def geodesic(self, x, y, speed=None):
+        """Path length from (x, y) to every cell (inf where unreachable), as a 2-D array.
+
+        With ``speed`` (a positive array over the grid) it is the travel time instead:
+        slow cells are avoided where a way round exists.
+        """
+        row, col = self.snapped_cell(x, y)
+        sx, sy = self.cell_center(row, col)
+        if not self.free[self.cell(x, y)]:
+            x, y = sx, sy
+        xs, ys = self.centers()
+        seed = 1.5 * self.resolution
+        phi = np.hypot(xs - x, ys - y) - seed
+        masked = np.ma.MaskedArray(phi, ~self.free)
+        if speed is None:
+            dist = skfmm.distance(masked, dx=self.resolution, order=2)
+            offset = seed
+        else:
+            dist = skfmm.travel_time(masked, speed, dx=self.resolution, order=2)
+            offset = 0.0
+        out = np.ma.filled(dist, np.inf) + offset
+        out[~self.free] = np.inf
+        return out
+
+    def diameter(self):
+        """Approximate free-space diameter (m): two sweeps from the main component."""
+        rows, cols = np.nonzero(self.labels == self.main_component)
+        start = self.cell_center(rows[0], cols[0])
+        first = self.geodesic(*start)
+        far = np.unravel_index(np.argmax(np.where(np.isfinite(first), first, -1)), first.shape)
+        second = self.geodesic(*self.cell_center(*far))
+        return float(np.max(second[np.isfinite(second)]))
+
+
+class DistanceFields:
+    """Path lengths from any position to each of N goals, read in O(N).
+
+    ``lookup(x, y)`` returns, for each goal, the geodesic length from the free cell nearest
+    to (x, y); a goal that cannot be reached from there reads ``unreachable_length``.
+    ``unreachable`` lists goals outside the main free component (enclosed goals).
+    """
+
+    def __init__(self, planning, goals, cfg, values, snap_offsets):
+        self.planning = planning
+        self.goals = np.asarray(goals, dtype=float)
+        self.cfg = cfg
+        self._values = values
+        self.snap_offsets = snap_offsets
+        self.unreachable = [i for i, (gx, gy) in enumerate(self.goals)
+                            if planning.labels[planning.snapped_cell(gx, gy)]
+                            != planning.main_component]
+
+    @classmethod
+    def build(cls, grid, goals, cfg=None, planning=None, progress=None):
+        """Build every goal's field on ``grid`` (an OccupancyMap); may take seconds."""
+        cfg = cfg or FieldConfig()
+        planning = planning or PlanningGrid(grid, cfg)
+        goals = np.asarray(goals, dtype=float)
+        values = np.empty((planning.free_count, len(goals)), dtype=np.float32)
+        offsets = np.zeros(len(goals))
+        for i, (gx, gy) in enumerate(goals):
+            row, col = planning.snapped_cell(gx, gy)
+            sx, sy = planning.cell_center(row, col)
+            inside = planning.free[planning.cell(gx, gy)]
+            offsets[i] = 0.0 if inside else math.hypot(gx - sx, gy - sy)
+            field = planning.geodesic(gx, gy) + offsets[i]
+            field[~np.isfinite(field)] = cfg.unreachable_length
+            values[:, i] = field[planning.free]
+            if progress is not None:
+                progress(i + 1, len(goals))
+        return cls(planning, goals, cfg, values, offsets)
+
+    @property
+    def n(self):
+        return len(self.goals)
+
+    @property
+    def values(self):
+        """Path lengths, (free cells, N) float32, in the planning grid's free-cell order."""
+        return self._values
+
+    def lookup(self, x, y):
+        """Path length (m) from (x, y) to every goal, float64 array of shape (N,)."""
+        row, col = self.planning.cell(x, y)
+        return self._values[self.planning.snap[row, col]].astype(np.float64)
+
+    def bearings(self, x, y):
+        """Direction (rad, map frame) of the shortest path to each goal from (x, y): the
+        descent of each goal's field at the nearest free cell (central differences, one-
+        sided beside an obstacle), or the straight line where the field gives none (at a
+        goal, or where it cannot be reached)."""
+        pl = self.planning
+        row, col = pl.snapped_cell(x, y)
+        h, w = pl.shape
+        unreachable = self.cfg.unreachable_length
+
+        def at(r, c):
+            if 0 <= r < h and 0 <= c < w and pl.free[r, c]:
+                value = self._values[pl.index[r, c]].astype(np.float64)
+                return np.where(value < unreachable, value, np.nan)
+            return None
+
+        centre = at(row, col)
+        slopes = []
+        for (r0, c0), (r1, c1) in (((row, col - 1), (row, col + 1)),
+                                   ((row - 1, col), (row + 1, col))):
+            low, high = at(r0, c0), at(r1, c1)
+            if low is not None and high is not None:
+                slopes.append((high - low) / (2 * pl.resolution))
+            elif high is not None:
+                slopes.append((high - centre) / pl.resolution)
+            elif low is not None:
+                slopes.append((centre - low) / pl.resolution)
+            else:
+                slopes.append(np.zeros(self.n))
+        gx, gy = slopes
+        straight = np.arctan2(self.goals[:, 1] - y, self.goals[:, 0] - x)
+        usable = np.isfinite(gx) & np.isfinite(gy) & (np.hypot(gx, gy) > 0.5)
+        return np.where(usable, np.arctan2(-gy, -gx), straight)
+
+    def field(self, i):
+        """Goal i's field as a 2-D array over the planning grid (inf where blocked)."""
+        out = np.full(self.planning.shape, np.inf)
+        out[self.planning.free] = self._values[:, i]
+        out[out >= self.cfg.unreachable_length] = np.inf
+        return out
+
+
+class EuclideanPaths:
+    """The straight-line baseline: same interface as :class:`DistanceFields`."""
+
+    def __init__(self, goals):
+        self.goals = np.asarray(goals, dtype=float)
+        self.unreachable = []
+
+    @property
+    def n(self):
+        return len(self.goals)
+
+    def lookup(self, x, y):
+        return np.hypot(self.goals[:, 0] - x, self.goals[:, 1] - y)
+
+    def bearings(self, x, y):
+        """Direction (rad) of the straight line from (x, y) to each goal."""
+        return np.arctan2(self.goals[:, 1] - y, self.goals[:, 0] - x)

@@ -1,0 +1,114 @@
+"""Parameter specifications: name, type, description, allowed range; defaults from YAML.
+
+Each node lists its parameters once, as :class:`Param` records; their default values
+live in ``config/<node>.yaml`` (the ROS parameter-file format), installed into
+``share/teleop_common/config``. No rclpy here, so the tables are checked in plain tests.
+"""
+from dataclasses import dataclass
+import math
+import os
+
+from .paths import installed_config_dir
+from .yaml_io import read_yaml
+
+_TYPES = (bool, int, float, str, list)   # list: an array of strings
+
+
+class ParameterError(ValueError):
+    """A parameter value or a parameter file that is not acceptable."""
+
+
+@dataclass(frozen=True)
+class Param:
+    """One parameter: its type, what it means, and the values it may take."""
+
+    name: str
+    type: type
+    description: str
+    min: float = None
+    max: float = None
+    choices: tuple = None
+    read_only: bool = True
+
+    def __post_init__(self):
+        if self.type not in _TYPES:
+            raise TypeError(f'parameter {self.name}: type must be one of {_TYPES}')
+
+    def range_text(self):
+        if self.choices is not None:
+            return 'one of ' + ', '.join(repr(c) for c in self.choices)
+        if self.min is not None or self.max is not None:
+            lo = '-inf' if self.min is None else repr(self.min)
+            hi = 'inf' if self.max is None else repr(self.max)
+            return f'[{lo}, {hi}]'
+        return f'any {self.type.__name__}'
+
+    def check(self, value):
+        """Return the value, converted where lossless (int to float); raise if invalid."""
+        if self.type is list:
+            if not isinstance(value, (list, tuple)) or \
+                    not all(isinstance(v, str) and v for v in value):
+                raise ParameterError(f"parameter '{self.name}': expected a list of non-empty "
+                                     f'strings, got {value!r}')
+            return list(value)
+        if self.type is float and isinstance(value, int) and not isinstance(value, bool):
+            value = float(value)
+        if not isinstance(value, self.type) or isinstance(value, bool) != (self.type is bool):
+            raise ParameterError(f"parameter '{self.name}': expected {self.type.__name__}, "
+                                 f'got {value!r}')
+        if self.type is float and not math.isfinite(value):
+            raise ParameterError(f"parameter '{self.name}': expected a finite number, got "
+                                 f'{value!r}')
+        bad = (self.choices is not None and value not in self.choices) or \
+            (self.min is not None and value < self.min) or \
+            (self.max is not None and value > self.max)
+        if bad:
+            raise ParameterError(f"parameter '{self.name}': {value!r} is not allowed; "
+                                 f'expected {self.range_text()}')
+        return value
+
+
+def _flatten(prefix, tree, out):
+    for key, value in tree.items():
+        name = f'{prefix}.{key}' if prefix else str(key)
+        if isinstance(value, dict):
+            _flatten(name, value, out)
+        else:
+            out[name] = value
+    return out
+
+
+def read_parameter_file(path, node_name):
+    """Parameters for ``node_name`` in a ROS parameter file, flattened to dotted names."""
+    raw = read_yaml(path, 'parameter file', ParameterError) or {}
+    section = None
+    for key in (node_name, '/' + node_name, '/**'):
+        if isinstance(raw, dict) and key in raw:
+            section = raw[key]
+            break
+    if not isinstance(section, dict) or not isinstance(section.get('ros__parameters'), dict):
+        raise ParameterError(f'{path}: expected {node_name}: ros__parameters: {{...}}')
+    return _flatten('', section['ros__parameters'], {})
+
+
+def defaults_for(node_name, specs, path=None):
+    """The default value of every parameter in ``specs``, from the node's YAML file.
+
+    Raises :class:`ParameterError` when the file lacks a parameter, has one that is not
+    declared, or holds a value outside its range.
+    """
+    if path is None:
+        base = installed_config_dir()
+        if base is None:
+            raise ParameterError(f'no installed config directory: cannot find defaults for '
+                                 f'{node_name} (is the workspace built and sourced?)')
+        path = os.path.join(base, node_name + '.yaml')
+    values = read_parameter_file(path, node_name)
+    names = {p.name for p in specs}
+    unknown = sorted(set(values) - names - {'use_sim_time'})
+    if unknown:
+        raise ParameterError(f'{path}: unknown parameter(s) for {node_name}: {unknown}')
+    missing = sorted(names - set(values))
+    if missing:
+        raise ParameterError(f'{path}: no default for parameter(s) {missing}')
+    return {p.name: p.check(values[p.name]) for p in specs}

@@ -1,0 +1,120 @@
+"""Distance fields: Euclidean in the open, detours around walls, unreachable goals."""
+import math
+
+import numpy as np
+import pytest
+
+from teleop_common.distance_field import DistanceFields, EuclideanPaths, FieldConfig, \
+    MapUnusable, PlanningGrid
+from teleop_common.map_io import OccupancyMap
+
+RES = 0.1
+OPEN = FieldConfig(robot_radius=0.0, resolution=0.0)
+
+
+def room(width=10.0, height=10.0, res=RES, fill=0):
+    return np.full((int(round(height / res)), int(round(width / res))), fill, dtype=np.int8)
+
+
+def block(data, x0, y0, x1, y1, res=RES, value=100):
+    data[int(round(y0 / res)):int(round(y1 / res)), int(round(x0 / res)):int(round(x1 / res))] = \
+        value
+
+
+def test_open_grid_is_euclidean_within_a_cell_diagonal():
+    grid = OccupancyMap(room(), RES, 0.0, 0.0)
+    goals = [(2.03, 3.07), (9.5, 9.5)]
+    fields = DistanceFields.build(grid, goals, OPEN)
+    rng = np.random.default_rng(1)
+    for x, y in rng.uniform(0.05, 9.95, (300, 2)):
+        lengths = fields.lookup(x, y)
+        euclid = np.hypot(np.array(goals)[:, 0] - x, np.array(goals)[:, 1] - y)
+        assert np.all(np.abs(lengths - euclid) <= RES * math.sqrt(2)), (x, y)
+    assert fields.unreachable == []
+
+
+def test_path_around_a_wall_is_the_detour():
+    data = room()
+    block(data, 4.9, 0.0, 5.1, 7.0)              # wall x in [4.9, 5.1], y in [0, 7]
+    grid = OccupancyMap(data, RES, 0.0, 0.0)
+    fields = DistanceFields.build(grid, [(8.0, 2.0)], OPEN)
+    detour = math.hypot(2.9, 5.0) + 0.2 + math.hypot(2.9, 5.0)
+    assert fields.lookup(2.0, 2.0)[0] == pytest.approx(detour, rel=0.02)
+    assert EuclideanPaths([(8.0, 2.0)]).lookup(2.0, 2.0)[0] == pytest.approx(6.0)
+
+
+def test_inflation_widens_the_detour():
+    data = room()
+    block(data, 4.9, 0.0, 5.1, 7.0)
+    grid = OccupancyMap(data, RES, 0.0, 0.0)
+    r = 0.5
+    fields = DistanceFields.build(grid, [(8.0, 2.0)], FieldConfig(robot_radius=r, resolution=0))
+    # Around the inflated tip: two tangents to a circle of radius r about the wall end.
+    plain = DistanceFields.build(grid, [(8.0, 2.0)], OPEN).lookup(2.0, 2.0)[0]
+    assert plain + 0.3 < fields.lookup(2.0, 2.0)[0] < plain + 2 * r + 0.4
+
+
+def test_enclosed_goal_is_unreachable_with_a_large_finite_length():
+    data = room()
+    block(data, 6.0, 6.0, 9.0, 6.2)
+    block(data, 6.0, 8.8, 9.0, 9.0)
+    block(data, 6.0, 6.0, 6.2, 9.0)
+    block(data, 8.8, 6.0, 9.0, 9.0)
+    grid = OccupancyMap(data, RES, 0.0, 0.0)
+    cfg = FieldConfig(robot_radius=0.0, resolution=0.0, unreachable_length=500.0)
+    fields = DistanceFields.build(grid, [(7.5, 7.5), (2.0, 2.0)], cfg)
+    assert fields.unreachable == [0]
+    lengths = fields.lookup(1.0, 1.0)
+    assert lengths[0] == 500.0 and np.isfinite(lengths).all()
+    assert lengths[1] == pytest.approx(math.sqrt(2), abs=0.15)
+    # From inside the enclosure the inside goal is near and the outside one unreachable.
+    inside = fields.lookup(7.0, 7.0)
+    assert inside[0] == pytest.approx(math.hypot(0.5, 0.5), abs=0.15) and inside[1] == 500.0
+
+
+def test_robot_in_an_inflated_cell_snaps_to_free_space():
+    data = room()
+    block(data, 4.9, 0.0, 5.1, 7.0)
+    grid = OccupancyMap(data, RES, 0.0, 0.0)
+    fields = DistanceFields.build(grid, [(8.0, 2.0)], FieldConfig(robot_radius=0.3,
+                                                                  resolution=0))
+    inside_wall = fields.lookup(5.0, 3.0)[0]
+    beside = fields.lookup(5.45, 3.0)[0]
+    assert np.isfinite(inside_wall) and inside_wall < 100
+    assert inside_wall == pytest.approx(beside, abs=0.2)
+    # Off the map entirely: the nearest free cell too.
+    assert fields.lookup(20.0, 2.0)[0] == pytest.approx(fields.lookup(9.95, 2.0)[0], abs=0.2)
+
+
+def test_unknown_cells_blocked_unless_told_otherwise():
+    data = room()
+    block(data, 4.9, 0.0, 5.1, 10.0, value=-1)   # an unknown band across the room
+    block(data, 4.9, 9.0, 5.1, 10.0, value=0)    # with a gap at the top
+    grid = OccupancyMap(data, RES, 0.0, 0.0)
+    blocked = DistanceFields.build(grid, [(8.0, 2.0)], OPEN).lookup(2.0, 2.0)[0]
+    through = DistanceFields.build(grid, [(8.0, 2.0)], FieldConfig(
+        robot_radius=0.0, resolution=0.0, unknown_blocked=False)).lookup(2.0, 2.0)[0]
+    assert through == pytest.approx(6.0, abs=0.15)
+    assert blocked > 12.0
+
+
+def test_coarse_planning_grid_of_a_fine_map():
+    fine = 0.025
+    data = room(res=fine)
+    block(data, 4.9, 0.0, 5.1, 7.0, res=fine)
+    grid = OccupancyMap(data, fine, 0.0, 0.0)
+    cfg = FieldConfig(robot_radius=0.0, resolution=0.1)
+    fields = DistanceFields.build(grid, [(8.0, 2.0)], cfg)
+    assert fields.planning.resolution == pytest.approx(0.1)
+    detour = math.hypot(2.9, 5.0) + 0.2 + math.hypot(2.9, 5.0)
+    assert fields.lookup(2.0, 2.0)[0] == pytest.approx(detour, rel=0.02)
+
+
+def test_diameter_and_unusable_maps():
+    planning = PlanningGrid(OccupancyMap(room(10.0, 5.0), RES, 0.0, 0.0), OPEN)
+    assert planning.diameter() == pytest.approx(math.hypot(10.0, 5.0), rel=0.02)
+    with pytest.raises(MapUnusable, match='no free cell'):
+        PlanningGrid(OccupancyMap(room(fill=-1), RES, 0.0, 0.0), FieldConfig())
+    corridor = np.pad(room(2.0, 0.5), 1, constant_values=100)   # 0.5 m wide, walled
+    with pytest.raises(MapUnusable, match='after inflating'):
+        PlanningGrid(OccupancyMap(corridor, RES, 0.0, 0.0), FieldConfig(robot_radius=0.4))

@@ -1,0 +1,153 @@
+"""The simulated operator on a kinematic robot (no ROS, no physics): repeatable for a
+seed, follows the script, clicks, pauses, watches autonomy."""
+import math
+import os
+
+import numpy as np
+import pytest
+import yaml
+
+from teleop_common.distance_field import FieldConfig, PlanningGrid
+from teleop_operator.operator import AUTONOMY, leg_plan, OperatorProfile, SimOperator, TELEOP
+from teleop_common.scenario import load_scenario
+
+CONFIG = os.path.join(os.path.dirname(__file__), '..', '..', '..', 'config')
+
+
+def profile(name):
+    with open(os.path.join(CONFIG, 'sim_operator.yaml'), encoding='utf-8') as handle:
+        values = dict(yaml.safe_load(handle)['sim_operator']['ros__parameters'][name])
+    values['via_points'] = int(values['via_points'])
+    return OperatorProfile(**values)
+
+
+def world(name):
+    scenario = load_scenario(os.path.join(CONFIG, 'scenarios', name + '.yaml'))
+    return scenario, PlanningGrid(scenario.world.rasterise(0.05), FieldConfig(robot_radius=0.45))
+
+
+def drive(scenario, planning, who, seed, seconds=200.0, loa=lambda t: TELEOP):
+    """Unicycle robot obeying the operator while it has control; returns the actions."""
+    op = SimOperator(scenario, planning, profile(who), seed)
+    x, y, yaw = scenario.start
+    actions, t, dt = [], 0.0, 0.05
+    while t < seconds:
+        level = loa(t)
+        a = op.step(t, x, y, yaw, level)
+        actions.append((t, a, (x, y)))
+        if a.done:
+            break
+        if level == TELEOP:
+            x += a.linear * math.cos(yaw) * dt
+            y += a.linear * math.sin(yaw) * dt
+            yaw += a.angular * dt
+        t += dt
+    return actions
+
+
+@pytest.fixture(scope='module')
+def s1b():
+    return world('s1b')
+
+
+def test_same_seed_same_drive_other_seed_other_drive(s1b):
+    runs = [drive(*s1b, 'novice', seed, 60.0) for seed in (4, 4, 5)]
+    commands = [[(a.linear, a.angular) for _, a, _ in run] for run in runs]
+    assert commands[0] == commands[1]
+    assert commands[0] != commands[2]
+
+
+@pytest.mark.parametrize('who', ['expert', 'novice', 'distracted'])
+def test_follows_the_script_to_the_end(s1b, who):
+    actions = drive(*s1b, who, 1)
+    t, last, (x, y) = actions[-1]
+    assert last.done
+    truth = [a.true_goal for _, a, _ in actions]
+    changes = [truth[0]] + [g for g, h in zip(truth[1:], truth) if g != h]
+    assert changes == [1, 0]                      # B, then A
+    switch = next(t for t, a, _ in actions if a.true_goal == 0)
+    assert switch == pytest.approx(10.0, abs=0.06)   # leg 1 ends after 10 s
+    assert math.hypot(x + 4.0, y - 3.5) <= 0.7       # reached A
+
+
+def test_own_route_not_the_shortest_path():
+    scenario, planning = world('s1a')        # open room: the shortest way is straight
+    offsets = []
+    for seed in range(1, 8):
+        points = np.array([p for _, _, p in drive(scenario, planning, 'novice', seed)])
+        (x0, y0), (x1, y1) = points[0], points[-1]
+        # Distance of each point from the straight line start-end.
+        off = np.abs((x1 - x0) * (points[:, 1] - y0) - (y1 - y0) * (points[:, 0] - x0)) / \
+            np.hypot(x1 - x0, y1 - y0)
+        offsets.append(off.max())
+    expert = np.array([p for _, _, p in drive(scenario, planning, 'expert', 1)])
+    # Its random via points: a way of its own (now and then nearly straight); the expert
+    # profile (no via points) keeps close to the line.
+    assert np.mean(offsets) > 0.4 and max(offsets) > 1.0
+    assert np.max(np.abs(expert[:, 0] - expert[0, 0])) < 0.4
+
+
+def test_profiles_behave_differently(s1b):
+    expert = drive(*s1b, 'expert', 1, 60.0)
+    statuses = set()
+    for seed in (1, 2, 3):
+        distracted = drive(*s1b, 'distracted', seed, 60.0)
+        statuses |= {a.status for _, a, _ in distracted}
+        assert len(distracted) > len(expert)            # it takes longer
+    assert {'pausing', 'looking', 'reacting'} <= statuses
+    assert {a.status for _, a, _ in expert} <= {'driving', 'reacting', 'done'}
+
+
+def test_clicks_at_each_change_when_the_script_says_so():
+    scenario, planning = world('s3b')
+    actions = drive(scenario, planning, 'expert', 2, 300.0)
+    clicks = [(t, a.click, a.true_goal) for t, a, _ in actions if a.click is not None]
+    assert [goal for _, _, goal in clicks] == [0, 1, 2]
+    for _, (cx, cy), goal in clicks:
+        gx, gy = scenario.goals[goal][1:]
+        assert math.hypot(cx - gx, cy - gy) < 1.0
+    unclicked, _ = world('s3a')
+    assert not any(a.click for _, a, _ in drive(unclicked, planning, 'expert', 2, 100.0))
+
+
+def test_scripted_stop_and_random_legs():
+    scenario, planning = world('m1_operator_distraction')
+    actions = drive(scenario, planning, 'expert', 1, 40.0)
+    during = [a for t, a, _ in actions if 12.5 < t < 31.5]
+    assert during and all(a.linear == 0.0 and a.angular == 0.0 for a in during)
+    s4a = load_scenario(os.path.join(CONFIG, 'scenarios', 's4a.yaml'))
+    legs = [leg_plan(s4a, seed) for seed in range(6)]
+    assert legs[0] == leg_plan(s4a, 0)
+    assert len({tuple(g for g, _, _ in plan) for plan in legs}) > 1
+    assert all(plan[0][0] != plan[1][0] for plan in legs)
+
+
+def test_watches_autonomy_and_takes_control_back_when_it_goes_elsewhere(s1b):
+    scenario, planning = s1b
+    # Autonomy from t = 2 s; the robot does not move under it (it goes nowhere useful).
+    actions = drive(scenario, planning, 'expert', 1, 20.0,
+                    loa=lambda t: AUTONOMY if t >= 2.0 else TELEOP)
+    watching = [a for t, a, _ in actions if t >= 2.0]
+    assert all(a.status == 'watching' and a.linear == 0.0 for a in watching)
+    requests = [t for t, a, _ in actions if a.loa_request == TELEOP]
+    assert requests and 2.0 + 5.5 <= requests[0] <= 2.0 + 6.5
+    assert all(b - a > 6.0 for a, b in zip(requests, requests[1:]))
+
+
+def test_bad_profile_refused():
+    with pytest.raises(ValueError, match='speed'):
+        OperatorProfile(speed=0.0)
+    with pytest.raises(ValueError, match='pause_max'):
+        OperatorProfile(pause_min=5.0, pause_max=1.0)
+    assert np.isfinite(profile('novice').heading_noise)
+
+
+def test_backs_off_when_pushing_against_something(s1b):
+    scenario, planning = s1b
+    op = SimOperator(scenario, planning, profile('expert'), 1)
+    actions = [op.step(0.05 * k, 0.0, -4.0, math.pi / 2) for k in range(200)]   # never moves
+    statuses = [a.status for a in actions]
+    first = statuses.index('backing off')
+    assert 0.05 * first == pytest.approx(4.0, abs=0.1)
+    backing = [a for a in actions[first:first + 25]]
+    assert all(a.linear < 0 for a in backing[:20])

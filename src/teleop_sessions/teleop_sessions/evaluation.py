@@ -1,0 +1,405 @@
+"""Offline evaluation of recorded sessions: re-run the intent filter (any variant) and the
+MI controller on the recorded inputs with the code the nodes run, and compute the SPEC's
+metrics. Deterministic: the same bag and options give the same report. No rclpy here.
+"""
+from dataclasses import dataclass
+import math
+
+import numpy as np
+
+from teleop_common.distance_field import FieldConfig
+from intent_inference.estimator import build_paths, CLICK_MAX_SKEW, IntentEstimator, \
+    make_params
+from intent_inference.goals import GoalSet
+from mi_control.mi_core import build_controller, TaskClassifier
+from teleop_common.contract import LOA
+
+from . import metrics
+
+INPUT_TIMEOUT = 1.0      # s: MI inputs older than this are not used (as the node)
+BEGUN_SPEED = 0.05       # m/s: the robot moving this fast means the task has begun
+
+
+@dataclass(frozen=True)
+class Variant:
+    """An intent-filter configuration to re-run: a profile plus overrides."""
+
+    name: str
+    profile: str = 'boir'
+    path_model: str = 'geodesic'
+    overrides: tuple = ()        # ((name, value), ...)
+    robot_radius: float = None   # m; None: the robot description's planning radius
+    l_norm_auto: bool = False
+    rate: float = None           # updates per second; None: the profile's
+
+    @classmethod
+    def parse(cls, text):
+        """'name:key=value,key=value' (keys: profile, path_model, robot_radius, l_norm_auto,
+        rate or any filter constant)."""
+        name, _, rest = text.partition(':')
+        kwargs, overrides = {}, []
+        for item in filter(None, rest.split(',')):
+            key, _, value = item.partition('=')
+            if key in ('profile', 'path_model'):
+                kwargs[key] = value
+            elif key in ('robot_radius', 'rate'):
+                kwargs[key] = float(value)
+            elif key == 'l_norm_auto':
+                kwargs[key] = value.lower() in ('1', 'true', 'yes')
+            elif key == 'click_restarts':
+                overrides.append((key, value.lower() in ('1', 'true', 'yes')))
+            elif key in ('likelihood', 'angle_model'):
+                overrides.append((key, value))
+            else:
+                overrides.append((key, float(value)))
+        if not name:
+            raise ValueError(f'variant {text!r}: expected name:key=value,...')
+        return cls(name, overrides=tuple(overrides), **kwargs)
+
+    def describe(self):
+        parts = [f'profile {self.profile}', f'{self.path_model} paths']
+        parts += [f'{k} {v}' for k, v in self.overrides]
+        if self.l_norm_auto:
+            parts.append('L_norm auto')
+        if self.rate:
+            parts.append(f'{self.rate:g} Hz')
+        return ', '.join(parts)
+
+
+# What the evaluator re-runs by default: the node's default profile first, then the
+# original's constants, the thesis text's, and the straight-line baseline.
+DEFAULT_VARIANTS = (
+    Variant('progress', profile='progress'),
+    Variant('boir'),
+    Variant('thesis', profile='thesis'),
+    Variant('euclidean', path_model='euclidean'),
+)
+
+
+@dataclass
+class IntentRun:
+    """Updates of one filter run: times, beliefs (n, N), estimates."""
+
+    names: tuple
+    times: np.ndarray
+    beliefs: np.ndarray
+    estimates: np.ndarray
+
+
+def replay_intent(session, variant, rate=None, cache=None):
+    """Re-run the filter on the session's poses, clicks and LOA changes, starting where the
+    live filter started (each /intent/goals stamp). Returns an :class:`IntentRun`.
+    ``cache`` (a dict) shares path models between variants that need the same one."""
+    if not session.goal_sets:
+        raise ValueError(f'{session.path}: no /intent/goals in the bag (was the intent '
+                         'filter running?)')
+    params = make_params(variant.profile, **dict(variant.overrides))
+    est = IntentEstimator(params, rate or variant.rate)
+    pending = list(session.goal_sets)
+    current = None
+    times, beliefs = [], []
+    for kind, t, payload in in_time_order(session.events, est.click_latency):
+        if kind == 'pose':
+            (stamp, x, y, yaw), frame = payload
+            while pending and stamp >= pending[0][0]:
+                start, names, xy = pending.pop(0)
+                current = GoalSet(tuple(names), xy)
+                est.set_goals(current)
+                est.set_paths(_paths(session, xy, variant.path_model, variant.robot_radius,
+                                     variant.l_norm_auto, params.l_norm, cache), current)
+            if current is None or frame != 'map':
+                continue
+            update = est.pose(x, y, yaw, stamp)
+            if update is not None:
+                times.append(update.t)
+                beliefs.append(update.belief)
+        elif kind == 'click' and current is not None:
+            x, y, stamp, frame = payload
+            est.click(x, y, stamp, frame == 'map')
+        elif kind == 'loa':
+            est.loa(payload, t)
+    beliefs = np.asarray(beliefs).reshape(len(times), -1)
+    return IntentRun(current.names if current else (), np.asarray(times), beliefs,
+                     np.argmax(beliefs, axis=1) if len(times) else np.zeros(0, dtype=int))
+
+
+def in_time_order(events, click_latency):
+    """The bag's events with each click moved before the pose that must see it, as the
+    live filter receives a click in time (a bag records messages in the recorder's arrival
+    order, which can put a click after that pose). Clicks whose stamps the filter clamps
+    (0, another clock) stay where they arrived."""
+    where = np.array([k for k, e in enumerate(events) if e[0] == 'pose'], dtype=int)
+    stamps = np.array([events[k][2][0][0] for k in where])
+    keyed = []
+    for k, event in enumerate(events):
+        key = k
+        if event[0] == 'click' and len(where):
+            stamp = event[2][2]
+            before = int(np.searchsorted(where, k)) - 1
+            if stamp > 0 and before >= 0 and abs(stamp - stamps[before]) <= CLICK_MAX_SKEW:
+                first = int(np.searchsorted(stamps, stamp + click_latency, side='right'))
+                if first < len(where) and where[first] < k:
+                    key = where[first] - 0.5
+        keyed.append((key, event))
+    return [e for _, e in sorted(keyed, key=lambda item: item[0])]
+
+
+def _paths(session, xy, path_model, robot_radius, l_norm_auto, l_norm, cache=None):
+    """The path model for goals ``xy`` on the session's map; ``cache`` (a dict) shares one
+    between the variants (and the metrics) that need the same."""
+    key = (path_model, robot_radius, l_norm_auto, l_norm, np.asarray(xy).tobytes())
+    if cache is not None and key in cache:
+        return cache[key]
+    paths = build_paths(np.asarray(xy), session.grid, path_model,
+                        FieldConfig(robot_radius=robot_radius), l_norm_auto, l_norm)
+    if cache is not None:
+        cache[key] = paths
+    return paths
+
+
+def intent_metrics(run, segs):
+    delays = metrics.delays(run.times, run.estimates, segs)
+    return {
+        'updates': int(len(run.times)),
+        'accuracy': metrics.accuracy(run.times, run.estimates, segs),
+        'mean_delay': float(np.mean([d['delay'] for d in delays])) if delays else math.nan,
+        'unrecognised_segments': int(sum(not d['recognised'] for d in delays)),
+        'log_loss': metrics.log_loss(run.times, run.beliefs, segs),
+        'segments': [{**d, 'goal': run.names[d['goal']] if 0 <= d['goal'] < len(run.names)
+                      else d['goal']} for d in delays],
+    }
+
+
+def live_run(session, reference):
+    """The beliefs the live node published, on the update times of an offline run of the
+    same configuration (one belief message per update)."""
+    beliefs = np.asarray([b for _, b in session.live_beliefs]).reshape(
+        -1, len(reference.names))
+    n = min(len(beliefs), len(reference.times))
+    return IntentRun(reference.names, reference.times[:n], beliefs[:n],
+                     np.argmax(beliefs[:n], axis=1) if n else np.zeros(0, dtype=int))
+
+
+def _latest(series, t):
+    """(time, value) of the last sample at or before t, or None."""
+    if series is None or not len(series):
+        return None
+    k = np.searchsorted(series[:, 0], t, side='right') - 1
+    return (series[k, 0], series[k, 1]) if k >= 0 else None
+
+
+def _loa_at(loa, t):
+    value = None
+    for when, level in loa:
+        if when > t:
+            break
+        value = level
+    return value
+
+
+def replay_mi(session, controller, rate=5.0, **kwargs):
+    """Re-run an MI controller open loop on the recorded expert and robot speeds and LOA:
+    what it would have decided. Returns a list of :class:`~mi_control.mi_core.Sample`."""
+    mi = build_controller(controller, **kwargs)
+    tasks = TaskClassifier()
+    estimates = sorted((t, i) for t, i in _estimates_from_beliefs(session))
+    samples, begun = [], False
+    loa_before = None
+    t = session.start
+    next_estimate = 0
+    while t <= session.end:
+        while next_estimate < len(estimates) and estimates[next_estimate][0] <= t:
+            tasks.estimate(*estimates[next_estimate])
+            next_estimate += 1
+        loa = _loa_at(session.loa, t)
+        if loa_before is not None and loa != loa_before:
+            mi.loa_changed(t)
+        loa_before = loa
+        expert = _latest(session.expert_speed, t)
+        odom = _latest(session.odom_speed, t)
+        fresh = expert and odom and t - expert[0] <= INPUT_TIMEOUT and \
+            t - odom[0] <= INPUT_TIMEOUT
+        if odom and abs(odom[1]) > BEGUN_SPEED or loa == LOA.AUTONOMY:
+            begun = True
+        if fresh and begun and loa in (LOA.TELEOP, LOA.AUTONOMY):
+            samples.append(mi.sample(t, expert[1], odom[1], LOA(loa), tasks.task(t)))
+        t += 1.0 / rate
+    return samples
+
+
+def _estimates_from_beliefs(session):
+    for t, belief in session.live_beliefs:
+        if len(belief):
+            yield t, int(np.argmax(belief))
+
+
+def _switches(session):
+    """LOA changes, each with its initiator: 'robot' (a /mi/loa_change just before),
+    'operator' (a /mi/loa_request just before) or 'start'."""
+    out = []
+    for k, (t, loa) in enumerate(session.loa):
+        if k == 0:
+            continue
+        previous = session.loa[k - 1][1]
+        robot = any(t - 0.5 <= c <= t + 1e-9 for c in session.loa_changes)
+        operator = any(t - 0.5 <= r <= t + 1e-9 for r, _ in session.loa_requests)
+        out.append({'t': t, 'from': previous, 'to': loa,
+                    'by': 'robot' if robot else ('operator' if operator else 'unknown')})
+    return out
+
+
+def _onsets(session):
+    """Degradation onsets: operator pauses and sensor events (window start or the robot's
+    first entry into the event's area)."""
+    scenario = session.scenario
+    out = []
+    if scenario is None:
+        return out
+    if scenario.task is not None:
+        out += [('operator_pause', p.window[0]) for p in scenario.task.pauses]
+    for event in scenario.degradation:
+        start = event.window[0] if event.window else session.start
+        if event.area is None:
+            out.append((event.type, start))
+            continue
+        for t, x, y, _ in session.poses:
+            if t >= start and event.active(t, x, y):
+                out.append((event.type, float(t)))
+                break
+    return sorted(out, key=lambda o: o[1])
+
+
+def mi_metrics(session, reach_distance=None, cache=None):
+    """What the MI did in this session (from the recorded LOA timeline)."""
+    scenario = session.scenario
+    switches = _switches(session)
+    robot = [s for s in switches if s['by'] == 'robot']
+    reach = reach_distance or (scenario.task.reach_distance if scenario and scenario.task
+                               else 0.7)
+    completion = None
+    if session.truth and scenario is not None and len(session.poses):
+        last_goal = session.truth[-1][1]
+        gx, gy = scenario.goals[last_goal][1:]
+        after = session.poses[session.poses[:, 0] >= session.truth[-1][0]]
+        close = after[np.hypot(after[:, 1] - gx, after[:, 2] - gy) <= reach]
+        if len(close):
+            completion = float(close[0, 0] - session.start)
+    false_switches = _false_switches(session, robot, cache)
+    onsets = _onsets(session)
+    reactions = []
+    for kind, t in onsets:
+        answer = metrics.first_after([s['t'] for s in robot], t, 30.0)
+        reactions.append({'degradation': kind, 'start': t,
+                          'reaction': (answer - t) if answer is not None else None})
+    loa_time = metrics.time_in_loa(session.loa, session.start, session.end)
+    return {
+        'completion_time': completion,
+        'robot_switches': len(robot),
+        'operator_switches': sum(s['by'] == 'operator' for s in switches),
+        'false_switches': false_switches,
+        'reactions': reactions,
+        'collisions': session.collisions,
+        'time_in_loa': {LOA(k).name.lower(): v for k, v in sorted(loa_time.items())},
+        'switches': switches,
+    }
+
+
+def _false_switches(session, robot, cache=None):
+    """Robot-initiated takeovers while the operator was making deliberate progress: no
+    scripted pause, the operator commanding motion, and the geodesic distance to its true
+    goal shrinking by 0.3 m or more over the 3 s before."""
+    scenario = session.scenario
+    if scenario is None or session.grid is None or not session.truth:
+        return 0
+    goals = np.array([g[1:] for g in scenario.goals], dtype=float)
+    fields = _paths(session, goals, 'geodesic', Variant('boir').robot_radius, False,
+                    make_params('boir').l_norm, cache).model
+    pauses = scenario.task.pauses if scenario.task else []
+    count = 0
+    for switch in robot:
+        t = switch['t']
+        if switch['to'] != LOA.AUTONOMY:
+            continue
+        if any(p.window[0] - 3.0 <= t <= p.window[1] for p in pauses):
+            continue
+        commands = session.teleop_speed
+        recent = commands[(commands[:, 0] >= t - 2.0) & (commands[:, 0] <= t)]
+        if not len(recent) or np.mean(np.abs(recent[:, 1])) < 0.1:
+            continue
+        goal = [g for when, g in session.truth if when <= t]
+        if not goal:
+            continue
+        then = session.poses[session.poses[:, 0] <= t - 3.0]
+        now = session.poses[session.poses[:, 0] <= t]
+        if not len(then) or not len(now):
+            continue
+        before = fields.lookup(then[-1, 1], then[-1, 2])[goal[-1]]
+        after = fields.lookup(now[-1, 1], now[-1, 2])[goal[-1]]
+        if before - after >= 0.3:
+            count += 1
+    return count
+
+
+def evaluate(session, variants=DEFAULT_VARIANTS, mi_controller=None):
+    """The full report of one session as a JSON-ready dict."""
+    segs = metrics.segments(session.truth, session.end) if session.truth else []
+    report = {
+        'session': dict(session.info),
+        'bag': session.path,
+        'duration': session.duration,
+        'repaired_messages': session.repaired,
+        'intent': {},
+    }
+    runs, cache = {}, {}
+    if session.goal_sets:
+        for variant in variants:
+            runs[variant.name] = replay_intent(session, variant, cache=cache)
+            report['intent'][variant.name] = {'config': variant.describe(),
+                                              **intent_metrics(runs[variant.name], segs)}
+        reference, compared = _live_reference(session, variants, runs, cache)
+        live = live_run(session, reference)
+        runs['live'] = live
+        report['intent']['live'] = {'config': 'as published by the live node',
+                                    **intent_metrics(live, segs)}
+        diff = np.abs(live.beliefs - reference.beliefs[:len(live.times)]) \
+            if len(live.times) else np.zeros(1)
+        report['live_vs_offline'] = {
+            'variant': compared, 'live_updates': len(session.live_beliefs),
+            'offline_updates': int(len(reference.times)),
+            'max_abs_difference': float(diff.max()) if diff.size else 0.0}
+    report['mi'] = mi_metrics(session, cache=cache) if session.loa else {}
+    controller = mi_controller or session.info.get('mi')
+    if controller and controller != 'off' and session.loa:
+        samples = replay_mi(session, controller)
+        report['mi']['offline'] = {
+            'controller': controller, 'samples': len(samples),
+            'switches_open_loop': int(sum(s.switch for s in samples))}
+    return _plain(report), runs, segs
+
+
+def _live_reference(session, variants, runs, cache):
+    """The offline run of the live node's configuration (session.yaml's intent_profile;
+    the first variant when the session does not say) and its name."""
+    profile = session.info.get('intent_profile')
+    for variant in variants:
+        if profile is None or (variant.profile == profile and not variant.overrides
+                               and variant.path_model == 'geodesic' and not variant.rate
+                               and not variant.l_norm_auto):
+            return runs[variant.name], variant.name
+    variant = Variant(profile, profile=profile)
+    return replay_intent(session, variant, cache=cache), variant.name
+
+
+def _plain(value):
+    """Numbers as plain floats/ints (NaN as None) so that JSON output is exact and stable."""
+    if isinstance(value, dict):
+        return {str(k): _plain(v) for k, v in value.items()}
+    if isinstance(value, (list, tuple)):
+        return [_plain(v) for v in value]
+    if isinstance(value, (np.integer,)):
+        return int(value)
+    if isinstance(value, (float, np.floating)):
+        return None if math.isnan(value) else float(value)
+    if isinstance(value, np.bool_):
+        return bool(value)
+    return value

@@ -1,0 +1,96 @@
+"""Republish a recorded session over DDS with its clock (scripts/replay.sh).
+
+Messages go out in log-time order with each topic's contract QoS, paced at ``--rate``
+times the recorded speed; /clock is republished as recorded (or generated from the log
+times every 10 ms if the bag has none), so nodes with use_sim_time run on the session's
+time. A live node (an intent filter with other parameters, say) can then be re-run.
+"""
+import argparse
+import os
+import sys
+import time
+
+from mcap.reader import make_reader
+import rclpy
+from rclpy.executors import ExternalShutdownException
+from rosgraph_msgs.msg import Clock
+from teleop_common.ros_convert import to_stamp
+import yaml
+
+from teleop_common.contract import message_class, TOPICS
+from teleop_common.contract import qos_profile
+
+CLOCK_STEP = 0.01     # s of log time between generated /clock messages
+
+
+def bag_info(path):
+    with open(os.path.join(path, 'metadata.yaml'), encoding='utf-8') as handle:
+        return yaml.safe_load(handle)['rosbag2_bagfile_information']
+
+
+def bag_records(path, topics=None):
+    """(topic, type name, log time ns, raw) in log-time order over the bag's files."""
+    for name in bag_info(path)['relative_file_paths']:
+        with open(os.path.join(path, name), 'rb') as handle:
+            for schema, channel, message in make_reader(handle).iter_messages(
+                    topics=topics, log_time_order=True):
+                yield channel.topic, schema.name, message.log_time, message.data
+
+
+def main(argv=None):
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument('bag', help='session folder (with metadata.yaml)')
+    parser.add_argument('--rate', type=float, default=1.0, help='speed factor (default 1)')
+    parser.add_argument('--topics', nargs='*', help='only these topics (default: all)')
+    parser.add_argument('--no-clock', action='store_true', help='do not publish /clock')
+    args = parser.parse_args(argv)
+    if not args.rate > 0:
+        parser.error('--rate must be positive')
+    if not os.path.exists(os.path.join(args.bag, 'metadata.yaml')):
+        parser.error(f'{args.bag} is not a bag folder (no metadata.yaml)')
+    rclpy.init()
+    node = rclpy.create_node('session_replay')
+    publishers = {}
+    clock_pub = None if args.no_clock else node.create_publisher(
+        Clock, '/clock', qos_profile(TOPICS['/clock'][1]))
+    recorded = {t['topic_metadata']['name']: t['message_count']
+                for t in bag_info(args.bag)['topics_with_message_count']}
+    generate_clock = clock_pub is not None and not recorded.get('/clock')
+    records = bag_records(args.bag, args.topics)
+    count, last_clock = 0, None
+    wall0 = log0 = None
+    try:
+        # Give subscribers a moment to match before the first (latched) messages go out.
+        time.sleep(1.0)
+        for topic, type_name, log_ns, raw in records:
+            t = log_ns * 1e-9
+            if wall0 is None:
+                wall0, log0 = time.monotonic(), t
+            delay = (t - log0) / args.rate - (time.monotonic() - wall0)
+            if delay > 0:
+                time.sleep(delay)
+            if topic == '/clock':
+                if clock_pub is not None:
+                    clock_pub.publish(raw)
+                    count += 1
+                continue
+            if generate_clock and (last_clock is None or t - last_clock >= CLOCK_STEP):
+                clock_pub.publish(Clock(clock=to_stamp(t)))
+                last_clock = t
+            if topic not in publishers:
+                kind = TOPICS[topic][1] if topic in TOPICS else TOPICS['/intent/belief'][1]
+                publishers[topic] = node.create_publisher(message_class(type_name), topic,
+                                                          qos_profile(kind))
+            publishers[topic].publish(raw)
+            count += 1
+        node.get_logger().info(f'replayed {count} messages of {args.bag} at {args.rate}x')
+    except (KeyboardInterrupt, ExternalShutdownException):
+        node.get_logger().info(f'stopped after {count} messages')
+    finally:
+        node.destroy_node()
+        rclpy.try_shutdown()
+    return 0
+
+
+if __name__ == '__main__':
+    sys.exit(main())

@@ -1,0 +1,165 @@
+"""A recorded session read back from its bag.
+
+:func:`load_session` returns plain timelines (seconds, numpy arrays) of what the
+evaluation needs; a bag left by a killed recorder is repaired first. Records are read with
+the ``mcap`` library (ten times faster here than rosbags' reader) and decoded with
+rosbags' CDR typestore: nothing of the writer's code is used to read. No rclpy here.
+"""
+from dataclasses import dataclass, field
+import math
+import os
+
+import numpy as np
+from mcap.reader import make_reader
+from rosbags.typesys import get_typestore, Stores
+import yaml
+
+from teleop_common.map_io import OccupancyMap
+from teleop_common.scenario import load_scenario
+
+from .bag import repair_bag
+
+NEEDED = ('/pose', '/clicked_point', '/goal_pose', '/intent/goals', '/intent/goal_names',
+          '/intent/belief', '/intent/goal', '/operator/true_goal', '/mi/loa',
+          '/mi/loa_request', '/mi/loa_change', '/mi/error', '/mi/error_ema', '/mi/decision',
+          '/expert/cmd_vel', '/teleop/cmd_vel', '/odom', '/sim/collisions', '/map')
+_TYPESTORE = get_typestore(Stores.ROS2_JAZZY)
+_LOADER = getattr(yaml, 'CSafeLoader', yaml.SafeLoader)
+
+
+def _seconds(stamp):
+    return stamp.sec + stamp.nanosec * 1e-9
+
+
+def _yaw(q):
+    return math.atan2(2.0 * (q.w * q.z + q.x * q.y), 1.0 - 2.0 * (q.y * q.y + q.z * q.z))
+
+
+@dataclass
+class Session:
+    """Timelines of one session; times are seconds of simulated time."""
+
+    path: str
+    info: dict
+    scenario: object
+    poses: np.ndarray = None            # (n, 4): stamp, x, y, yaw
+    events: list = field(default_factory=list)   # (kind, log time, payload) in bag order
+    goal_sets: list = field(default_factory=list)   # (stamp, names, xy)
+    live_beliefs: list = field(default_factory=list)  # (log time, belief array)
+    truth: list = field(default_factory=list)       # (log time, goal index)
+    loa: list = field(default_factory=list)         # (log time, loa)
+    loa_requests: list = field(default_factory=list)
+    loa_changes: list = field(default_factory=list)
+    mi: dict = field(default_factory=dict)          # name -> (n, 2) log time, value
+    expert_speed: np.ndarray = None     # (n, 2): log time, linear.x
+    teleop_speed: np.ndarray = None
+    odom_speed: np.ndarray = None       # (n, 2): stamp, linear.x
+    collisions: int = 0
+    grid: OccupancyMap = None
+    start: float = 0.0
+    end: float = 0.0
+    repaired: int = 0
+
+    @property
+    def duration(self):
+        return self.end - self.start
+
+
+def _messages(path, listed):
+    """(topic, type, log time ns, raw) of the needed topics, split file by split file."""
+    for name in listed:
+        with open(os.path.join(path, name), 'rb') as handle:
+            reader = make_reader(handle)
+            # The recorder writes in arrival order: no re-sorting needed (or wanted).
+            for schema, channel, message in reader.iter_messages(topics=list(NEEDED),
+                                                                 log_time_order=False):
+                yield channel.topic, schema.name, message.log_time, message.data
+
+
+def _series(rows):
+    return np.asarray(rows, dtype=float).reshape(-1, 2)
+
+
+def load_session(path):
+    """Read a session folder (bag + session.yaml + scenario.yaml)."""
+    repaired = 0
+
+    def listed_files():
+        with open(os.path.join(path, 'metadata.yaml'), encoding='utf-8') as handle:
+            return yaml.load(handle, Loader=_LOADER)['rosbag2_bagfile_information'][
+                'relative_file_paths']
+    listed = listed_files()
+    if any(f.endswith('.mcap') and f not in listed for f in os.listdir(path)):
+        repaired = repair_bag(path)
+        listed = listed_files()
+    info = {}
+    if os.path.exists(os.path.join(path, 'session.yaml')):
+        with open(os.path.join(path, 'session.yaml'), encoding='utf-8') as handle:
+            info = yaml.safe_load(handle) or {}
+    scenario_file = os.path.join(path, 'scenario.yaml')
+    scenario = load_scenario(scenario_file) if os.path.exists(scenario_file) else None
+    s = Session(path, info, scenario, repaired=repaired)
+    poses, expert, teleop, odom = [], [], [], []
+    mi = {'/mi/error': [], '/mi/error_ema': [], '/mi/decision': []}
+    names_by_time = []
+    times = []
+    for topic, msgtype, log_ns, raw in _messages(path, listed):
+        t = log_ns * 1e-9
+        times.append(t)
+        msg = _TYPESTORE.deserialize_cdr(raw, msgtype)
+        if topic == '/pose':
+            p = msg.pose
+            row = (_seconds(msg.header.stamp), p.position.x, p.position.y,
+                   _yaw(p.orientation))
+            poses.append(row)
+            s.events.append(('pose', t, (row, msg.header.frame_id)))
+        elif topic in ('/clicked_point', '/goal_pose'):
+            point = msg.point if topic == '/clicked_point' else msg.pose.position
+            s.events.append(('click', t, (point.x, point.y, _seconds(msg.header.stamp),
+                                          msg.header.frame_id)))
+        elif topic == '/intent/goals':
+            xy = np.array([(p.position.x, p.position.y) for p in msg.poses])
+            s.goal_sets.append([_seconds(msg.header.stamp), None, xy])
+        elif topic == '/intent/goal_names':
+            names_by_time.append((t, tuple(msg.data.split('\n'))))
+        elif topic == '/intent/belief':
+            s.live_beliefs.append((t, np.asarray(msg.data, dtype=float)))
+        elif topic == '/operator/true_goal':
+            s.truth.append((t, int(msg.data)))
+        elif topic == '/mi/loa':
+            s.loa.append((t, int(msg.data)))
+            s.events.append(('loa', t, int(msg.data)))
+        elif topic == '/mi/loa_request':
+            s.loa_requests.append((t, int(msg.data)))
+        elif topic == '/mi/loa_change':
+            if msg.data:
+                s.loa_changes.append(t)
+        elif topic in mi:
+            mi[topic].append((t, msg.data))
+        elif topic == '/expert/cmd_vel':
+            expert.append((t, msg.linear.x))
+        elif topic == '/teleop/cmd_vel':
+            teleop.append((t, msg.linear.x))
+        elif topic == '/odom':
+            odom.append((_seconds(msg.header.stamp), msg.twist.twist.linear.x))
+        elif topic == '/sim/collisions':
+            s.collisions = max(s.collisions, int(msg.data))
+        elif topic == '/map' and s.grid is None:
+            shape = (msg.info.height, msg.info.width)
+            data = np.asarray(msg.data, dtype=np.int8).reshape(shape)
+            s.grid = OccupancyMap(data, msg.info.resolution, msg.info.origin.position.x,
+                                  msg.info.origin.position.y)
+    # Names and positions are published together at each (re)start of the filter.
+    for k, entry in enumerate(s.goal_sets):
+        entry[1] = names_by_time[k][1] if k < len(names_by_time) else \
+            tuple(f'G{i + 1}' for i in range(len(entry[2])))
+    s.poses = np.asarray(poses, dtype=float).reshape(-1, 4)
+    s.expert_speed, s.teleop_speed, s.odom_speed = _series(expert), _series(teleop), \
+        _series(odom)
+    s.mi = {k.split('/')[-1]: _series(v) for k, v in mi.items()}
+    if s.truth:
+        s.start = s.truth[0][0]
+    elif len(s.poses):
+        s.start = float(s.poses[0, 0])
+    s.end = max(times) if times else 0.0
+    return s

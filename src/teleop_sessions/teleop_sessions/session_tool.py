@@ -1,0 +1,112 @@
+"""Small helpers for scripts/run_session.sh (python -m teleop_sessions.session_tool ...)."""
+import os
+import shutil
+import sys
+
+import yaml
+
+from teleop_common.scenario import load_scenario, ScenarioError
+
+from teleop_common.scenario import leg_plan
+
+
+def first_goal(scenario_path, seed):
+    """Name of the goal of the task's first leg (the operator-assigned goal)."""
+    scenario = load_scenario(scenario_path)
+    if scenario.task is None:
+        return scenario.goals[0][0] if scenario.goals else ''
+    return scenario.goals[leg_plan(scenario, int(seed))[0][0]][0]
+
+
+def copy_scenario(source, directory):
+    """Copy a scenario into a session folder as scenario.yaml, with its map file (and the
+    map's image) beside it, so that the session can be evaluated on its own."""
+    with open(source, encoding='utf-8') as handle:
+        data = yaml.safe_load(handle)
+    map_file = (data.get('world') or {}).get('map')
+    if map_file:
+        map_path = map_file if os.path.isabs(map_file) else os.path.join(
+            os.path.dirname(os.path.abspath(source)), map_file)
+        with open(map_path, encoding='utf-8') as handle:
+            image = yaml.safe_load(handle)['image']
+        image_path = image if os.path.isabs(image) else os.path.join(
+            os.path.dirname(map_path), image)
+        shutil.copy(map_path, os.path.join(directory, 'map.yaml'))
+        shutil.copy(image_path, os.path.join(directory, os.path.basename(image_path)))
+        with open(os.path.join(directory, 'map.yaml'), encoding='utf-8') as handle:
+            map_data = yaml.safe_load(handle)
+        map_data['image'] = os.path.basename(image_path)
+        with open(os.path.join(directory, 'map.yaml'), 'w', encoding='utf-8') as handle:
+            yaml.safe_dump(map_data, handle, sort_keys=False)
+        data['world']['map'] = 'map.yaml'
+    with open(os.path.join(directory, 'scenario.yaml'), 'w', encoding='utf-8') as handle:
+        yaml.safe_dump(data, handle, sort_keys=False)
+
+
+def resume(timeout=20.0):
+    """Resume a paused husky_sim (its sim/pause service)."""
+    import rclpy
+    from std_srvs.srv import SetBool
+    rclpy.init()
+    node = rclpy.create_node('session_resume')
+    try:
+        client = node.create_client(SetBool, 'sim/pause')
+        if not client.wait_for_service(timeout_sec=timeout):
+            raise OSError(f'no sim/pause service after {timeout} s')
+        future = client.call_async(SetBool.Request(data=False))
+        rclpy.spin_until_future_complete(node, future, timeout_sec=timeout)
+        if not future.done() or not future.result().success:
+            raise OSError('the simulator did not resume')
+    finally:
+        node.destroy_node()
+        rclpy.try_shutdown()
+
+
+def _typed(value):
+    """A number or true/false as such, any other text as text (YAML would read 'off' as a
+    boolean)."""
+    if value in ('true', 'false'):
+        return value == 'true'
+    for kind in (int, float):
+        try:
+            return kind(value)
+        except ValueError:
+            pass
+    return value
+
+
+def write_info(path, pairs):
+    """session.yaml from key=value pairs (numbers and true/false typed)."""
+    info = {}
+    for pair in pairs:
+        key, _, value = pair.partition('=')
+        info[key] = _typed(value)
+    with open(path, 'w', encoding='utf-8') as handle:
+        yaml.safe_dump(info, handle, sort_keys=False)
+
+
+def main(argv=None):
+    argv = sys.argv[1:] if argv is None else argv
+    try:
+        if argv[:1] == ['prepare'] and len(argv) >= 4:
+            # prepare SCENARIO SEED SESSION_DIR [k=v ...]: copy the scenario, write
+            # session.yaml (an empty fixed_goal becomes the assigned goal), print that goal.
+            goal = first_goal(argv[1], argv[2])
+            copy_scenario(argv[1], argv[3])
+            write_info(os.path.join(argv[3], 'session.yaml'),
+                       [f'fixed_goal={goal}' if p == 'fixed_goal=' else p for p in argv[4:]])
+            print(goal)
+        elif argv == ['resume']:
+            resume()
+        else:
+            print('usage: session_tool prepare SCENARIO SEED DIR [k=v ...] | resume',
+                  file=sys.stderr)
+            return 2
+    except (ScenarioError, OSError, KeyError) as exc:
+        print(exc, file=sys.stderr)
+        return 1
+    return 0
+
+
+if __name__ == '__main__':
+    sys.exit(main())

@@ -1,0 +1,86 @@
+"""MI metrics on a synthetic session: who switched, false switches, reaction times."""
+import os
+
+import numpy as np
+import pytest
+
+from teleop_sessions.evaluation import in_time_order, mi_metrics, Variant
+from teleop_sessions.session_data import Session
+from teleop_common.scenario import load_scenario
+
+CONFIG = os.path.join(os.path.dirname(__file__), '..', '..', '..', 'config')
+
+
+def synthetic():
+    scenario = load_scenario(os.path.join(CONFIG, 'scenarios', 'm1_operator_distraction.yaml'))
+    t = np.arange(0.0, 60.0, 0.05)
+    # Drives toward A (6, -3) along y = -3 at 0.3 m/s, except during the scripted stop
+    # 12-15 s (autonomy carries on from 15 s); within 0.7 m of A at x = 5.3 m: t = 40.67 s.
+    speed = np.where((t >= 12) & (t < 15), 0.0, 0.3)
+    x = np.minimum(-6.0 + np.cumsum(speed) * 0.05, 6.0)
+    poses = np.column_stack([t, x, np.full_like(t, -3.0), np.zeros_like(t)])
+    teleop = np.column_stack([t, np.where((t >= 12) & (t < 32), 0.0, 0.3)])
+    s = Session('synthetic', {'mi': 'fuzzy'}, scenario, poses=poses)
+    s.grid = scenario.world.rasterise(0.05)
+    s.truth = [(0.0, 0)]
+    s.loa = [(0.0, 1), (15.2, 2), (38.0, 1), (40.5, 2)]
+    s.loa_changes = [15.1, 40.4]          # robot-initiated
+    s.loa_requests = [(37.9, 1)]          # the operator took control back
+    s.teleop_speed = teleop
+    s.start, s.end = 0.0, 60.0
+    s.collisions = 1
+    return s
+
+
+def test_switches_by_initiator_false_switches_and_reaction():
+    m = mi_metrics(synthetic())
+    assert [(sw['t'], sw['by']) for sw in m['switches']] == [
+        (15.2, 'robot'), (38.0, 'operator'), (40.5, 'robot')]
+    assert m['robot_switches'] == 2 and m['operator_switches'] == 1
+    # The takeover during the scripted stop answers it; the one at 40.5 s took control
+    # from an operator driving toward its goal: false.
+    assert m['false_switches'] == 1
+    assert m['reactions'] == [{'degradation': 'operator_pause', 'start': 12.0,
+                               'reaction': pytest.approx(3.2)}]
+    assert m['time_in_loa'] == {'teleop': pytest.approx(15.2 + 2.5),
+                                'autonomy': pytest.approx(60.0 - 17.7)}
+    assert m['collisions'] == 1
+    assert m['completion_time'] == pytest.approx(40.65, abs=0.06)
+
+
+def test_variant_parsing():
+    v = Variant.parse('fast:profile=thesis,delta=0.1,path_model=euclidean,l_norm_auto=true')
+    assert (v.name, v.profile, v.path_model) == ('fast', 'thesis', 'euclidean')
+    assert v.l_norm_auto
+    assert v.overrides == (('delta', 0.1),)
+    with pytest.raises(ValueError):
+        Variant.parse(':delta=0.1')
+
+
+def pose(t):
+    return ('pose', t, ((t, 0.0, 0.0, 0.0), 'map'))
+
+
+def test_late_clicks_move_before_the_pose_that_must_see_them():
+    click = ('click', 1.31, (4.0, 3.0, 1.0, 'map'))            # stamped 1.0 s
+    events = [pose(0.95), pose(1.0), pose(1.05), pose(1.1), pose(1.25), pose(1.3), click,
+              pose(1.35)]
+    # With a 0.2 s latency the click counts from the first update stamped after 1.2 s: it
+    # must come before the pose of 1.25 s, whatever the recorder's order.
+    ordered = in_time_order(events, 0.2)
+    assert ordered.index(click) == 4 and ordered[5] == pose(1.25)
+    assert sorted(map(str, ordered)) == sorted(map(str, events))
+    # A click that arrived in time stays where it is.
+    early = [pose(0.95), click, pose(1.0), pose(1.25)]
+    assert in_time_order(early, 0.2) == early
+    # A stamp the filter clamps (0, or another clock) stays where the click arrived.
+    for stamp in (0.0, 1.7e9, 1e-3):
+        odd = ('click', 1.31, (4.0, 3.0, stamp, 'map'))
+        stream = [pose(1.25), pose(1.3), odd, pose(1.35)]
+        assert in_time_order(stream, 0.2) == stream
+
+
+def test_variant_rate_and_click_restarts():
+    v = Variant.parse('x:profile=progress,rate=20,click_restarts=false')
+    assert v.rate == 20.0 and ('click_restarts', False) in v.overrides
+    assert '20 Hz' in v.describe()
