@@ -1,0 +1,158 @@
+"""Intent inference on maps it was never tuned on (scripts/validate_unseen.sh).
+
+Generates office floors (rooms on both sides of a corridor, one door each, a goal and a
+desk in every room) and warehouses (rows of shelves with a gap, goals in the aisles) from
+a seed, writes them as scenario files into the output folder (they are not shipped and
+no parameter was chosen on them), records sessions on them with the simulated operator
+through run_session.sh (the real simulator, MI off, the default intent profile live),
+and re-runs the filter profiles offline. Writes docs/results/unseen_maps.md.
+"""
+import argparse
+from concurrent.futures import ProcessPoolExecutor
+import itertools
+import os
+import sys
+
+import numpy as np
+import yaml
+
+from .evaluation import evaluate, Variant
+from .reproduce import _ms, _progress, _wilcoxon, PROFILES, run_all
+from .session_data import load_session
+
+KINDS = ('office', 'warehouse')
+VARIANTS = (Variant('progress', profile='progress'), Variant('boir'),
+            Variant('euclidean', path_model='euclidean'))
+
+
+def office(seed):
+    """Six rooms off a corridor along x, one door per room at a random place."""
+    rng = np.random.default_rng([seed, 11])
+    width, height, walls, boxes, goals = 30.0, 20.0, [], [], []
+    for side, (y0, y1, wall_y) in enumerate(((0.0, 8.5, 8.5), (11.5, height, 11.5))):
+        start = 0.0
+        for room in range(3):
+            door = room * 10 + rng.uniform(2.5, 7.5)
+            walls.append({'from': [start, wall_y], 'to': [door - 0.7, wall_y],
+                          'thickness': 0.2})
+            start = door + 0.7
+            goal = (room * 10 + rng.uniform(1.5, 8.5), rng.uniform(y0 + 1.5, y1 - 1.5))
+            goals.append({'name': f'{"SN"[side]}{room + 1}', 'x': round(float(goal[0]), 2),
+                          'y': round(float(goal[1]), 2)})
+            desk = (goal[0] + rng.choice([-2.0, 2.0]), goal[1] + rng.uniform(-1.0, 1.0))
+            if 0.8 < desk[0] % 10 < 9.2 and y0 + 0.8 < desk[1] < y1 - 0.8:
+                boxes.append({'center': [round(float(desk[0]), 2), round(float(desk[1]), 2)],
+                              'size': [1.2, 0.6]})
+        walls.append({'from': [start, wall_y], 'to': [width, wall_y], 'thickness': 0.2})
+        for k in (1, 2):
+            walls.append({'from': [k * 10.0, y0], 'to': [k * 10.0, y1], 'thickness': 0.2})
+    return {'world': {'bounds': [0.0, 0.0, width, height], 'walls': walls, 'boxes': boxes},
+            'robot': {'start': {'x': 1.5, 'y': 10.0, 'yaw': 0.0}}, 'goals': goals}
+
+
+def warehouse(seed):
+    """Five rows of shelves, each with one gap at a random place, goals in the aisles."""
+    rng = np.random.default_rng([seed, 12])
+    boxes, goals = [], []
+    for row in range(5):
+        x, gap = 3.0 + 4.0 * row, rng.uniform(5.0, 13.0)
+        boxes.append({'center': [x, round((1.0 + gap) / 2, 2)], 'size': [1.0, gap - 3.0]})
+        boxes.append({'center': [x, round((gap + 17.0) / 2, 2)], 'size': [1.0, 15.0 - gap]})
+    for k in range(5):
+        aisle = int(rng.integers(0, 5))
+        goals.append({'name': f'W{k + 1}', 'x': 5.0 + 4.0 * aisle,
+                      'y': round(float(rng.uniform(3.0, 15.0)), 2)})
+    return {'world': {'bounds': [0.0, 0.0, 24.0, 18.0], 'boxes': boxes},
+            'robot': {'start': {'x': 1.0, 'y': 1.0, 'yaw': 0.0}}, 'goals': goals}
+
+
+def write_scenarios(folder, seeds):
+    """Scenario files for every kind, seed and click setting; returns their paths."""
+    os.makedirs(folder, exist_ok=True)
+    paths = []
+    for kind, seed, clicks in itertools.product(KINDS, seeds, (False, True)):
+        name = f'{kind}{seed}' + ('-clicks' if clicks else '')
+        spec = (office if kind == 'office' else warehouse)(seed)
+        spec = {'name': name, 'description': f'generated {kind} (seed {seed}), not shipped',
+                **spec, 'task': {'random_legs': {'count': 3}, 'reach_distance': 0.8,
+                                 'clicks': clicks}}
+        path = os.path.join(folder, name + '.yaml')
+        with open(path, 'w', encoding='utf-8') as handle:
+            yaml.safe_dump(spec, handle, sort_keys=False)
+        paths.append(path)
+    return paths
+
+
+def _report(path):
+    session = load_session(path)
+    report, _, _ = evaluate(session, VARIANTS)
+    return session.info['scenario'], report
+
+
+def table(paths, workers):
+    """Mean ± SD per map kind and click setting, and Wilcoxon p against boir."""
+    rows = {}
+    with ProcessPoolExecutor(workers) as pool:
+        for scenario, report in _progress(pool.map(_report, paths), len(paths),
+                                          'sessions evaluated'):
+            kind = ''.join(c for c in scenario.split('-')[0] if c.isalpha())
+            rows.setdefault((kind, scenario.endswith('-clicks')), []).append(report)
+    lines = ['| maps | clicks | trials | progress acc. (%) | progress delay (s) | '
+             'boir acc. (%) | boir delay (s) | euclid. acc. (%) | progress log-loss | '
+             'boir log-loss | p progress vs boir |', '|---|---|---:|' + '---:|' * 8]
+    for (kind, clicks), reports in sorted(rows.items()):
+        get = {v.name: [r['intent'][v.name] for r in reports] for v in VARIANTS}
+        acc = {k: [x['accuracy'] for x in v] for k, v in get.items()}
+        lines.append(
+            f'| {kind} | {"yes" if clicks else "no"} | {len(reports)} | '
+            f'{_ms(acc["progress"])} | {_ms([x["mean_delay"] for x in get["progress"]], 2)} | '
+            f'{_ms(acc["boir"])} | {_ms([x["mean_delay"] for x in get["boir"]], 2)} | '
+            f'{_ms(acc["euclidean"])} | {_ms([x["log_loss"] for x in get["progress"]], 3)} | '
+            f'{_ms([x["log_loss"] for x in get["boir"]], 3)} | '
+            f'{_wilcoxon(acc["boir"], acc["progress"])} |')
+    return lines
+
+
+def main(argv=None):
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument('--root', default=os.environ.get('SHARED_CONTROL_ROOT', '.'))
+    parser.add_argument('--out', help='session folder (default <root>/sessions/unseen)')
+    parser.add_argument('--results', help='report folder (default <root>/docs/results)')
+    parser.add_argument('--seeds', type=int, nargs='+', default=[101, 102, 103],
+                        help='map seeds (each gives an office and a warehouse)')
+    parser.add_argument('--workers', type=int, default=os.cpu_count() or 2)
+    parser.add_argument('--rtf', type=float, default=6.0)
+    parser.add_argument('--domain', type=int, default=160, help='first ROS_DOMAIN_ID used')
+    args = parser.parse_args(argv)
+    root = os.path.abspath(args.root)
+    out = os.path.abspath(args.out or os.path.join(root, 'sessions', 'unseen'))
+    results = os.path.abspath(args.results or os.path.join(root, 'docs', 'results'))
+    scenarios = write_scenarios(os.path.join(out, 'scenarios'), args.seeds)
+    trials = [{'name': f'{os.path.basename(s)[:-5]}-{p}-s1', 'scenario': s, 'profile': p,
+               'seed': 1, 'mi': 'off', 'loa': 1} for s in scenarios for p in PROFILES]
+    todo = [t for t in trials if not os.path.exists(os.path.join(out, t['name'],
+                                                                 'metadata.yaml'))]
+    print(f'{len(trials)} sessions on {len(scenarios)} generated maps, {len(todo)} to run',
+          flush=True)
+    failed = run_all(root, out, todo, args.workers, args.domain, args.rtf) if todo else []
+    paths = [os.path.join(out, t['name']) for t in trials
+             if os.path.exists(os.path.join(out, t['name'], 'metadata.yaml'))]
+    lines = ['# Intent recognition on maps it was not tuned on', '',
+             f'Generated office floors (six rooms off a corridor, one door each, a goal and a '
+             f'desk per room) and warehouses (five shelf rows with one gap each, five goals '
+             f'in the aisles), seeds {", ".join(map(str, args.seeds))}; three random legs '
+             f'per session, without and with clicks; the three simulated operator profiles; '
+             f'the real simulator (`scripts/validate_unseen.sh`). No parameter was chosen on '
+             f'these maps. Mean ± SD over the sessions; p: paired Wilcoxon test on the '
+             f'per-session accuracy.', ''] + table(paths, args.workers)
+    if failed:
+        lines += ['', f'Sessions that failed and are left out: {", ".join(failed)}']
+    os.makedirs(results, exist_ok=True)
+    with open(os.path.join(results, 'unseen_maps.md'), 'w', encoding='utf-8') as handle:
+        handle.write('\n'.join(lines) + '\n')
+    print(f'wrote {results}/unseen_maps.md', flush=True)
+    return 1 if failed else 0
+
+
+if __name__ == '__main__':
+    sys.exit(main())
