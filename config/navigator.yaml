@@ -5,8 +5,10 @@ navigator:
     rate: 10.0
     stop_distance: 0.25
     slow_distance: 0.8
-    half_width: 0.37
-    front: 0.5
+    side_margin: 0.05
+    look_distance: 1.5
+    blind_stop: 0.6
+    scan_timeout: 0.3
     corner_clearance: 0.4
     laser_mount_x: 0.25
     input_timeout: 0.5

@@ -1,8 +1,10 @@
 """ROS 2 node ``navigator``: autonomy. Follows /expert/path and checks the laser.
 
-It steers like the expert (same pursuit) but slows and stops for laser returns in its way,
-so a degraded laser (noise, dropouts) really degrades autonomy; without a fresh pose or
-scan it stands still.
+It steers like the expert (same pursuit) but slows and stops for laser returns in the
+corridor its footprint (config/robot.yaml) sweeps ahead, and slows with the fraction of
+that corridor it cannot see (beams that read NaN), down to a stop when ``blind_stop`` of
+it is unknown; a scan older than ``scan_timeout`` or none at all counts as blind. So a
+degraded laser really degrades autonomy, and a working one stops it before contact.
 """
 import math
 import sys
@@ -16,10 +18,11 @@ from teleop_common.grid_paths import lookahead_point
 from teleop_common.node_runner import run_node
 from teleop_common.param_spec import Param
 from teleop_common.ros_convert import now_seconds, planar_pose
+from teleop_common.robot import robot as robot_geometry
 from teleop_common.ros_params import declare_parameters
 
 from .expert_planner_node import pursuit_params, PURSUIT_PARAMS
-from .planning import clear_of_points, clearance_ahead, pursuit, safe_speed, scan_points
+from .planning import clear_of_points, look_ahead, pursuit, safe_speed, scan_points
 
 NODE_NAME = 'navigator'
 
@@ -28,14 +31,18 @@ PARAMS = (
     Param('stop_distance', float, 'Stop when an obstacle is this close ahead of the front '
           'bumper (m).', 0.0, 5.0),
     Param('slow_distance', float, 'Start slowing at this clearance (m).', 0.05, 10.0),
-    Param('half_width', float, 'Half the width of the corridor checked ahead (m).',
-          0.05, 2.0),
-    Param('front', float, 'Distance from base_link to the front bumper (m).', 0.0, 2.0),
+    Param('side_margin', float, 'The corridor checked ahead is the footprint\'s width plus '
+          'this on each side (m).', 0.0, 1.0),
+    Param('look_distance', float, 'Length of the corridor checked ahead of the bumper (m).',
+          0.1, 10.0),
+    Param('blind_stop', float, 'Stop when this fraction of the beams aimed into the '
+          'corridor read nothing (NaN); slower in proportion below it.', 0.05, 1.0),
+    Param('scan_timeout', float, 'A scan older than this (s) counts as no scan: blind.',
+          0.05, 10.0),
     Param('corner_clearance', float, 'It steers only at path points it sees a way to that '
           'passes laser returns by this much (m): no cutting corners.', 0.0, 3.0),
     Param('laser_mount_x', float, 'Laser position ahead of base_link (m).', -2.0, 2.0),
-    Param('input_timeout', float, 'Seconds without /pose or /scan before it stops.',
-          0.05, 10.0),
+    Param('input_timeout', float, 'Seconds without /pose before it stops.', 0.05, 10.0),
     Param('map_frame', str, 'Frame of the path and poses.'),
 ) + PURSUIT_PARAMS
 
@@ -54,6 +61,9 @@ class NavigatorNode(Node):
         self._path = []
         self._pose = None
         self._scan = None
+        robot = robot_geometry()
+        self._half_width = robot.width / 2 + p['side_margin']
+        self._front = robot.length / 2
         self.pub = self.create_publisher(Twist, 'nav/cmd_vel', topic_qos('nav/cmd_vel'))
         self.create_subscription(Path, 'expert/path', self._on_path, topic_qos('expert/path'))
         self.create_subscription(PoseStamped, 'pose', self._on_pose, topic_qos('pose'))
@@ -78,11 +88,13 @@ class NavigatorNode(Node):
 
     def _on_tick(self):
         now, p = now_seconds(self), self.params
-        timeout = p['input_timeout']
-        stale = self._pose is None or self._scan is None or now - self._pose[0] > timeout \
-            or now - self._scan[0] > timeout
+        lost = self._pose is None or now - self._pose[0] > p['input_timeout']
+        blind = self._scan is None or not 0 <= now - self._scan[0] <= p['scan_timeout']
         cmd = Twist()
-        if not stale and self._path:
+        if blind and self._path and not lost:
+            self.get_logger().warning('no recent /scan: autonomy cannot see its way and stands '
+                                      'still', throttle_duration_sec=5.0)
+        if not (lost or blind) and self._path:
             _, x, y, yaw = self._pose
             scan = self._scan[1]
             gx, gy = self._path[-1]
@@ -92,9 +104,11 @@ class NavigatorNode(Node):
             target = lookahead_point([(x, y)] + self._path, self._pursuit.lookahead,
                                      clear_of_points(points, p['corner_clearance']))
             v, w = pursuit(x, y, yaw, target, math.hypot(gx - x, gy - y), self._pursuit)
-            ahead = clearance_ahead(scan.ranges, scan.angle_min, scan.angle_increment,
-                                    p['laser_mount_x'], p['half_width'], p['front'])
-            cmd.linear.x = safe_speed(v, ahead, p['stop_distance'], p['slow_distance'])
+            ahead = look_ahead(scan.ranges, scan.angle_min, scan.angle_increment,
+                               p['laser_mount_x'], self._half_width, self._front,
+                               p['look_distance'], scan.range_max)
+            cmd.linear.x = safe_speed(v, ahead.clearance, p['stop_distance'],
+                                      p['slow_distance'], ahead.unknown, p['blind_stop'])
             cmd.angular.z = w
         self.pub.publish(cmd)
 

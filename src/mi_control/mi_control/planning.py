@@ -150,28 +150,59 @@ def scan_points(ranges, angle_min, angle_increment, mount_x, x, y, yaw):
     return np.column_stack([x + c * px - s * py, y + s * px + c * py])
 
 
-def clearance_ahead(ranges, angle_min, angle_increment, mount_x, half_width, front):
-    """Free distance (m) ahead of the robot's front within its width, from a laser scan.
+@dataclass(frozen=True)
+class LookAhead:
+    """What the laser says about the corridor the footprint sweeps driving straight on.
 
-    Beams are placed in base_link (the laser sits ``mount_x`` ahead of it); NaN and
-    infinite readings carry no obstacle. ``front`` is the distance from base_link to the
-    front bumper.
+    ``clearance``: free distance (m) from the front bumper to the nearest return inside
+    the corridor (0 when something is already beside or against the body, inf when
+    nothing is seen); ``unknown``: the fraction of the beams aimed into the corridor, up to
+    the look-ahead distance, that gave no reading (NaN): what the robot cannot see.
+    """
+
+    clearance: float
+    unknown: float
+
+
+def look_ahead(ranges, angle_min, angle_increment, mount_x, half_width, front, horizon,
+               range_max):
+    """The :class:`LookAhead` of a scan for a robot whose footprint spans ``half_width``
+    either side of base_link and ``front`` ahead of it (the laser sits ``mount_x`` ahead
+    of base_link); the corridor runs ``horizon`` m beyond the bumper.
+
+    A reading below the sensor's minimum (-inf) is an obstacle at the laser; no return
+    (+inf) is free up to ``range_max``; NaN is unknown, never free (REP 117).
     """
     r = np.asarray(ranges, dtype=float)
     angles = angle_min + angle_increment * np.arange(len(r))
-    ok = np.isfinite(r)
-    px = mount_x + r[ok] * np.cos(angles[ok])
-    py = r[ok] * np.sin(angles[ok])
-    ahead = (px > front) & (np.abs(py) <= half_width)
-    if not ahead.any():
-        return math.inf
-    return max(0.0, float(px[ahead].min()) - front)
+    c, s = np.cos(angles), np.sin(angles)
+    # A beam is aimed into the corridor when some point of its ray (sampled every 5 cm, as
+    # far as the sensor reaches) lies in it.
+    far = min(range_max, math.hypot(front + horizon - mount_x, half_width))
+    d = np.arange(0.05, far + 0.05, 0.05)
+    px, py = mount_x + np.outer(c, d), np.outer(s, d)
+    aimed = ((px >= front) & (px <= front + horizon) & (np.abs(py) <= half_width)).any(axis=1)
+    unknown = float(np.isnan(r[aimed]).mean()) if aimed.any() else 0.0
+    hits = np.where(np.isneginf(r), 0.0, r)
+    seen = np.isfinite(hits)
+    px = mount_x + hits[seen] * c[seen]
+    py = hits[seen] * s[seen]
+    inside = np.abs(py) <= half_width
+    body = inside & (px <= front) & (px >= -front)
+    if body.any():
+        return LookAhead(0.0, unknown)
+    ahead = inside & (px > front)
+    clearance = max(0.0, float(px[ahead].min()) - front) if ahead.any() else math.inf
+    return LookAhead(clearance, unknown)
 
 
-def safe_speed(linear, clearance, stop_distance, slow_distance):
-    """Scale a forward speed down linearly from ``slow_distance`` to 0 at ``stop_distance``."""
+def safe_speed(linear, clearance, stop_distance, slow_distance, unknown=0.0, blind=1.0):
+    """Scale a forward speed down linearly from ``slow_distance`` to 0 at ``stop_distance``,
+    and with the unknown fraction ahead down to 0 when ``blind`` of it is unknown."""
     if linear <= 0:
         return linear
-    if clearance <= stop_distance:
+    if clearance <= stop_distance or unknown >= blind:
         return 0.0
-    return linear * min(1.0, (clearance - stop_distance) / (slow_distance - stop_distance))
+    seeing = 1.0 - unknown / blind
+    return linear * seeing * min(1.0, (clearance - stop_distance) /
+                                 (slow_distance - stop_distance))

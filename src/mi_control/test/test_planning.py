@@ -5,7 +5,7 @@ import numpy as np
 import pytest
 
 from teleop_common.distance_field import DistanceFields, FieldConfig, PlanningGrid
-from mi_control.planning import clearance_ahead, ExpertPlanner, PursuitParams, safe_speed
+from mi_control.planning import ExpertPlanner, look_ahead, PursuitParams, safe_speed
 from teleop_common.grid_paths import lookahead_point
 from teleop_common.map_io import OccupancyMap
 
@@ -81,18 +81,62 @@ def test_lookahead_point():
     assert lookahead_point(path, 10.0) == (2, 1)
 
 
-def test_clearance_and_safe_speed():
-    angles = np.linspace(-math.pi / 2, math.pi / 2, 181)
-    ranges = np.full(181, np.inf)
-    ranges[90] = 1.25                             # straight ahead of the laser
-    ranges[10] = 0.3                              # beside the body, not ahead of it
-    ranges[100] = np.nan                          # invalid: no obstacle
-    clear = clearance_ahead(ranges, angles[0], angles[1] - angles[0], 0.25, 0.4, 0.5)
-    assert clear == pytest.approx(1.25 + 0.25 - 0.5)
+HALF, FRONT, MOUNT = 0.385, 0.495, 0.25      # the Husky's footprint, 5 cm side margin
+BEAMS = np.linspace(-3 * math.pi / 4, 3 * math.pi / 4, 360)   # 270 degrees, as /scan
+STEP = BEAMS[1] - BEAMS[0]
+
+
+def ahead(ranges):
+    return look_ahead(ranges, BEAMS[0], STEP, MOUNT, HALF, FRONT, 1.5, 10.0)
+
+
+def beam(angle):
+    return int(np.argmin(np.abs(BEAMS - angle)))
+
+
+def test_look_ahead_sees_what_is_in_the_footprints_way():
+    free = ahead(np.full(360, np.inf))
+    assert free.clearance == math.inf and free.unknown == 0.0
+    ranges = np.full(360, np.inf)
+    ranges[beam(0.0)] = 1.25                          # straight ahead of the laser
+    assert ahead(ranges).clearance == pytest.approx(1.25 + MOUNT - FRONT, abs=1e-3)
+    # Beside the way (0.6 m to the left, 1 m ahead): not in the corridor.
+    side = np.full(360, np.inf)
+    side[beam(math.atan2(0.6, 0.75))] = math.hypot(0.6, 0.75)
+    assert ahead(side).clearance == math.inf
+    # Against the body's side: no room at all.
+    body = np.full(360, np.inf)
+    body[beam(math.atan2(0.3, -0.1))] = math.hypot(0.3, 0.1)
+    assert ahead(body).clearance == 0.0
+    # Closer than the sensor's minimum reads -inf: an obstacle at the laser.
+    close = np.full(360, np.inf)
+    close[beam(0.0)] = -np.inf
+    assert ahead(close).clearance == 0.0
+
+
+def test_invalid_beams_are_unknown_not_free():
+    blind = ahead(np.full(360, np.nan))
+    assert blind.clearance == math.inf and blind.unknown == 1.0
+    assert safe_speed(0.4, blind.clearance, 0.25, 0.8, blind.unknown, 0.6) == 0.0
+    # Dropping beams outside the corridor (behind the robot's sides) changes nothing.
+    sides = np.full(360, np.inf)
+    sides[np.abs(BEAMS) > 2.0] = np.nan
+    assert ahead(sides).unknown == 0.0
+    # Every other beam lost: half the corridor unknown, and autonomy slows accordingly.
+    half = np.full(360, np.inf)
+    half[::2] = np.nan
+    view = ahead(half)
+    assert view.unknown == pytest.approx(0.5, abs=0.05)
+    assert safe_speed(0.4, view.clearance, 0.25, 0.8, view.unknown, 1.0) == \
+        pytest.approx(0.2, abs=0.02)
+    assert safe_speed(0.4, view.clearance, 0.25, 0.8, view.unknown, 0.5) == 0.0
+
+
+def test_safe_speed_slows_toward_an_obstacle():
     assert safe_speed(0.4, 1.0, 0.3, 1.0) == pytest.approx(0.4)
     assert safe_speed(0.4, 0.65, 0.3, 1.0) == pytest.approx(0.2)
     assert safe_speed(0.4, 0.2, 0.3, 1.0) == 0.0
-    assert clearance_ahead(np.full(181, np.nan), angles[0], 0.01, 0.25, 0.4, 0.5) == math.inf
+    assert safe_speed(-0.2, 0.0, 0.3, 1.0) == -0.2          # reversing is not limited here
     with pytest.raises(ValueError, match='v_max must be positive'):
         PursuitParams(v_max=0.0)
 

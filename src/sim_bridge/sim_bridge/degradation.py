@@ -18,8 +18,10 @@ class Degradation:
     def laser(self, ranges, t, x, y, rng, range_min, range_max):
         """Return the ranges with active noise and dropouts applied (a new array).
 
-        Noise is Gaussian on every finite reading, clipped to the sensor's range; a
-        dropped beam reads NaN (REP 117: an invalid measurement).
+        Noise is Gaussian on every finite reading, clipped to the sensor's range, and a
+        beam with no return reads a phantom one (uniform over the range) with the event's
+        ``phantom`` probability; a dropped beam reads NaN (REP 117: an invalid
+        measurement).
         """
         out = np.array(ranges, dtype=np.float32)
         noise = self._active('laser_noise', t, x, y)
@@ -31,6 +33,11 @@ class Degradation:
             sigma = float(np.sqrt(sum(e.sigma ** 2 for e in noise)))
             noisy = out + rng.normal(0.0, sigma, out.shape).astype(np.float32)
             out[finite] = np.clip(noisy[finite], range_min, range_max)
+            quiet = 1.0
+            for event in noise:
+                quiet *= 1.0 - event.phantom
+            phantom = np.isposinf(out) & (rng.random(out.shape) >= quiet)
+            out[phantom] = rng.uniform(range_min, range_max, int(phantom.sum()))
         if dropout:
             keep = 1.0
             for event in dropout:

@@ -32,11 +32,20 @@ def test_latency_adds_up_in_window_and_circle():
     assert deg.camera_delay(20.0, 0.5, 0.0) == pytest.approx(0.5)   # window end excluded
 
 
-def test_laser_noise_respects_range_and_leaves_no_returns():
-    deg = events({'type': 'laser_noise', 'sigma': 1.0})
-    ranges = np.array([0.2, 5.0, 9.9, np.inf, -np.inf] * 200, dtype=np.float32)
+def test_laser_noise_respects_range_and_sees_phantoms():
+    deg = events({'type': 'laser_noise', 'sigma': 1.0, 'phantom': 0.2})
+    ranges = np.array([0.2, 5.0, 9.9, np.inf, -np.inf] * 400, dtype=np.float32)
     out = deg.laser(ranges, 0.0, 0.0, 0.0, np.random.default_rng(1), 0.1, 10.0)
     finite = np.isfinite(ranges)
     assert out[finite].min() >= 0.1 and out[finite].max() <= 10.0
-    assert np.array_equal(out[~finite], ranges[~finite])
     assert not np.array_equal(out[finite], ranges[finite])
+    # About a fifth of the no-return beams read a phantom return within the range.
+    empty = np.isposinf(ranges)
+    phantoms = np.isfinite(out[empty])
+    assert phantoms.mean() == pytest.approx(0.2, abs=0.05)
+    assert out[empty][phantoms].min() >= 0.1 and out[empty][phantoms].max() <= 10.0
+    assert np.isneginf(out[np.isneginf(ranges)]).all()
+    # Without phantoms, no-return beams stay so.
+    quiet = events({'type': 'laser_noise', 'sigma': 1.0, 'phantom': 0.0})
+    out = quiet.laser(ranges, 0.0, 0.0, 0.0, np.random.default_rng(1), 0.1, 10.0)
+    assert np.isposinf(out[empty]).all()

@@ -142,6 +142,9 @@ class _Event(_Strict):
 class LaserNoise(_Event):
     type: Literal['laser_noise']
     sigma: Positive
+    # Probability that a beam with no return reads a spurious one: a noisy laser sees
+    # phantom obstacles, not only blurred real ones.
+    phantom: Annotated[Num, Field(ge=0, le=1)] = 0.05
 
 
 class LaserDropout(_Event):
