@@ -9,7 +9,7 @@ mi_controller:
     init_samples: 0
     threshold: 0.07
     holdoff: 10.0
-    exploring_hold: 10.0
-    flat_belief: 0.5
+    task_margin: 0.1
     goal_tolerance: 1.0
     input_timeout: 1.0
+    status_period: 10.0

@@ -58,8 +58,13 @@ class Probe:
         self._cond = threading.Condition()
         self._executor = SingleThreadedExecutor(context=self.context)
         self._executor.add_node(self.node)
-        self._thread = threading.Thread(target=self._executor.spin, daemon=True)
+        self._stop = threading.Event()
+        self._thread = threading.Thread(target=self._spin, daemon=True)
         self._thread.start()
+
+    def _spin(self):
+        while not self._stop.is_set() and self.context.ok():
+            self._executor.spin_once(timeout_sec=0.05)
 
     def subscribe(self, topic, msg_type, qos=RELIABLE):
         collector = Collector(self._cond)
@@ -84,9 +89,10 @@ class Probe:
                       f'a subscriber on {publisher.topic_name}')
 
     def close(self):
-        # The spin thread must be out of its wait before the node's handles go.
-        self._executor.shutdown(timeout_sec=2.0)
+        # The spin thread must be out of its wait before the executor and the node go.
+        self._stop.set()
         self._thread.join(timeout=5.0)
+        self._executor.shutdown(timeout_sec=2.0)
         self.node.destroy_node()
         rclpy.try_shutdown(context=self.context)
 

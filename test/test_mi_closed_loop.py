@@ -117,16 +117,41 @@ def test_operator_stops_and_fuzzy_mi_hands_control_to_autonomy(graphs):
     assert g.collisions.last.data == 0
 
 
-@pytest.mark.parametrize('intent_aware', [True, False], ids=['intent_aware', 'fixed_goal'])
+def test_autonomy_stops_for_a_box_the_map_does_not_show(graphs):
+    scenario = os.path.join(HERE, 'scenarios', 'unmapped_box.yaml')
+    g = graphs(scenario, loa=2, expert={'target_source': 'fixed', 'fixed_goal': 'A'})
+    g.run(45.0, until=lambda: g.position()[0] > 0.0)
+    x, _ = g.position()
+    # Stopped short of the box's near face (x = -0.4) with the bumper 0.5 m ahead.
+    assert -3.0 < x < -0.4 - 0.495, f'at x = {x:.2f}'
+    assert g.collisions.last.data == 0
+    assert g.loa.last.data == 2
+    # Without the box the same hall is driven to its end (the operator-stops test below).
+
+
+@pytest.mark.parametrize('mi', ['threshold', 'fuzzy'])
+def test_a_blind_laser_slows_autonomy_and_the_mi_hands_control_back(graphs, mi):
+    scenario = os.path.join(HERE, 'scenarios', 'blind_area.yaml')
+    g = graphs(scenario, loa=2, expert={'target_source': 'fixed', 'fixed_goal': 'A'}, mi=mi)
+    g.run(40.0, until=lambda: g.position()[0] >= -1.0)
+    entered = g.now()
+    assert g.position()[0] >= -1.0, f'never reached the area: {g.position()}'
+    g.run(20.0, until=lambda: g.loa.last.data == 1)
+    assert g.loa.last.data == 1, 'the MI did not give control back'
+    assert g.now() - entered <= 10.0
+    # Slowed there: it got no more than a couple of metres into the blind area.
+    assert g.position()[0] < 1.0
+    assert g.collisions.last.data == 0
+
+
+@pytest.mark.parametrize('intent_aware', [True, False], ids=['fuzzy_intent', 'fuzzy'])
 def test_conflict_for_control(graphs, intent_aware):
+    """Both arms serve the operator-assigned goal A, and both run the intent filter; only
+    the rule base differs."""
     scenario = os.path.join(HERE, 'scenarios', 'mi_conflict.yaml')
     a, b = (8.0, -4.0), (-4.0, 4.5)
-    if intent_aware:
-        g = graphs(scenario, loa=1, expert={'target_source': 'intent'}, mi='fuzzy_intent',
-                   intent=True)
-    else:
-        g = graphs(scenario, loa=1, expert={'target_source': 'fixed', 'fixed_goal': 'A'},
-                   mi='fuzzy')
+    g = graphs(scenario, loa=1, expert={'target_source': 'fixed', 'fixed_goal': 'A'},
+               mi='fuzzy_intent' if intent_aware else 'fuzzy', intent=True)
     g.run(6.0, operator=lambda: steer_toward(g.pose.last.pose, a))
     assert [loa for _, loa in g.loa_log] == [1]
     turned = g.now()

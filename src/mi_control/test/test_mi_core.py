@@ -3,8 +3,8 @@ import math
 
 import pytest
 
-from mi_control.mi_core import ErrorFilter, FuzzyDecision, MIController, raw_error, \
-    Task, TaskClassifier, ThresholdDecision
+from mi_control.mi_core import ErrorFilter, FuzzyDecision, MIController, MISampler, \
+    raw_error, Task, TaskClassifier, TaskStatus, ThresholdDecision
 from teleop_common.contract import LOA
 
 
@@ -72,12 +72,56 @@ def test_no_switch_at_loa_zero():
     assert not any(s.switch for s in run(mi, [0.1] * 10, loa=LOA.STOP))
 
 
-def test_task_classifier():
-    tc = TaskClassifier(hold=5.0, flat=0.5)
+GOALS = [(8.0, 0.0), (-4.0, 4.5), (0.0, -4.0)]
+
+
+def test_task_classifier_navigating_only_toward_the_served_goal():
+    tc = TaskClassifier(margin=0.1)
+    assert tc.task() == Task.EXPLORING               # nothing known yet
+    tc.goals(GOALS)
     tc.belief([0.8, 0.1, 0.1])
-    tc.estimate(0.0, 1)
-    assert tc.task(1.0) == Task.NAVIGATING
-    tc.estimate(2.0, 0)
-    assert tc.task(6.9) == Task.EXPLORING and tc.task(7.1) == Task.NAVIGATING
-    tc.belief([0.4, 0.35, 0.25])
-    assert tc.task(20.0) == Task.EXPLORING
+    assert tc.task() == Task.EXPLORING               # the expert serves nothing yet
+    tc.served((8.0, 0.0))
+    assert tc.served_index() == 0 and tc.task() == Task.NAVIGATING
+    tc.belief([0.1, 0.8, 0.1])                       # the operator heads for another goal
+    assert tc.task() == Task.EXPLORING
+    tc.served((-4.0, 4.5))                           # the expert follows the inference
+    assert tc.task() == Task.NAVIGATING
+    tc.belief([0.42, 0.48, 0.1])                     # no goal stands out
+    assert tc.task() == Task.EXPLORING
+    tc.served((3.0, 3.0))                            # a target that is not one of the goals
+    assert tc.served_index() is None and tc.task() == Task.EXPLORING
+    with pytest.raises(ValueError, match='margin'):
+        TaskClassifier(margin=1.5)
+
+
+def test_sampler_judges_only_an_active_task_with_fresh_inputs():
+    sampler = MISampler(MIController(ThresholdDecision(0.07), init_samples=1, holdoff=2.0),
+                        TaskClassifier(), goal_tolerance=1.0, input_timeout=1.0)
+    sampler.set_loa(0.0, 1)
+    sampler.expert(0.0, 0.4)
+    sampler.odom(0.0, 0.0)
+    sampler.pose(0.0, 0.0)
+    assert sampler.sample(0.2) is None and sampler.status == TaskStatus.IDLE   # no path
+    sampler.path_end((8.0, 0.0))
+    assert sampler.sample(0.4) is None               # the operator has not started
+    sampler.odom(0.5, 0.3)
+    sampled = sampler.sample(0.6)
+    assert sampled is not None and sampled.error == pytest.approx(0.1)
+    assert sampled.switch                            # E = 0.1 > 0.07 on its first sample
+    assert sampler.sample(1.0).holding               # the hold-off
+    assert sampler.sample(3.0) is None               # inputs older than 1 s
+    sampler.pose(7.5, 0.0)
+    sampler.expert(3.0, 0.4)
+    sampler.odom(3.0, 0.3)
+    assert sampler.sample(3.1) is None and sampler.status == TaskStatus.REACHED
+
+
+def test_sampler_drops_inputs_that_are_not_finite():
+    sampler = MISampler(MIController(ThresholdDecision(0.07), init_samples=1), TaskClassifier())
+    sampler.expert(0.0, math.nan)
+    sampler.odom(math.inf, 0.1)
+    sampler.belief([0.5, math.nan])
+    assert not sampler.set_loa(0.0, 7)
+    assert sampler.dropped == {'expert': 1, 'odom': 1, 'belief': 1, 'loa': 1}
+    assert sampler._expert is None and sampler._odom is None and sampler.loa is None

@@ -11,13 +11,10 @@ from teleop_common.distance_field import FieldConfig
 from intent_inference.estimator import build_paths, CLICK_MAX_SKEW, IntentEstimator, \
     make_params
 from intent_inference.goals import GoalSet
-from mi_control.mi_core import build_controller, TaskClassifier
+from mi_control.mi_core import build_controller, MISampler, TaskClassifier
 from teleop_common.contract import LOA
 
 from . import metrics
-
-INPUT_TIMEOUT = 1.0      # s: MI inputs older than this are not used (as the node)
-BEGUN_SPEED = 0.05       # m/s: the robot moving this fast means the task has begun
 
 
 @dataclass(frozen=True)
@@ -180,15 +177,8 @@ def live_run(session, reference):
                      np.argmax(beliefs[:n], axis=1) if n else np.zeros(0, dtype=int))
 
 
-def _latest(series, t):
-    """(time, value) of the last sample at or before t, or None."""
-    if series is None or not len(series):
-        return None
-    k = np.searchsorted(series[:, 0], t, side='right') - 1
-    return (series[k, 0], series[k, 1]) if k >= 0 else None
-
-
 def _loa_at(loa, t):
+    """The LOA in force at time t from the [(t, loa)] changes (None before the first)."""
     value = None
     for when, level in loa:
         if when > t:
@@ -197,40 +187,49 @@ def _loa_at(loa, t):
     return value
 
 
-def replay_mi(session, controller, rate=5.0, **kwargs):
-    """Re-run an MI controller open loop on the recorded expert and robot speeds and LOA:
-    what it would have decided. Returns a list of :class:`~mi_control.mi_core.Sample`."""
-    mi = build_controller(controller, **kwargs)
-    tasks = TaskClassifier()
-    estimates = sorted((t, i) for t, i in _estimates_from_beliefs(session))
-    samples, begun = [], False
-    loa_before = None
-    t = session.start
-    next_estimate = 0
-    while t <= session.end:
-        while next_estimate < len(estimates) and estimates[next_estimate][0] <= t:
-            tasks.estimate(*estimates[next_estimate])
-            next_estimate += 1
-        loa = _loa_at(session.loa, t)
-        if loa_before is not None and loa != loa_before:
-            mi.loa_changed(t)
-        loa_before = loa
-        expert = _latest(session.expert_speed, t)
-        odom = _latest(session.odom_speed, t)
-        fresh = expert and odom and t - expert[0] <= INPUT_TIMEOUT and \
-            t - odom[0] <= INPUT_TIMEOUT
-        if odom and abs(odom[1]) > BEGUN_SPEED or loa == LOA.AUTONOMY:
-            begun = True
-        if fresh and begun and loa in (LOA.TELEOP, LOA.AUTONOMY):
-            samples.append(mi.sample(t, expert[1], odom[1], LOA(loa), tasks.task(t)))
-        t += 1.0 / rate
+def replay_mi(session, controller, rate=5.0, task_margin=0.1, goal_tolerance=1.0,
+              input_timeout=1.0, **kwargs):
+    """Re-run an MI controller open loop on the recorded inputs (expert and robot speeds,
+    pose, expert path, LOA, goal set, belief) through the sampling loop the node runs
+    (:class:`~mi_control.mi_core.MISampler`): what it would have decided. Samples happen
+    when the live node sampled (its /mi/error messages), or on a ``rate`` grid when no MI
+    ran. ``kwargs`` go to ``build_controller`` (rule_base, alpha, init_samples, threshold,
+    holdoff). Returns a list of :class:`~mi_control.mi_core.Sample`."""
+    sampler = MISampler(build_controller(controller, **kwargs), TaskClassifier(task_margin),
+                        goal_tolerance, input_timeout)
+    live = session.mi.get('error')
+    if live is not None and len(live):
+        times = live[:, 0]
+    else:
+        times = np.arange(session.start, session.end + 1e-9, 1.0 / rate)
+    feed = {'expert': sampler.expert, 'odom': sampler.odom,
+            'pose': lambda t, p: sampler.pose(*p), 'path': lambda t, p: sampler.path_end(p),
+            'loa': sampler.set_loa, 'goals': lambda t, xy: sampler.goals(xy),
+            'belief': lambda t, b: sampler.belief(b)}
+    inputs, k, samples = session.mi_inputs, 0, []
+    for t in times:
+        while k < len(inputs) and inputs[k][1] <= t:
+            kind, when, payload = inputs[k]
+            feed[kind](when, payload)
+            k += 1
+        sample = sampler.sample(float(t))
+        if sample is not None:
+            samples.append(sample)
     return samples
 
 
-def _estimates_from_beliefs(session):
-    for t, belief in session.live_beliefs:
-        if len(belief):
-            yield t, int(np.argmax(belief))
+def mi_agreement(session, samples):
+    """How the offline samples of the live controller compare with what the live node
+    published: samples, decisions equal (within 1e-9) and switches."""
+    live = session.mi.get('decision')
+    decided = [s for s in samples if not math.isnan(s.decision)]
+    n = min(len(decided), len(live)) if live is not None else 0
+    equal = sum(abs(decided[i].decision - live[i, 1]) <= 1e-9 for i in range(n))
+    return {'live_samples': int(len(session.mi.get('error', ()))),
+            'offline_samples': len(samples), 'live_decisions': int(len(live)) if live is not
+            None else 0, 'offline_decisions': len(decided), 'equal_decisions': int(equal),
+            'live_switches': len(session.loa_changes),
+            'offline_switches': int(sum(s.switch for s in samples))}
 
 
 def _switches(session):
@@ -299,6 +298,8 @@ def mi_metrics(session, reach_distance=None, cache=None):
         'false_switches': false_switches,
         'reactions': reactions,
         'collisions': session.collisions,
+        'collisions_in_autonomy': sum(_loa_at(session.loa, t) == LOA.AUTONOMY
+                                      for t in session.collision_times),
         'time_in_loa': {LOA(k).name.lower(): v for k, v in sorted(loa_time.items())},
         'switches': switches,
     }
@@ -373,7 +374,8 @@ def evaluate(session, variants=DEFAULT_VARIANTS, mi_controller=None):
         samples = replay_mi(session, controller)
         report['mi']['offline'] = {
             'controller': controller, 'samples': len(samples),
-            'switches_open_loop': int(sum(s.switch for s in samples))}
+            'switches_open_loop': int(sum(s.switch for s in samples)),
+            'against_live': mi_agreement(session, samples)}
     return _plain(report), runs, segs
 
 

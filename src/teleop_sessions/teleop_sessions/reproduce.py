@@ -41,6 +41,7 @@ MI_SCENARIOS = {
     'm3_conflict_for_control': {'loa': 1},
 }
 CONTROLLERS = ('threshold', 'fuzzy', 'fuzzy_intent')
+TARGETS = ('fixed', 'intent')
 # The grid searched on the seeds 1-2 trials, per profile: the original's constants, and
 # the progress profile's (angle weight, progress per metre, transition, a weak length term,
 # proximity near a goal).
@@ -69,10 +70,11 @@ def trials(seeds, mi_seeds):
             out.append({'name': f'{scenario}-{profile}-s{seed}', 'scenario': scenario,
                         'profile': profile, 'seed': seed, 'mi': 'off', 'loa': 1})
     for scenario, opts in MI_SCENARIOS.items():
-        for controller, profile, seed in itertools.product(CONTROLLERS, PROFILES, mi_seeds):
-            out.append({'name': f'{scenario}-{controller}-{profile}-s{seed}',
+        for controller, target, profile, seed in itertools.product(CONTROLLERS, TARGETS,
+                                                                   PROFILES, mi_seeds):
+            out.append({'name': f'{scenario}-{controller}-{target}-{profile}-s{seed}',
                         'scenario': scenario, 'profile': profile, 'seed': seed,
-                        'mi': controller, 'loa': opts['loa']})
+                        'mi': controller, 'target': target, 'loa': opts['loa']})
     return out
 
 
@@ -83,6 +85,8 @@ def run_trial(root, out_dir, trial, domain, rtf):
             '--profile', trial['profile'], '--seed', str(trial['seed']), '--mi', trial['mi'],
             '--loa', str(trial['loa']), '--rtf', str(rtf), '--camera', 'off', '--name',
             trial['name'], '--out', out_dir, '--no-eval', '--timeout', '900']
+    if trial.get('target'):
+        args += ['--target', trial['target']]
     env = {**os.environ, 'ROS_DOMAIN_ID': str(domain)}
     log = os.path.join(out_dir, trial['name'] + '.run.log')
     with open(log, 'w', encoding='utf-8') as handle:
@@ -301,45 +305,69 @@ def _seed(path):
     return int(os.path.basename(path).rsplit('-s', 1)[1])
 
 
+def _pairs(cells, scenario, target, key, a='fuzzy', b='fuzzy_intent'):
+    """Paired values of a metric for two controllers (same profile and seed)."""
+    left = {m['_trial']: m[key] for m in cells.get((scenario, a, target), [])}
+    right = {m['_trial']: m[key] for m in cells.get((scenario, b, target), [])}
+    common = sorted(set(left) & set(right))
+    return [left[k] for k in common], [right[k] for k in common]
+
+
 def mi_table(out_dir, names, results_dir):
     cells = {}
     for path in _session_paths(out_dir, names):
         session = load_session(path)
         m = mi_metrics(session)
-        cells.setdefault((session.info['scenario'], session.info['mi']), []).append(m)
-    lines = ['# Mixed-Initiative control: threshold, fuzzy and intent-aware fuzzy', '',
-             'Each cell: 6 closed-loop sessions (3 simulated operator profiles x 2 seeds), '
-             'mean ± SD. threshold and fuzzy serve the operator-assigned goal (the task\'s '
-             'first goal, the original behaviour); fuzzy_intent serves the inferred goal. '
-             'm1: the operator stops for 20 s; m2: the laser degrades in an area while '
-             'autonomy drives; m3: the operator deliberately changes goal in '
+        m['_trial'] = (session.info['profile'], session.info['seed'])
+        key = (session.info['scenario'], session.info['mi'], session.info.get('target'))
+        cells.setdefault(key, []).append(m)
+    lines = ['# Mixed-Initiative control: each factor on its own', '',
+             'Every controller (threshold, fuzzy, intent-aware fuzzy) with the expert serving '
+             'either the operator-assigned goal (fixed: the task\'s first goal, the original '
+             'behaviour) or the inferred goal (intent). Each cell: 3 simulated operator '
+             'profiles x 2 seeds (3 and 4; seeds 1 and 2 chose the parameters), closed loop, '
+             'mean ± SD. m1: the operator stops for 20 s; m2: in autonomy the robot crosses '
+             'an area where the laser is noisy and drops 70 % of its beams, with two boxes '
+             'that are not on the map; m3: the operator deliberately changes goal in '
              'teleoperation. A false switch is a robot-initiated takeover while the operator '
-             'makes deliberate progress toward its true goal; the reaction time runs from '
-             'the start of a degradation to the robot-initiated switch that answers it.', '',
-             '| scenario | controller | completion (s) | robot switches | operator switches | '
-             'false switches | reaction (s) | answered | collisions | teleop (s) | '
-             'autonomy (s) |', '|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|']
-    plot_rows = []
+             'makes deliberate progress toward its true goal; the reaction time runs from the '
+             'start of a degradation to the robot-initiated switch that answers it (within '
+             '30 s); collisions are counted while autonomy drives.', '',
+             '| scenario | target | controller | completion (s) | robot switches | '
+             'operator switches | false switches | reaction (s) | answered | collisions in '
+             'autonomy | teleop (s) | autonomy (s) |',
+             '|---|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|']
+    plot_rows, tests = [], []
     for scenario in MI_SCENARIOS:
         row = {}
-        for controller in CONTROLLERS:
-            ms = cells.get((scenario, controller), [])
+        for target, controller in itertools.product(TARGETS, CONTROLLERS):
+            ms = cells.get((scenario, controller, target), [])
             if not ms:
                 continue
             reactions = [r['reaction'] for m in ms for r in m['reactions']]
             answered = sum(r is not None for r in reactions)
             lines.append(
-                f'| {scenario} | {controller} | {_ms([m["completion_time"] for m in ms])} | '
+                f'| {scenario} | {target} | {controller} | '
+                f'{_ms([m["completion_time"] for m in ms])} | '
                 f'{_ms([m["robot_switches"] for m in ms])} | '
                 f'{_ms([m["operator_switches"] for m in ms])} | '
                 f'{_ms([m["false_switches"] for m in ms])} | {_ms(reactions)} | '
-                f'{answered}/{len(reactions)} | {_ms([m["collisions"] for m in ms])} | '
+                f'{answered}/{len(reactions)} | '
+                f'{_ms([m["collisions_in_autonomy"] for m in ms])} | '
                 f'{_ms([m["time_in_loa"].get("teleop", 0.0) for m in ms])} | '
                 f'{_ms([m["time_in_loa"].get("autonomy", 0.0) for m in ms])} |')
             false = [m['false_switches'] for m in ms]
-            row[controller] = (np.mean(false), np.std(false))
+            row[f'{controller} ({target})'] = (np.mean(false), np.std(false))
+        for target, key in itertools.product(TARGETS, ('false_switches', 'completion_time')):
+            a, b = _pairs(cells, scenario, target, key)
+            if a and all(v is not None for v in a + b):
+                tests.append(f'- {scenario}, target {target}, {key.replace("_", " ")}: fuzzy '
+                             f'{np.mean(a):.2f}, fuzzy_intent {np.mean(b):.2f} (paired '
+                             f'Wilcoxon p {_wilcoxon(a, b)}, {len(a)} pairs)')
         if row:
             plot_rows.append((scenario.split('_')[0], row))
+    lines += ['', 'The intent-aware rule (fuzzy against fuzzy_intent, same target, same '
+              'operators and seeds):', ''] + tests
     lines += ['', '![false switches per scenario](mi_false_switches.png)', '']
     with open(os.path.join(results_dir, 'mi_table.md'), 'w', encoding='utf-8') as handle:
         handle.write('\n'.join(lines))
@@ -354,7 +382,8 @@ def main(argv=None):
     parser.add_argument('--results', help='tables folder (default <root>/docs/results)')
     parser.add_argument('--workers', type=int, default=os.cpu_count() or 2)
     parser.add_argument('--seeds', type=int, default=5, help='seeds per profile and row')
-    parser.add_argument('--mi-seeds', type=int, default=2, help='seeds per MI cell')
+    parser.add_argument('--mi-seeds', type=int, default=2,
+                        help='seeds per MI cell (from seed 3: 1 and 2 chose parameters)')
     parser.add_argument('--rtf', type=float, default=6.0)
     parser.add_argument('--domain', type=int, default=120, help='first ROS_DOMAIN_ID used')
     parser.add_argument('--force', action='store_true', help='re-run recorded trials too')
@@ -365,7 +394,7 @@ def main(argv=None):
     results = os.path.abspath(args.results or os.path.join(root, 'docs', 'results'))
     os.makedirs(out_dir, exist_ok=True)
     os.makedirs(results, exist_ok=True)
-    every = trials(range(1, args.seeds + 1), range(1, args.mi_seeds + 1))
+    every = trials(range(1, args.seeds + 1), range(3, 3 + args.mi_seeds))
     if args.only:
         every = [t for t in every if args.only in t['name']]
     todo = [t for t in every if args.force or not os.path.exists(

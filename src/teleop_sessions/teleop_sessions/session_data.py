@@ -22,7 +22,8 @@ from .bag import repair_bag
 NEEDED = ('/pose', '/clicked_point', '/goal_pose', '/intent/goals', '/intent/goal_names',
           '/intent/belief', '/intent/goal', '/operator/true_goal', '/mi/loa',
           '/mi/loa_request', '/mi/loa_change', '/mi/error', '/mi/error_ema', '/mi/decision',
-          '/expert/cmd_vel', '/teleop/cmd_vel', '/odom', '/sim/collisions', '/map')
+          '/expert/cmd_vel', '/expert/path', '/teleop/cmd_vel', '/odom', '/sim/collisions',
+          '/map')
 _TYPESTORE = get_typestore(Stores.ROS2_JAZZY)
 _LOADER = getattr(yaml, 'CSafeLoader', yaml.SafeLoader)
 
@@ -44,6 +45,7 @@ class Session:
     scenario: object
     poses: np.ndarray = None            # (n, 4): stamp, x, y, yaw
     events: list = field(default_factory=list)   # (kind, log time, payload) in bag order
+    mi_inputs: list = field(default_factory=list)  # what the MI controller reads, same form
     goal_sets: list = field(default_factory=list)   # (stamp, names, xy)
     live_beliefs: list = field(default_factory=list)  # (log time, belief array)
     truth: list = field(default_factory=list)       # (log time, goal index)
@@ -55,6 +57,7 @@ class Session:
     teleop_speed: np.ndarray = None
     odom_speed: np.ndarray = None       # (n, 2): stamp, linear.x
     collisions: int = 0
+    collision_times: list = field(default_factory=list)   # log time of each new contact
     grid: OccupancyMap = None
     start: float = 0.0
     end: float = 0.0
@@ -113,6 +116,7 @@ def load_session(path):
                    _yaw(p.orientation))
             poses.append(row)
             s.events.append(('pose', t, (row, msg.header.frame_id)))
+            s.mi_inputs.append(('pose', t, (row[1], row[2])))
         elif topic in ('/clicked_point', '/goal_pose'):
             point = msg.point if topic == '/clicked_point' else msg.pose.position
             s.events.append(('click', t, (point.x, point.y, _seconds(msg.header.stamp),
@@ -120,15 +124,18 @@ def load_session(path):
         elif topic == '/intent/goals':
             xy = np.array([(p.position.x, p.position.y) for p in msg.poses])
             s.goal_sets.append([_seconds(msg.header.stamp), None, xy])
+            s.mi_inputs.append(('goals', t, xy))
         elif topic == '/intent/goal_names':
             names_by_time.append((t, tuple(msg.data.split('\n'))))
         elif topic == '/intent/belief':
             s.live_beliefs.append((t, np.asarray(msg.data, dtype=float)))
+            s.mi_inputs.append(('belief', t, s.live_beliefs[-1][1]))
         elif topic == '/operator/true_goal':
             s.truth.append((t, int(msg.data)))
         elif topic == '/mi/loa':
             s.loa.append((t, int(msg.data)))
             s.events.append(('loa', t, int(msg.data)))
+            s.mi_inputs.append(('loa', t, int(msg.data)))
         elif topic == '/mi/loa_request':
             s.loa_requests.append((t, int(msg.data)))
         elif topic == '/mi/loa_change':
@@ -138,12 +145,19 @@ def load_session(path):
             mi[topic].append((t, msg.data))
         elif topic == '/expert/cmd_vel':
             expert.append((t, msg.linear.x))
+            s.mi_inputs.append(('expert', t, msg.linear.x))
+        elif topic == '/expert/path':
+            end = msg.poses[-1].pose.position if len(msg.poses) else None
+            s.mi_inputs.append(('path', t, (end.x, end.y) if end is not None else None))
         elif topic == '/teleop/cmd_vel':
             teleop.append((t, msg.linear.x))
         elif topic == '/odom':
             odom.append((_seconds(msg.header.stamp), msg.twist.twist.linear.x))
+            s.mi_inputs.append(('odom', t, msg.twist.twist.linear.x))
         elif topic == '/sim/collisions':
-            s.collisions = max(s.collisions, int(msg.data))
+            count = int(msg.data)
+            s.collision_times += [t] * max(0, count - s.collisions)
+            s.collisions = max(s.collisions, count)
         elif topic == '/map' and s.grid is None:
             shape = (msg.info.height, msg.info.width)
             data = np.asarray(msg.data, dtype=np.int8).reshape(shape)
