@@ -2,7 +2,8 @@
 error (threshold, fuzzy, or intent-aware fuzzy controller).
 
 Thin wrapper around :class:`~mi_control.mi_core.MISampler` (the loop the offline
-evaluator runs too): converts the inputs, samples at ``rate`` (5 Hz) on a timer, publishes
+evaluator runs too): converts the inputs; samples fall due at ``rate`` (5 Hz) on the
+stamps of /odom, so that a recorded session replays to the same decisions. Publishes
 /mi/error, /mi/error_ema, /mi/decision and, to switch, true on /mi/loa_change. The
 hold-off after a switch is a deadline checked at each sample, never a sleep.
 """
@@ -17,7 +18,7 @@ from std_msgs.msg import Bool, Float32MultiArray, Float64, Int8
 from teleop_common.contract import topic_qos
 from teleop_common.node_runner import run_node
 from teleop_common.param_spec import Param
-from teleop_common.ros_convert import now_seconds
+from teleop_common.ros_convert import from_stamp, now_seconds
 from teleop_common.ros_params import declare_parameters
 
 from .mi_core import build_controller, CONTROLLERS, MISampler, TaskClassifier
@@ -57,7 +58,7 @@ class MIControllerNode(Node):
         mi = build_controller(p['controller'], p['rule_base'], p['alpha'], p['init_samples'],
                               p['threshold'], p['holdoff'])
         self.sampler = MISampler(mi, TaskClassifier(p['task_margin']), p['goal_tolerance'],
-                                 p['input_timeout'])
+                                 p['input_timeout'], p['rate'])
         self._status = self.sampler.status
         self.pub = {name: self.create_publisher(Float64, f'mi/{name}', topic_qos(f'mi/{name}'))
                     for name in ('error', 'error_ema', 'decision')}
@@ -68,7 +69,6 @@ class MIControllerNode(Node):
                 (Int8, 'mi/loa', self._on_loa), (PoseArray, 'intent/goals', self._on_goals),
                 (Float32MultiArray, 'intent/belief', self._on_belief)):
             self.create_subscription(msg_type, topic, callback, topic_qos(topic))
-        self.create_timer(1.0 / p['rate'], self._on_sample)
         if p['status_period'] > 0:
             self.create_timer(p['status_period'], self._report,
                               clock=Clock(clock_type=ClockType.STEADY_TIME))
@@ -78,29 +78,27 @@ class MIControllerNode(Node):
     def _on_expert(self, msg):
         self.sampler.expert(now_seconds(self), msg.linear.x)
 
-    def _on_odom(self, msg):
-        self.sampler.odom(now_seconds(self), msg.twist.twist.linear.x)
-
     def _on_pose(self, msg):
-        self.sampler.pose(msg.pose.position.x, msg.pose.position.y)
+        self.sampler.pose(from_stamp(msg.header.stamp), msg.pose.position.x,
+                          msg.pose.position.y)
 
     def _on_path(self, msg):
         end = msg.poses[-1].pose.position if msg.poses else None
-        self.sampler.path_end((end.x, end.y) if end is not None else None)
+        self.sampler.path_end(now_seconds(self), (end.x, end.y) if end is not None else None)
 
     def _on_goals(self, msg):
-        self.sampler.goals([(p.position.x, p.position.y) for p in msg.poses])
+        self.sampler.goals(now_seconds(self), [(p.position.x, p.position.y) for p in msg.poses])
 
     def _on_belief(self, msg):
-        self.sampler.belief(msg.data)
+        self.sampler.belief(now_seconds(self), msg.data)
 
     def _on_loa(self, msg):
         if not self.sampler.set_loa(now_seconds(self), msg.data):
             self.get_logger().warning(f'ignored /mi/loa {msg.data}: not an LOA')
 
-    def _on_sample(self):
-        now = now_seconds(self)
-        sample = self.sampler.sample(now)
+    def _on_odom(self, msg):
+        now = from_stamp(msg.header.stamp)
+        sample = self.sampler.odom(now, msg.twist.twist.linear.x)
         if self.sampler.status != self._status:
             self._status = self.sampler.status
             self.get_logger().info(f'task {self._status.value}')

@@ -3,7 +3,7 @@ threshold and fuzzy switching, the operator's task, the hold-off after a switch.
 
 No rclpy here: the mi_controller node and the offline evaluator share it (SPEC 4.3).
 """
-from collections import Counter
+from collections import Counter, deque
 from dataclasses import dataclass
 from enum import Enum, IntEnum
 import math
@@ -206,93 +206,151 @@ class TaskClassifier:
         return Task.EXPLORING
 
 
-class MISampler:
-    """The mi_controller's sampling, fed time-stamped inputs (seconds, speeds in m/s).
+class _History:
+    """Values with the times they came (a stamp or an arrival time), read back as of a
+    time: what was known then, whatever arrived since."""
 
-    The node feeds it from its subscriptions and calls :meth:`sample` on its timer; the
-    offline evaluator feeds it a recorded session's messages in the order they were
-    recorded and calls :meth:`sample` at the live node's sample times: one loop for both.
-    A sample happens while a navigation task is active (the expert has a path, the robot
+    def __init__(self, horizon):
+        self.horizon = horizon
+        self._items = deque()
+
+    def add(self, t, value):
+        self._items.append((t, value))
+        while len(self._items) > 2 and self._items[1][0] < t - self.horizon:
+            self._items.popleft()
+
+    def at(self, t):
+        """(time, value) of the latest entry at or before t, or None."""
+        found = None
+        for item in self._items:
+            if item[0] > t:
+                break
+            found = item
+        return found
+
+
+class MISampler:
+    """The mi_controller's sampling, fed the inputs as they arrive (speeds in m/s).
+
+    Samples are driven by the stamps of /odom: the first odometry message stamped at or
+    after each due time (every ``1 / rate`` s, at ``phase`` s past the period: half way
+    between the expert's 10 Hz ticks) is a sample at its stamp ``t``, with its speed and,
+    of every other input, the latest that had come by ``t`` (poses by their stamps, the
+    unstamped expert suggestion, LOA, path, goals and belief by their arrival time), never
+    one that arrived later, even when the odometry itself arrives late. So the node, which
+    feeds it from its subscriptions, and the offline evaluator, which feeds it a session's
+    messages with their recorded times, take the same samples from the same inputs.
+
+    A sample is judged while a navigation task is active (the expert has a path, the robot
     is not at its end, and the task has begun: the robot has moved or autonomy holds
-    control), the expert's and the robot's speeds are fresh, and the LOA is teleoperation
-    or autonomy. Inputs that are not finite are dropped and counted in ``dropped``.
+    control), the expert's suggestion is fresh, and the LOA is teleoperation or autonomy.
+    Inputs that are not finite are dropped and counted in ``dropped``.
     """
 
-    def __init__(self, mi, tasks, goal_tolerance=1.0, input_timeout=1.0):
+    def __init__(self, mi, tasks, goal_tolerance=1.0, input_timeout=1.0, rate=5.0,
+                 phase=0.05):
+        if not (math.isfinite(rate) and rate > 0):
+            raise ValueError(f'rate must be positive, got {rate}')
         self.mi = mi
         self.tasks = tasks
         self.goal_tolerance = goal_tolerance
         self.input_timeout = input_timeout
+        self.period = 1.0 / rate
+        self.phase = phase % self.period
         self.status = TaskStatus.IDLE
         self.loa = None
         self.dropped = Counter()
-        self._expert = self._odom = self._pose = self._end = None
+        keep = max(input_timeout, 1.0) + 5.0
+        self._in = {k: _History(keep) for k in
+                    ('expert', 'pose', 'path', 'goals', 'belief', 'loa')}
+        self._next_due = None
+        self._last = None
         self._begun = False
 
-    def _finite(self, what, *values):
-        if all(math.isfinite(v) for v in values):
-            return True
-        self.dropped[what] += 1
-        return False
+    def _add(self, what, t, value, *numbers):
+        if all(math.isfinite(v) for v in (t, *numbers)):
+            self._in[what].add(t, value)
+        else:
+            self.dropped[what] += 1
 
     def expert(self, t, speed):
-        if self._finite('expert', t, speed):
-            self._expert = (t, speed)
+        """The expert's suggested speed, arrived at time t."""
+        self._add('expert', t, speed, speed)
 
-    def odom(self, t, speed):
-        if self._finite('odom', t, speed):
-            self._odom = (t, speed)
-            self._begun |= abs(speed) > BEGUN_SPEED
+    def pose(self, stamp, x, y):
+        self._add('pose', stamp, (x, y), x, y)
 
-    def pose(self, x, y):
-        if self._finite('pose', x, y):
-            self._pose = (x, y)
-
-    def path_end(self, point):
+    def path_end(self, t, point):
         """The end of the expert's path (the goal it serves), or None without a path."""
-        if point is not None and not self._finite('path', *point):
-            return
-        self._end = point
-        self.tasks.served(point)
+        self._add('path', t, point, *(point or ()))
 
-    def goals(self, xy):
-        if self._finite('goals', *np.asarray(xy, dtype=float).ravel()):
-            self.tasks.goals(xy)
+    def goals(self, t, xy):
+        xy = np.asarray(xy, dtype=float).reshape(-1, 2)
+        self._add('goals', t, xy, *xy.ravel())
 
-    def belief(self, values):
-        if self._finite('belief', *np.asarray(values, dtype=float).ravel()):
-            self.tasks.belief(values)
+    def belief(self, t, values):
+        values = np.asarray(values, dtype=float)
+        self._add('belief', t, values, *values.ravel())
 
     def set_loa(self, t, level):
-        """The LOA is ``level`` from time ``t``; returns False for a value that is no LOA."""
+        """The LOA became ``level`` at time t; returns False for a value that is no LOA."""
         try:
-            loa = LOA(level)
+            self._add('loa', t, LOA(level))
         except ValueError:
             self.dropped['loa'] += 1
             return False
-        if self.loa is not None and loa != self.loa:
-            self.mi.loa_changed(t)
-        self.loa = loa
         return True
 
-    def _task_status(self):
+    def odom(self, stamp, speed):
+        """An odometry message; returns a :class:`Sample` when one falls due and is judged,
+        else None (``status`` tells the task's state)."""
+        if not all(math.isfinite(v) for v in (stamp, speed)):
+            self.dropped['odom'] += 1
+            return None
+        if self._last is not None and stamp < self._last:
+            self.dropped['odom_out_of_order'] += 1
+            return None
+        self._last = stamp
+        self._begun |= abs(speed) > BEGUN_SPEED
+        if self._next_due is None:
+            self._next_due = math.ceil((stamp - self.phase) / self.period) * self.period + \
+                self.phase
+        if stamp < self._next_due - 1e-9:
+            return None
+        self._next_due += self.period * (math.floor((stamp - self._next_due) / self.period +
+                                                    1e-9) + 1)
+        return self._sample(stamp, speed)
+
+    def _value(self, what, t):
+        found = self._in[what].at(t)
+        return found[1] if found is not None else None
+
+    def _sample(self, t, speed):
+        loa = self._in['loa'].at(t)
+        if loa is not None and loa[1] != self.loa:
+            if self.loa is not None:
+                self.mi.loa_changed(loa[0])
+            self.loa = loa[1]
         if self.loa == LOA.AUTONOMY:
             self._begun = True
-        if self._end is None or self._pose is None or not self._begun:
-            return TaskStatus.IDLE
-        distance = math.hypot(self._end[0] - self._pose[0], self._end[1] - self._pose[1])
-        return TaskStatus.REACHED if distance <= self.goal_tolerance else TaskStatus.ACTIVE
-
-    def sample(self, t):
-        """One sample at time t: a :class:`Sample`, or None when there is nothing to judge
-        (``status`` tells the task's state)."""
-        self.status = self._task_status()
-        fresh = all(v is not None and t - v[0] <= self.input_timeout
-                    for v in (self._expert, self._odom))
+        end, pose = self._value('path', t), self._value('pose', t)
+        if end is None or pose is None or not self._begun:
+            self.status = TaskStatus.IDLE
+        else:
+            self.status = TaskStatus.REACHED if math.hypot(end[0] - pose[0], end[1] - pose[1]) \
+                <= self.goal_tolerance else TaskStatus.ACTIVE
+        expert = self._in['expert'].at(t)
+        fresh = expert is not None and t - expert[0] <= self.input_timeout
         if self.status != TaskStatus.ACTIVE or not fresh or \
                 self.loa not in (LOA.TELEOP, LOA.AUTONOMY):
             return None
-        return self.mi.sample(t, self._expert[1], self._odom[1], self.loa, self.tasks.task(t))
+        goals, belief = self._value('goals', t), self._value('belief', t)
+        if goals is not None:
+            self.tasks.goals(goals)
+        if belief is not None:
+            self.tasks.belief(belief)
+        self.tasks.served(end)
+        return self.mi.sample(t, expert[1], speed, self.loa, self.tasks.task(t))
 
 
 def build_controller(controller, rule_base='', alpha=0.06, init_samples=0, threshold=0.07,

@@ -99,29 +99,65 @@ def test_sampler_judges_only_an_active_task_with_fresh_inputs():
     sampler = MISampler(MIController(ThresholdDecision(0.07), init_samples=1, holdoff=2.0),
                         TaskClassifier(), goal_tolerance=1.0, input_timeout=1.0)
     sampler.set_loa(0.0, 1)
+    sampler.pose(0.0, 0.0, 0.0)
+    odom = {}
+
+    def drive(t0, t1, speed, expert=True):
+        for k in range(int(round(t0 * 50)), int(round(t1 * 50))):
+            if expert and k % 5 == 0:
+                sampler.expert(k / 50, 0.4)
+            got = sampler.odom(k / 50, speed)
+            if got is not None:
+                odom[round(k / 50, 2)] = got
+    drive(0.0, 0.3, 0.0)
+    assert odom == {} and sampler.status == TaskStatus.IDLE       # no path yet
+    sampler.path_end(0.3, (8.0, 0.0))
+    drive(0.3, 0.5, 0.0)
+    assert odom == {}                                             # the operator has not started
+    drive(0.5, 0.7, 0.3)
+    # Samples fall due at 0.05 s past each 0.2 s period, on the odometry stamps.
+    assert sorted(odom) == [0.66]
+    first = odom[0.66]
+    assert first.error == pytest.approx(0.1) and first.switch     # E = 0.1 > 0.07 at once
+    drive(0.7, 1.1, 0.3)
+    assert [odom[t].holding for t in sorted(odom)[1:]] == [True, True]    # the hold-off
+    drive(1.1, 2.5, 0.3, expert=False)                # the suggestions stop: stale
+    assert max(odom) == 1.86
+    sampler.pose(2.5, 7.5, 0.0)
+    drive(2.5, 2.7, 0.3)
+    assert sampler.status == TaskStatus.REACHED and max(odom) == 1.86
+
+
+def test_sampler_uses_what_had_come_by_the_odometry_stamp():
+    """Odometry that arrives late is judged with the inputs of its own time."""
+    sampler = MISampler(MIController(ThresholdDecision(0.07), init_samples=1), TaskClassifier())
+    sampler.set_loa(0.0, 1)
+    sampler.pose(0.0, 0.0, 0.0)
+    sampler.path_end(0.0, (8.0, 0.0))
     sampler.expert(0.0, 0.4)
-    sampler.odom(0.0, 0.0)
-    sampler.pose(0.0, 0.0)
-    assert sampler.sample(0.2) is None and sampler.status == TaskStatus.IDLE   # no path
-    sampler.path_end((8.0, 0.0))
-    assert sampler.sample(0.4) is None               # the operator has not started
-    sampler.odom(0.5, 0.3)
-    sampled = sampler.sample(0.6)
-    assert sampled is not None and sampled.error == pytest.approx(0.1)
-    assert sampled.switch                            # E = 0.1 > 0.07 on its first sample
-    assert sampler.sample(1.0).holding               # the hold-off
-    assert sampler.sample(3.0) is None               # inputs older than 1 s
-    sampler.pose(7.5, 0.0)
-    sampler.expert(3.0, 0.4)
-    sampler.odom(3.0, 0.3)
-    assert sampler.sample(3.1) is None and sampler.status == TaskStatus.REACHED
+    sampler.odom(0.0, 0.3)
+    sampler.expert(0.3, 0.0)                 # arrives before the odometry stamped 0.25
+    late = sampler.odom(0.26, 0.3)
+    assert late.error == pytest.approx(0.1)  # against the suggestion of 0.0 s, not 0.3 s
 
 
-def test_sampler_drops_inputs_that_are_not_finite():
+def test_sampler_drops_inputs_that_are_not_finite_or_out_of_order():
     sampler = MISampler(MIController(ThresholdDecision(0.07), init_samples=1), TaskClassifier())
     sampler.expert(0.0, math.nan)
-    sampler.odom(math.inf, 0.1)
-    sampler.belief([0.5, math.nan])
+    assert sampler.odom(math.inf, 0.1) is None
+    sampler.belief(0.0, [0.5, math.nan])
     assert not sampler.set_loa(0.0, 7)
-    assert sampler.dropped == {'expert': 1, 'odom': 1, 'belief': 1, 'loa': 1}
-    assert sampler._expert is None and sampler._odom is None and sampler.loa is None
+    sampler.odom(1.0, 0.1)
+    assert sampler.odom(0.5, 0.1) is None
+    assert sampler.dropped == {'expert': 1, 'odom': 1, 'belief': 1, 'loa': 1,
+                               'odom_out_of_order': 1}
+
+
+def test_sampler_counts_an_loa_change_from_when_it_came():
+    mi = MIController(ThresholdDecision(0.07), init_samples=1, holdoff=2.0)
+    sampler = MISampler(mi, TaskClassifier())
+    sampler.set_loa(0.0, 1)
+    sampler.odom(0.05, 0.0)
+    sampler.set_loa(1.0, 2)
+    sampler.odom(1.05, 0.0)
+    assert mi.hold_until == pytest.approx(3.0)

@@ -189,32 +189,26 @@ def _loa_at(loa, t):
 
 def replay_mi(session, controller, rate=5.0, task_margin=0.1, goal_tolerance=1.0,
               input_timeout=1.0, **kwargs):
-    """Re-run an MI controller open loop on the recorded inputs (expert and robot speeds,
-    pose, expert path, LOA, goal set, belief) through the sampling loop the node runs
-    (:class:`~mi_control.mi_core.MISampler`): what it would have decided. Samples happen
-    when the live node sampled (its /mi/error messages), or on a ``rate`` grid when no MI
-    ran. ``kwargs`` go to ``build_controller`` (rule_base, alpha, init_samples, threshold,
-    holdoff). Returns a list of :class:`~mi_control.mi_core.Sample`."""
+    """Re-run an MI controller open loop on the recorded inputs (expert suggestion,
+    odometry, pose, expert path, LOA, goal set, belief), in the order they were recorded,
+    through the sampling loop the node runs (:class:`~mi_control.mi_core.MISampler`,
+    samples on the odometry stamps): what it would have decided. ``kwargs`` go to
+    ``build_controller`` (rule_base, alpha, init_samples, threshold, holdoff). Returns a
+    list of :class:`~mi_control.mi_core.Sample`."""
     sampler = MISampler(build_controller(controller, **kwargs), TaskClassifier(task_margin),
-                        goal_tolerance, input_timeout)
-    live = session.mi.get('error')
-    if live is not None and len(live):
-        times = live[:, 0]
-    else:
-        times = np.arange(session.start, session.end + 1e-9, 1.0 / rate)
-    feed = {'expert': sampler.expert, 'odom': sampler.odom,
-            'pose': lambda t, p: sampler.pose(*p), 'path': lambda t, p: sampler.path_end(p),
-            'loa': sampler.set_loa, 'goals': lambda t, xy: sampler.goals(xy),
-            'belief': lambda t, b: sampler.belief(b)}
-    inputs, k, samples = session.mi_inputs, 0, []
-    for t in times:
-        while k < len(inputs) and inputs[k][1] <= t:
-            kind, when, payload = inputs[k]
-            feed[kind](when, payload)
-            k += 1
-        sample = sampler.sample(float(t))
-        if sample is not None:
-            samples.append(sample)
+                        goal_tolerance, input_timeout, rate)
+    feed = {'expert': sampler.expert, 'path': sampler.path_end, 'loa': sampler.set_loa,
+            'goals': sampler.goals, 'belief': sampler.belief}
+    samples = []
+    for kind, t, payload in session.mi_inputs:
+        if kind == 'odom':
+            sample = sampler.odom(*payload)
+            if sample is not None:
+                samples.append(sample)
+        elif kind == 'pose':
+            sampler.pose(*payload)
+        else:
+            feed[kind](t, payload)
     return samples
 
 

@@ -116,7 +116,7 @@ def load_session(path):
                    _yaw(p.orientation))
             poses.append(row)
             s.events.append(('pose', t, (row, msg.header.frame_id)))
-            s.mi_inputs.append(('pose', t, (row[1], row[2])))
+            s.mi_inputs.append(('pose', t, row[:3]))
         elif topic in ('/clicked_point', '/goal_pose'):
             point = msg.point if topic == '/clicked_point' else msg.pose.position
             s.events.append(('click', t, (point.x, point.y, _seconds(msg.header.stamp),
@@ -153,7 +153,8 @@ def load_session(path):
             teleop.append((t, msg.linear.x))
         elif topic == '/odom':
             odom.append((_seconds(msg.header.stamp), msg.twist.twist.linear.x))
-            s.mi_inputs.append(('odom', t, msg.twist.twist.linear.x))
+            s.mi_inputs.append(('odom', t, (_seconds(msg.header.stamp),
+                                            msg.twist.twist.linear.x)))
         elif topic == '/sim/collisions':
             count = int(msg.data)
             s.collision_times += [t] * max(0, count - s.collisions)
