@@ -86,7 +86,16 @@ def test_evaluation_is_deterministic_and_reproduces_the_live_beliefs(session, tm
             reports.append(handle.read())
     assert reports[0] == reports[1]
     match = json.loads(reports[0])['live_vs_offline']
-    assert match['live_updates'] == match['offline_updates'] > 60
+    # The MI re-run through the node's sampling loop: the same samples and switches, and
+    # the decisions of nearly every sample (the expert's suggestion and /mi/loa carry no
+    # stamps, so an input the recorder received a little later than the MI node can be
+    # read one sample later offline).
+    mi = json.loads(reports[0])['mi']['offline']['against_live']
+    assert abs(mi['offline_samples'] - mi['live_samples']) <= 2
+    assert mi['offline_switches'] == mi['live_switches']
+    assert mi['equal_decisions'] >= 0.8 * mi['live_decisions'] > 0
+    # The recorder stops first: the filter's last update or two may not be in the bag.
+    assert 60 < match['live_updates'] <= match['offline_updates'] <= match['live_updates'] + 2
     assert match['max_abs_difference'] < 1e-6
 
 
@@ -99,12 +108,12 @@ def test_offline_filter_reproduces_every_live_update(session):
     assert [kind for kind, _, _ in s.events].count('click') == 1
     run = replay_intent(s, Variant('progress', profile='progress'))
     live = np.array([b for _, b in s.live_beliefs])
-    assert live.shape == run.beliefs.shape
-    np.testing.assert_allclose(run.beliefs, live, atol=1e-6)
+    assert len(live) <= len(run.beliefs) <= len(live) + 2
+    np.testing.assert_allclose(run.beliefs[:len(live)], live, atol=1e-6)
     # The click counted: after it, the belief in A rose above every other goal's.
     t_click = next(payload[2] for kind, _, payload in s.events if kind == 'click')
     after = run.times > t_click + 0.5
     assert np.argmax(run.beliefs[after][0]) == 0
     # And a different configuration does not match (the comparison can fail).
     for other in (Variant('boir'), Variant('x', profile='progress', overrides=(('delta', 0.05),))):
-        assert np.abs(replay_intent(s, other).beliefs - live).max() > 1e-3
+        assert np.abs(replay_intent(s, other).beliefs[:len(live)] - live).max() > 1e-3

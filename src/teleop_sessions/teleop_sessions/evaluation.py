@@ -94,7 +94,7 @@ def replay_intent(session, variant, rate=None, cache=None):
     est = IntentEstimator(params, rate or variant.rate)
     pending = list(session.goal_sets)
     current = None
-    times, beliefs = [], []
+    times, beliefs, estimates = [], [], []
     for kind, t, payload in in_time_order(session.events, est.click_latency):
         if kind == 'pose':
             (stamp, x, y, yaw), frame = payload
@@ -110,6 +110,7 @@ def replay_intent(session, variant, rate=None, cache=None):
             if update is not None:
                 times.append(update.t)
                 beliefs.append(update.belief)
+                estimates.append(update.estimate)
         elif kind == 'click' and current is not None:
             x, y, stamp, frame = payload
             est.click(x, y, stamp, frame == 'map')
@@ -117,7 +118,21 @@ def replay_intent(session, variant, rate=None, cache=None):
             est.loa(payload, t)
     beliefs = np.asarray(beliefs).reshape(len(times), -1)
     return IntentRun(current.names if current else (), np.asarray(times), beliefs,
-                     np.argmax(beliefs, axis=1) if len(times) else np.zeros(0, dtype=int))
+                     np.asarray(estimates, dtype=int))
+
+
+def late_clicks(events, click_latency):
+    """How many clicks the recorder received after a pose stamped more than
+    ``click_latency`` after them: the live filter most likely got them late too (and
+    logged so), and applied them one update later than the offline re-run does."""
+    last, late = None, 0
+    for kind, _, payload in events:
+        if kind == 'pose':
+            last = payload[0][0]
+        elif kind == 'click' and last is not None and payload[2] > 0 and \
+                payload[2] + click_latency < last <= payload[2] + CLICK_MAX_SKEW:
+            late += 1
+    return late
 
 
 def in_time_order(events, click_latency):
@@ -360,6 +375,7 @@ def evaluate(session, variants=DEFAULT_VARIANTS, mi_controller=None):
             if len(live.times) else np.zeros(1)
         report['live_vs_offline'] = {
             'variant': compared, 'live_updates': len(session.live_beliefs),
+            'clicks_received_late': late_clicks(session.events, IntentEstimator().click_latency),
             'offline_updates': int(len(reference.times)),
             'max_abs_difference': float(diff.max()) if diff.size else 0.0}
     report['mi'] = mi_metrics(session, cache=cache) if session.loa else {}

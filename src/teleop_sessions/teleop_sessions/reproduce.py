@@ -274,18 +274,23 @@ def intent_table(out_dir, names, best, search, results_dir, workers):
             f"{_wilcoxon(acc_of['boir'], acc_of[best.name])} |")
         live = [r['live_vs_offline']['max_abs_difference'] for r in reports
                 if 'live_vs_offline' in r]
+        late = sum(r['live_vs_offline']['clicks_received_late'] > 0 for r in reports
+                   if 'live_vs_offline' in r)
         extra.append(f"| {scenario.upper()} | {_ms(loss_of['boir'], 3)} | "
                      f"{_ms(loss_of['progress'], 3)} | {_ms(acc_of['progress_20hz'])} | "
                      f"{_ms(delay_of['progress_20hz'], 2)} | "
-                     f"{sum(d < 1e-6 for d in live)}/{len(live)} |")
+                     f"{sum(d < 1e-6 for d in live)}/{len(live)} | {late} |")
         plot_rows.append((scenario.upper(), {
             'thesis': acc, **{k: (np.mean(v), np.std(v)) for k, v in acc_of.items()
                               if k != 'progress_20hz'}}))
     lines += ['', 'Log-loss (mean -log10 P(true goal): lower is better calibrated), the '
               'default at 20 Hz instead of 4 Hz, and the trials whose live beliefs the '
-              'offline re-run reproduces (largest difference below 1e-6):', '',
-              '| scenario | boir log-loss | progress log-loss | progress 20 Hz acc. (%) | '
-              'progress 20 Hz delay (s) | live = offline |', '|---|---:|---:|---:|---:|---:|']
+              'offline re-run reproduces (largest difference below 1e-6), and those with a '
+              'click the recorder received after the update that should have taken it (the '
+              'live filter counts such a click as late and applies it one update later):',
+              '', '| scenario | boir log-loss | progress log-loss | progress 20 Hz acc. (%) | '
+              'progress 20 Hz delay (s) | live = offline | with a late click |',
+              '|---|---:|---:|---:|---:|---:|---:|']
     lines += extra
     lines += ['', 'Against the targets (held-out trials):', ''] + _targets(means, THESIS)
     lines += ['', 'Grid search (mean accuracy on the seeds 1-2 trials), best five:', '']
