@@ -54,7 +54,9 @@ def test_bag_opens_with_rosbags_with_every_topic_at_a_plausible_count(session):
 def test_summary_matches_evaluate_sh(session, tmp_path):
     path, stdout = session
     out = subprocess.run([os.path.join(SCRIPTS, 'evaluate.sh'), path, '--out', str(tmp_path),
-                          '--no-plots'], capture_output=True, text=True, timeout=300)
+                          '--no-plots', '--mi-variant', 'eager:controller=threshold,'
+                          'threshold=0.0', '--mi-variant', 'never:controller=threshold,'
+                          'threshold=0.1'], capture_output=True, text=True, timeout=300)
     assert out.returncode == 0, out.stderr[-2000:]
     with open(tmp_path / 'e2e' / 'evaluation.json', encoding='utf-8') as handle:
         report = json.load(handle)
@@ -71,6 +73,10 @@ def test_summary_matches_evaluate_sh(session, tmp_path):
     expected = [report['mi'][k] for k in ('robot_switches', 'operator_switches',
                                           'false_switches', 'collisions')]
     assert [int(v) for v in mi.groups()] == expected
+    # MI variants re-run open loop: a threshold of 0 switches, one of 0.1 (the error's
+    # ceiling) never does.
+    variants = report['mi']['variants']
+    assert variants['eager']['switches'] and variants['never']['switches'] == []
     assert os.path.exists(os.path.join(path, 'belief.png'))
     assert os.path.exists(os.path.join(path, 'mi.png'))
 

@@ -3,7 +3,8 @@
 For each session folder: evaluation.json, evaluation.md, belief.png and mi.png beside the
 bag (or under --out). For a folder of sessions: the same for each, plus summary.json and
 summary.md of all of them. Re-runs the intent filter variants given with --variant (by
-default boir, thesis and euclidean) and the MI controller without DDS.
+default progress, boir, thesis and euclidean), the session's MI controller, and the MI
+variants given with --mi-variant, open loop on the recorded inputs, without DDS.
 """
 import argparse
 import json
@@ -13,7 +14,7 @@ import time
 
 import numpy as np
 
-from .evaluation import _onsets, DEFAULT_VARIANTS, evaluate, Variant
+from .evaluation import _onsets, DEFAULT_VARIANTS, evaluate, parse_mi_variant, Variant
 from .plots import belief_plot, mi_plot
 from .session_data import load_session
 
@@ -57,7 +58,17 @@ def markdown(report):
                   f'{loa} |']
         if reactions:
             lines += ['', f'Reaction to degradation: {reactions}.']
+        if mi.get('variants'):
+            lines.append('')
+        for name, v in (mi.get('variants') or {}).items():
+            lines.append(variant_line(name, v))
     return '\n'.join(lines) + '\n'
+
+
+def variant_line(name, v):
+    at = ', '.join(f'{t:.1f} s' for t in v['switches']) or 'none'
+    return (f"MI variant {name}: {len(v['switches'])} robot-initiated switches ({at}) in "
+            f"{v['samples']} samples, open loop.")
 
 
 def summary_lines(report):
@@ -77,13 +88,14 @@ def summary_lines(report):
                    f"{mi['operator_switches']} operator switches, {mi['false_switches']} "
                    f"false, {mi['collisions']} collisions, task done in "
                    f"{_fmt(mi['completion_time'], 1, ' s')}")
+        out += ['  ' + variant_line(name, v) for name, v in (mi.get('variants') or {}).items()]
     return out
 
 
-def evaluate_one(path, variants, out_dir, plots):
+def evaluate_one(path, variants, out_dir, plots, mi_variants=()):
     start = time.perf_counter()
     session = load_session(path)
-    report, runs, segs = evaluate(session, variants)
+    report, runs, segs = evaluate(session, variants, mi_variants=mi_variants)
     compute = time.perf_counter() - start
     os.makedirs(out_dir, exist_ok=True)
     with open(os.path.join(out_dir, 'evaluation.json'), 'w', encoding='utf-8') as handle:
@@ -115,12 +127,17 @@ def main(argv=None):
     parser.add_argument('--variant', action='append', default=[],
                         help='name:key=value,... e.g. fast:profile=thesis,delta=0.1 '
                              '(repeatable; default: boir, thesis, euclidean)')
+    parser.add_argument('--mi-variant', action='append', default=[],
+                        help='name:controller=C,key=value,... (keys: rule_base, alpha, '
+                             'init_samples, threshold, holdoff, task_margin): the switches '
+                             'it would make, open loop (repeatable)')
     parser.add_argument('--out', help='write results here instead of beside each bag')
     parser.add_argument('--no-plots', action='store_true')
     parser.add_argument('--summary', action='store_true', help='print a short summary')
     args = parser.parse_args(argv)
     try:
         variants = tuple(Variant.parse(v) for v in args.variant) or DEFAULT_VARIANTS
+        mi_variants = tuple(parse_mi_variant(v) for v in args.mi_variant)
     except ValueError as exc:
         parser.error(str(exc))
     folders = [f for p in args.paths for f in session_folders(p)]
@@ -129,7 +146,8 @@ def main(argv=None):
     reports, total_sim, total_compute = [], 0.0, 0.0
     for k, folder in enumerate(folders):
         out = os.path.join(args.out, os.path.basename(folder)) if args.out else folder
-        report, compute, wall = evaluate_one(folder, variants, out, not args.no_plots)
+        report, compute, wall = evaluate_one(folder, variants, out, not args.no_plots,
+                                             mi_variants)
         reports.append(report)
         total_sim += report['duration']
         total_compute += compute

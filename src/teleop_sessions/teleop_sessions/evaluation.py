@@ -350,7 +350,26 @@ def _false_switches(session, robot, cache=None):
     return count
 
 
-def evaluate(session, variants=DEFAULT_VARIANTS, mi_controller=None):
+MI_KEYS = {'controller': str, 'rule_base': str, 'alpha': float, 'init_samples': int,
+           'threshold': float, 'holdoff': float, 'task_margin': float}
+
+
+def parse_mi_variant(text):
+    """'name:controller=fuzzy,alpha=0.1,...' -> (name, keyword arguments of replay_mi)."""
+    name, _, rest = text.partition(':')
+    kwargs = {}
+    for item in filter(None, rest.split(',')):
+        key, _, value = item.partition('=')
+        if key not in MI_KEYS:
+            raise ValueError(f'MI variant {text!r}: unknown key {key!r}; expected one of '
+                             f'{sorted(MI_KEYS)}')
+        kwargs[key] = MI_KEYS[key](value)
+    if not name or 'controller' not in kwargs:
+        raise ValueError(f'MI variant {text!r}: expected name:controller=...,key=value')
+    return name, kwargs
+
+
+def evaluate(session, variants=DEFAULT_VARIANTS, mi_controller=None, mi_variants=()):
     """The full report of one session as a JSON-ready dict."""
     segs = metrics.segments(session.truth, session.end) if session.truth else []
     report = {
@@ -386,6 +405,14 @@ def evaluate(session, variants=DEFAULT_VARIANTS, mi_controller=None):
             'controller': controller, 'samples': len(samples),
             'switches_open_loop': int(sum(s.switch for s in samples)),
             'against_live': mi_agreement(session, samples)}
+    if session.loa and mi_variants:
+        report['mi']['variants'] = {}
+        for name, kwargs in mi_variants:
+            kwargs = dict(kwargs)
+            samples = replay_mi(session, kwargs.pop('controller'), **kwargs)
+            report['mi']['variants'][name] = {
+                'samples': len(samples), 'switches': [round(s.t, 2) for s in samples
+                                                      if s.switch]}
     return _plain(report), runs, segs
 
 

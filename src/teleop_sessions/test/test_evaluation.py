@@ -4,7 +4,7 @@ import os
 import numpy as np
 import pytest
 
-from teleop_sessions.evaluation import in_time_order, mi_metrics, Variant
+from teleop_sessions.evaluation import in_time_order, mi_metrics, parse_mi_variant, Variant
 from teleop_sessions.session_data import Session
 from teleop_common.scenario import load_scenario
 
@@ -84,3 +84,12 @@ def test_variant_rate_and_click_restarts():
     v = Variant.parse('x:profile=progress,rate=20,click_restarts=false')
     assert v.rate == 20.0 and ('click_restarts', False) in v.overrides
     assert '20 Hz' in v.describe()
+
+
+def test_mi_variant_parsing():
+    assert parse_mi_variant('quick:controller=fuzzy,alpha=0.1,init_samples=8') == \
+        ('quick', {'controller': 'fuzzy', 'alpha': 0.1, 'init_samples': 8})
+    with pytest.raises(ValueError, match='unknown key'):
+        parse_mi_variant('x:controller=fuzzy,speed=3')
+    with pytest.raises(ValueError, match='controller'):
+        parse_mi_variant('x:alpha=0.1')
