@@ -122,11 +122,14 @@ def fuzzy_costs(calls):
     ref = fl.FllImporter().from_file(path)
     rng = np.random.default_rng(0)
     samples = np.column_stack([rng.uniform(0, 0.1, calls), rng.uniform(-0.4, 0.4, calls)])
-    ours, theirs = [], []
+    ours, vectorised, theirs = [], [], []
     for e, s in samples:
         start = time.perf_counter()
-        engine.evaluate(error=e, speed=s, current_loa=1, task=0)
+        engine.decide(error=e, speed=s, current_loa=1, task=0)
         ours.append(time.perf_counter() - start)
+        start = time.perf_counter()
+        engine.evaluate(error=e, speed=s, current_loa=1, task=0)
+        vectorised.append(time.perf_counter() - start)
     for e, s in samples[:max(calls // 10, 50)]:
         start = time.perf_counter()
         for name, value in (('error', e), ('speed', s), ('current_loa', 1), ('task', 0)):
@@ -138,7 +141,8 @@ def fuzzy_costs(calls):
     engine.evaluate(error=batch[:, 0], speed=batch[:, 1], current_loa=np.ones(len(batch)),
                     task=np.zeros(len(batch)))
     per_batched = (time.perf_counter() - start) / len(batch)
-    return statistics.median(ours), statistics.median(theirs), per_batched
+    return (statistics.median(ours), float(np.percentile(ours, 99)),
+            statistics.median(vectorised), statistics.median(theirs), per_batched)
 
 
 def row(name, lat, base):
@@ -178,11 +182,17 @@ def main(argv=None):
     print(row('direct publisher -> subscriber (1 hop)', direct, direct))
     print(row('bare Python relay process (2 hops)', relay, direct))
     print(row('/teleop/cmd_vel -> control_mixer -> /cmd_vel (2 hops)', mixer, direct))
-    ours, theirs, batched = fuzzy_costs(5000)
+    ours, ours99, vectorised, theirs, batched = fuzzy_costs(5000)
     print()
-    print(f'Fuzzy decision (intent-aware rule base): numpy engine {ours * 1e6:.0f} us per call, '
-          f'pyfuzzylite process() {theirs * 1e6:.0f} us ({theirs / ours:.0f}x slower); '
-          f'batched over 50000 samples {batched * 1e6:.2f} us per sample')
+    print('| fuzzy decision, intent-aware rule base | median (us) | against pyfuzzylite |')
+    print('|---|---:|---:|')
+    print(f'| one sample, the MI\'s path (FuzzyEngine.decide; p99 {ours99 * 1e6:.0f} us) | '
+          f'{ours * 1e6:.1f} | {theirs / ours:.0f}x faster |')
+    print(f'| one sample through the array path (FuzzyEngine.evaluate) | '
+          f'{vectorised * 1e6:.1f} | {theirs / vectorised:.0f}x faster |')
+    print(f'| per sample of a 50000-sample batch (evaluate) | {batched * 1e6:.2f} | '
+          f'{theirs / batched:.0f}x faster |')
+    print(f'| baseline: pyfuzzylite process(), one sample | {theirs * 1e6:.0f} | 1x |')
     return 0
 
 

@@ -9,6 +9,7 @@ conjunction and implication, Maximum disjunction and aggregation, LargestOfMaxim
 No rclpy here.
 """
 from dataclasses import dataclass
+import math
 
 import numpy as np
 
@@ -40,6 +41,18 @@ def trapezoids(x, a, b, c, d):
     out = np.where(x < b, rising, np.where(x <= c, 1.0, falling))
     out = np.where((x < a) | (x > d), 0.0, out)
     return np.where(np.isnan(x), np.nan, out)
+
+
+def trapezoid(x, a, b, c, d):
+    """:func:`trapezoids` for one finite number and one trapezoid, in plain floats (the
+    MI samples one decision at a time, where numpy's per-call cost would dominate)."""
+    if x < a or x > d:
+        return 0.0
+    if x < b:
+        return 1.0 if a == -math.inf else (x - a) / (b - a)
+    if x <= c:
+        return 1.0
+    return 1.0 if d == math.inf else (d - x) / (d - c)
 
 
 def membership(kind, params, x):
@@ -113,6 +126,8 @@ class FuzzyEngine:
             self._vertices[var.name] = np.array(
                 [as_trapezoid(*var.terms[n]) for n in names]).T
             self._column.update({(var.name, n): k for k, n in enumerate(names)})
+        self._scalar_vertices = {name: [tuple(map(float, col)) for col in vertices.T]
+                                 for name, vertices in self._vertices.items()}
 
     @classmethod
     def from_fll(cls, path):
@@ -153,6 +168,39 @@ class FuzzyEngine:
             rules.append((_expression(rule.antecedent.expression, f'{where}: {rule.text}'),
                           conclusions[0].term.name, float(rule.weight)))
         return cls(inputs, output, rules, int(defuzzifier.resolution), engine.name)
+
+    def _degree_scalar(self, node, mu):
+        if node[0] == 'is':
+            _, var, term, negated = node
+            degree = mu[var][self._column[(var, term)]]
+            return 1.0 - degree if negated else degree
+        left, right = self._degree_scalar(node[1], mu), self._degree_scalar(node[2], mu)
+        return min(left, right) if node[0] == 'and' else max(left, right)
+
+    def decide(self, **inputs):
+        """:meth:`evaluate` for one finite value per input: the same output, computed in
+        plain floats up to the aggregation (one numpy call over the sampled output)."""
+        if set(inputs) != set(self.inputs):
+            raise ValueError(f'{self.name}: expected inputs {sorted(self.inputs)}, got '
+                             f'{sorted(inputs)}')
+        mu = {}
+        for name, var in self.inputs.items():
+            x = float(inputs[name])
+            if not math.isfinite(x):
+                return math.nan
+            if var.lock_range:
+                x = min(max(x, var.minimum), var.maximum)
+            mu[name] = [trapezoid(x, *v) for v in self._scalar_vertices[name]]
+        degrees = [self._degree_scalar(rule[0], mu) * w
+                   for rule, w in zip(self.rules, self._weights.tolist())]
+        fired = [k for k, d in enumerate(degrees) if d > 0]
+        if not fired:
+            return math.nan
+        fuzzy = np.minimum(self._consequents[fired[0]], degrees[fired[0]])
+        for k in fired[1:]:
+            np.maximum(fuzzy, np.minimum(self._consequents[k], degrees[k]), out=fuzzy)
+        at_peak = np.flatnonzero(fuzzy >= fuzzy.max() - _TOLERANCE)
+        return float(self.samples[at_peak[-1]])
 
     def _degree(self, node, mu):
         if node[0] == 'is':

@@ -100,9 +100,9 @@ class FuzzyDecision:
 
     def __call__(self, ema, speed, loa, task):
         if self.intent_aware:
-            return self.engine.evaluate(error=ema, speed=speed, current_loa=int(loa),
-                                        task=int(task))
-        return self.engine.evaluate(error=ema, speed=speed)
+            return self.engine.decide(error=ema, speed=speed, current_loa=int(loa),
+                                      task=int(task))
+        return self.engine.decide(error=ema, speed=speed)
 
 
 @dataclass(frozen=True)

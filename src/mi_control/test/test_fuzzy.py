@@ -1,5 +1,6 @@
 """The numpy Mamdani engine: memberships at breakpoints, hand-worked decisions, and the
 same output as pyfuzzylite (the reference) on a dense grid."""
+import math
 import os
 
 import fuzzylite as fl
@@ -114,3 +115,16 @@ def test_unsupported_rule_base_is_refused(tmp_path):
         FuzzyEngine.from_fll(str(path))
     with pytest.raises(ValueError, match='expected inputs'):
         FuzzyEngine.from_fll(PLAIN).evaluate(error=0.1)
+
+
+def test_the_one_sample_path_gives_the_array_paths_outputs():
+    for path in (PLAIN, INTENT):
+        engine = FuzzyEngine.from_fll(path)
+        names = sorted(engine.inputs)
+        rng = np.random.default_rng(3)
+        for _ in range(2000):
+            values = {n: rng.uniform(engine.inputs[n].minimum - 0.05,
+                                     engine.inputs[n].maximum + 0.05) for n in names}
+            array, one = engine.evaluate(**values), engine.decide(**values)
+            assert (math.isnan(array) and math.isnan(one)) or array == one, values
+        assert math.isnan(engine.decide(**{n: math.nan for n in names}))
