@@ -27,6 +27,18 @@ if [ ! -x .venv/bin/python ]; then
   fi
 fi
 
+# The console's browser tests drive Debian's chromium (Playwright's own download is not
+# used); installed here when missing.
+if ! command -v chromium >/dev/null; then
+  if command -v apt-get >/dev/null && [ "$(id -u)" = 0 ]; then
+    step "installing chromium with apt (for the console's browser tests)"
+    apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq chromium \
+      fonts-dejavu-core >/dev/null
+  else
+    echo "[setup] warning: no chromium; install Debian's chromium for the console tests" >&2
+  fi
+fi
+
 req_hash=$(sha256sum requirements.txt | cut -d' ' -f1)
 if [ "$(cat .venv/.requirements.sha256 2>/dev/null)" != "$req_hash" ]; then
   step "installing requirements.txt into .venv"

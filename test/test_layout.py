@@ -29,6 +29,7 @@ KEYS = {'numpy': 'python3-numpy', 'scipy': 'python3-scipy', 'cv2': 'python3-open
         'yaml': 'python3-yaml', 'pydantic': 'python3-pydantic',
         'matplotlib': 'python3-matplotlib', 'pybullet': 'python3-pybullet-pip',
         'pybullet_data': 'python3-pybullet-pip', 'pybullet_utils': 'python3-pybullet-pip',
+        'aiohttp': 'python3-aiohttp',
         'skfmm': None, 'fuzzylite': None, 'mcap': None, 'rosbags': None}
 PYPI_NAMES = {'skfmm': 'scikit-fmm', 'fuzzylite': 'pyfuzzylite', 'mcap': 'mcap',
               'rosbags': 'rosbags'}

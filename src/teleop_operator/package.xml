@@ -4,7 +4,7 @@
   <name>teleop_operator</name>
   <version>0.1.0</version>
   <description>
-    Operator tools: the simulated operator (drives like a person, publishes its true goal for evaluation) and keyboard teleoperation in a terminal.
+    Operator tools: the simulated operator (drives like a person, publishes its true goal for evaluation) keyboard teleoperation in a terminal, and the operator console: a web page (camera, map, belief, LOA, clicks, hold-to-drive) served by a node.
   </description>
   <maintainer email="maintainers@users.noreply.sharedcontrolteleoperation.example">Shared-control maintainers</maintainer>
   <license>Apache-2.0</license>
@@ -14,9 +14,16 @@
   <exec_depend>geometry_msgs</exec_depend>
   <exec_depend>nav_msgs</exec_depend>
   <exec_depend>std_msgs</exec_depend>
+  <exec_depend>sensor_msgs</exec_depend>
+  <exec_depend>ament_index_python</exec_depend>
   <exec_depend>python3-numpy</exec_depend>
+  <exec_depend>python3-opencv</exec_depend>
+  <exec_depend>python3-aiohttp</exec_depend>
 
   <test_depend>python3-pytest</test_depend>
+  <!-- The console's browser tests: Debian's chromium driven by Playwright for Python (PyPI
+       playwright, installed from requirements.txt). -->
+  <test_depend>chromium</test_depend>
 
   <export>
     <build_type>ament_python</build_type>

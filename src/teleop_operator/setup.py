@@ -1,4 +1,6 @@
 """ament_python build of teleop_operator."""
+import glob
+
 from setuptools import find_packages, setup
 
 PACKAGE = 'teleop_operator'
@@ -10,18 +12,20 @@ setup(
     data_files=[
         ('share/ament_index/resource_index/packages', ['resource/' + PACKAGE]),
         ('share/' + PACKAGE, ['package.xml']),
+        ('share/' + PACKAGE + '/web', glob.glob('web/*')),
     ],
     install_requires=['setuptools'],
     zip_safe=True,
     maintainer='Shared-control maintainers',
     maintainer_email='maintainers@users.noreply.sharedcontrolteleoperation.example',
-    description='Simulated operator and keyboard teleoperation.',
+    description='Simulated operator, keyboard teleoperation and the browser console.',
     license='Apache-2.0',
     tests_require=['pytest'],
     entry_points={
         'console_scripts': [
             'sim_operator = teleop_operator.sim_operator_node:main',
             'keyboard_teleop = teleop_operator.keyboard_teleop_node:main',
+            'operator_console = teleop_operator.console_node:main',
         ],
     },
 )
