@@ -3,8 +3,9 @@
 #
 # Runs the set-up (fresh machine: venv, packages, build), starts the whole graph for a
 # scenario - simulator, intent filter, expert planner, navigator, MI controller, control
-# mixer, a simulated (or keyboard) operator and the session recorder - on accelerated
-# simulated time, runs to the end of the operator's task script, stops every node, and
+# mixer, a simulated operator (or a person at the keyboard or the browser console) and the
+# session recorder - on accelerated simulated time, runs to the end of the operator's task
+# script (a person: until Ctrl-C), stops every node, and
 # evaluates the bag: a summary table, evaluation.json / evaluation.md and plots (PNG) next
 # to the bag in sessions/<name>/.
 #
@@ -18,9 +19,14 @@
 #                       fuzzy_intent or off, fixed otherwise)
 #   --fixed-goal NAME   goal served with --target fixed (default: the first leg's goal)
 #   --loa N             initial LOA: 0, 1 teleoperation, 2 autonomy (default 1)
-#   --rtf X             simulator real-time factor (default 4; 1 with --keyboard)
+#   --rtf X             simulator real-time factor (default 4; 1 with --keyboard or --console)
 #   --camera on|off     render the camera (default on)
 #   --keyboard          drive yourself with the keyboard instead of the simulated operator
+#   --console           drive yourself from the browser console instead: open the address
+#                       it prints; Ctrl-C (or --duration) ends the session, which is then
+#                       evaluated like the others
+#   --port N            the console's port (default 8080; 0: any free port)
+#   --duration S        end a --console session after S wall seconds (default: at Ctrl-C)
 #   --name NAME         session name (default <scenario>-<profile>-<mi>-s<seed>)
 #   --out DIR           where sessions go (default sessions/)
 #   --timeout S         give up after S wall seconds (default 1800)
@@ -29,7 +35,7 @@ set -euo pipefail
 root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 scenario=s1b profile=novice seed=1 mi=fuzzy_intent intent=progress target='' fixed_goal=''
 loa=1 rtf=''
-camera=true keyboard=0 name='' out=$root/sessions timeout=1800 evaluate=1
+camera=true keyboard=0 console=0 port=8080 duration=0 name='' out=$root/sessions timeout=1800 evaluate=1
 while [ $# -gt 0 ]; do
   case $1 in
     --scenario) scenario=$2; shift 2 ;;
@@ -43,11 +49,14 @@ while [ $# -gt 0 ]; do
     --rtf) rtf=$2; shift 2 ;;
     --camera) [ "$2" = off ] && camera=false || camera=true; shift 2 ;;
     --keyboard) keyboard=1; shift ;;
+    --console) console=1; shift ;;
+    --port) port=$2; shift 2 ;;
+    --duration) duration=$2; shift 2 ;;
     --name) name=$2; shift 2 ;;
     --out) out=$2; shift 2 ;;
     --timeout) timeout=$2; shift 2 ;;
     --no-eval) evaluate=0; shift ;;
-    -h|--help) sed -n '2,30p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
+    -h|--help) sed -n '2,35p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
     *) echo "run_session.sh: unknown option $1 (see --help)" >&2; exit 2 ;;
   esac
 done
@@ -63,7 +72,16 @@ case $profile in expert|novice|distracted) ;; *)
   echo "run_session.sh: --profile expects expert, novice or distracted, got '$profile'" >&2
   exit 2 ;;
 esac
-[ -n "$rtf" ] || { [ $keyboard = 1 ] && rtf=1.0 || rtf=4.0; }
+if [ $keyboard = 1 ] && [ $console = 1 ]; then
+  echo "run_session.sh: --keyboard and --console are two ways to drive; choose one" >&2
+  exit 2
+fi
+case $port$duration in *[!0-9]*) echo "run_session.sh: --port and --duration expect whole" \
+  "numbers, got '$port' and '$duration'" >&2; exit 2 ;;
+esac
+# A person drives: keyboard or console.
+human=$(( keyboard || console ))
+[ -n "$rtf" ] || { [ $human = 1 ] && rtf=1.0 || rtf=4.0; }
 case $rtf in ''|*[!0-9.]*) echo "run_session.sh: --rtf expects a number, got '$rtf'" >&2
   exit 2 ;;
 esac
@@ -80,7 +98,7 @@ fi
 # shellcheck disable=SC1091
 source "$root/scripts/env.sh"
 cd "$root"
-name=${name:-$scenario_name-$( [ $keyboard = 1 ] && echo human || echo "$profile")-$mi-s$seed}
+name=${name:-$scenario_name-$( [ $human = 1 ] && echo human || echo "$profile")-$mi-s$seed}
 mkdir -p "$out"
 out=$(cd "$out" && pwd)
 session=$out/$name
@@ -92,7 +110,7 @@ mkdir -p "$session/logs"
 log_dir=$session/logs quiet=1
 assigned=$(python -m teleop_sessions.session_tool prepare "$scenario" "$seed" "$session" \
   name="$name" scenario="$scenario_name" \
-  profile="$( [ $keyboard = 1 ] && echo human || echo "$profile")" seed="$seed" mi="$mi" \
+  profile="$( [ $human = 1 ] && echo human || echo "$profile")" seed="$seed" mi="$mi" \
   intent_profile="$intent" target="$target" fixed_goal="$fixed_goal" initial_loa="$loa" real_time_factor="$rtf" \
   camera="$camera")
 fixed_goal=${fixed_goal:-$assigned}
@@ -103,7 +121,10 @@ trap 'stop_all; exit 130' INT TERM
 trap stop_all EXIT
 
 sim_time=(-p use_sim_time:=true)
-echo "[session] $name: scenario $scenario_name, $( [ $keyboard = 1 ] && echo 'keyboard operator' || echo "$profile operator") (seed $seed), MI $mi (expert target $target), real-time factor $rtf, camera $( [ $camera = true ] && echo on || echo off)"
+operator_text="$profile operator"
+[ $keyboard = 1 ] && operator_text='keyboard operator'
+[ $console = 1 ] && operator_text='console operator'
+echo "[session] $name: scenario $scenario_name, $operator_text (seed $seed), MI $mi (expert target $target), real-time factor $rtf, camera $( [ $camera = true ] && echo on || echo off)"
 # The recorder first, so that it is listening when the others come up.
 start_node session_recorder teleop_sessions session_recorder "${sim_time[@]}" -p "bag_dir:=$out" \
   -p "name:=$name"
@@ -118,7 +139,11 @@ fi
 start_node control_mixer mi_control control_mixer "${sim_time[@]}" -p "initial_loa:=$loa"
 
 status=0
-[ $keyboard = 1 ] || quiet=0 start_node sim_operator teleop_operator sim_operator "${sim_time[@]}" \
+if [ $console = 1 ]; then
+  start_node operator_console teleop_operator operator_console "${sim_time[@]}" \
+    -p "port:=$port" -p "url_file:=$session/console.url"
+fi
+[ $human = 1 ] || quiet=0 start_node sim_operator teleop_operator sim_operator "${sim_time[@]}" \
   -p "scenario:=$scenario" -p "profile:=$profile" -p "seed:=$seed"
 # Simulated time starts once every node is up and has what it needs from the map: the
 # simulator starts paused, and is resumed when the others say they are ready.
@@ -129,9 +154,26 @@ start_node husky_sim sim_bridge husky_sim -p "scenario:=$scenario" -p "real_time
 wait_ready 60 "${names[@]}"
 wait_logged 60 intent_filter 'path lengths for'
 wait_logged 60 session_recorder 'publishers matched on every recorded topic'
-[ $keyboard = 1 ] || wait_logged 60 sim_operator 'task:'
+[ $human = 1 ] || wait_logged 60 sim_operator 'task:'
+[ $console = 1 ] && wait_logged 30 operator_console 'console: http'
 python -m teleop_sessions.session_tool resume
-if [ $keyboard = 1 ]; then
+if [ $console = 1 ]; then
+  echo "[session] console operator: open $(cat "$session/console.url") in a browser;" \
+    "Ctrl-C here ends the session"
+  ended=0
+  trap 'ended=1' INT TERM
+  deadline=$(( duration > 0 ? SECONDS + duration : 0 ))
+  while [ $ended = 0 ] && kill -0 "$(pid_of operator_console)" 2>/dev/null; do
+    if [ $duration -gt 0 ] && [ $SECONDS -ge $deadline ]; then break; fi
+    if [ -n "$(first_exited)" ]; then
+      echo "[session] $(first_exited) stopped unexpectedly; see $log_dir/$(first_exited).log" >&2
+      status=1
+      break
+    fi
+    sleep 0.2
+  done
+  trap 'stop_all; exit 130' INT TERM
+elif [ $keyboard = 1 ]; then
   echo "[session] keyboard operator: drive in this terminal, q ends the session"
   "$root/install/teleop_operator/lib/teleop_operator/keyboard_teleop" --ros-args \
     --params-file "$root/config/keyboard_teleop.yaml" "${sim_time[@]}" \

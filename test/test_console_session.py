@@ -1,0 +1,68 @@
+"""A person's session: run_session.sh --console, driven from the page in a real browser
+(Debian's chromium via Playwright), recorded and evaluated like the simulated ones."""
+import json
+import math
+import os
+import shutil
+import subprocess
+import time
+
+from playwright.sync_api import sync_playwright
+import pytest
+from rosbags.rosbag2 import Reader
+from rosbags.typesys import get_typestore, Stores
+
+from ros_harness import WORKSPACE
+
+CHROMIUM = shutil.which('chromium')
+pytestmark = pytest.mark.skipif(CHROMIUM is None, reason='no chromium (scripts/setup.sh '
+                                'installs it with apt)')
+
+
+def test_a_console_session_is_recorded_and_evaluated(tmp_path):
+    session = tmp_path / 'human'
+    run = subprocess.Popen([os.path.join(WORKSPACE, 'scripts', 'run_session.sh'), '--console',
+                            '--port', '0', '--duration', '30', '--scenario', 's1b',
+                            '--mi', 'fuzzy_intent', '--out', str(tmp_path), '--name', 'human'],
+                           stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+    url_file = session / 'console.url'
+    try:
+        deadline = time.monotonic() + 120
+        while not (url_file.exists() and url_file.stat().st_size) and run.poll() is None:
+            assert time.monotonic() < deadline, 'the console never logged its address'
+            time.sleep(0.2)
+        with sync_playwright() as playwright:
+            browser = playwright.chromium.launch(executable_path=CHROMIUM, headless=True)
+            page = browser.new_page(viewport={'width': 1400, 'height': 850})
+            page.goto(url_file.read_text().strip())
+            page.wait_for_function('window.consoleView.ready()', timeout=60000)
+            page.keyboard.down('w')
+            time.sleep(3.0)
+            page.keyboard.up('w')
+            goal_b = page.evaluate('window.consoleStats.lastState.goals[1]')
+            x, y = page.evaluate(f'window.consoleView.clientOf({goal_b[0]}, {goal_b[1]})')
+            page.mouse.click(x, y)
+            time.sleep(1.0)
+            browser.close()
+        output, _ = run.communicate(timeout=180)
+    finally:
+        if run.poll() is None:
+            run.kill()
+    assert run.returncode == 0, output[-3000:]
+    assert 'console operator: open http://127.0.0.1:' in output
+    with Reader(session) as reader:
+        typestore = get_typestore(Stores.ROS2_JAZZY)
+        commands, clicks = [], []
+        for connection, _, raw in reader.messages():
+            if connection.topic == '/teleop/cmd_vel':
+                commands.append(typestore.deserialize_cdr(raw, connection.msgtype))
+            elif connection.topic == '/clicked_point':
+                clicks.append(typestore.deserialize_cdr(raw, connection.msgtype))
+    forward = [c for c in commands if c.linear.x > 0]
+    assert len(forward) >= 45, f'{len(forward)} forward commands in 3 s of holding W'
+    assert commands[-1].linear.x == 0.0
+    assert len(clicks) == 1
+    assert math.hypot(clicks[0].point.x - goal_b[0], clicks[0].point.y - goal_b[1]) <= 0.2
+    with open(session / 'evaluation.json', encoding='utf-8') as handle:
+        evaluation = json.load(handle)
+    assert evaluation['session']['profile'] == 'human'
