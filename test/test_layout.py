@@ -30,9 +30,9 @@ KEYS = {'numpy': 'python3-numpy', 'scipy': 'python3-scipy', 'cv2': 'python3-open
         'matplotlib': 'python3-matplotlib', 'pybullet': 'python3-pybullet-pip',
         'pybullet_data': 'python3-pybullet-pip', 'pybullet_utils': 'python3-pybullet-pip',
         'aiohttp': 'python3-aiohttp',
-        'skfmm': None, 'fuzzylite': None, 'mcap': None, 'rosbags': None}
+        'skfmm': None, 'fuzzylite': None, 'mcap': None, 'rosbags': None, 'playwright': None}
 PYPI_NAMES = {'skfmm': 'scikit-fmm', 'fuzzylite': 'pyfuzzylite', 'mcap': 'mcap',
-              'rosbags': 'rosbags'}
+              'rosbags': 'rosbags', 'playwright': 'playwright'}
 ROS = re.compile(r'^(rclpy|rcl_interfaces|ament_index_python|builtin_interfaces|\w+_msgs|'
                  r'\w+_srvs)$')
 

@@ -21,9 +21,9 @@
   <exec_depend>python3-aiohttp</exec_depend>
 
   <test_depend>python3-pytest</test_depend>
-  <!-- The console's browser tests: Debian's chromium driven by Playwright for Python (PyPI
-       playwright, installed from requirements.txt). -->
-  <test_depend>chromium</test_depend>
+  <!-- The console's benchmark (bench_console) and browser tests: Debian's chromium driven
+       by Playwright for Python (PyPI playwright, installed from requirements.txt). -->
+  <exec_depend>chromium</exec_depend>
 
   <export>
     <build_type>ament_python</build_type>
