@@ -40,6 +40,7 @@ def graph():
     }
     try:
         probe.wait_for(lambda: len(topics['belief']) > 4, 60, 'beliefs from intent_filter')
+        probe.wait_for(lambda: len(topics['pose']) > 0, 30, 'poses from husky_sim')
         for pub in pubs.values():
             probe.wait_matched(pub)
         yield probe, topics, pubs, intent
