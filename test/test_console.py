@@ -161,6 +161,45 @@ def test_closing_the_page_with_w_held_gives_a_zero_then_nothing(graph):
     assert len(cmd) == count
 
 
+def test_leaving_the_window_with_w_held_stops_the_robot(graph):
+    probe, cmd = graph['probe'], graph['cmd']
+    page = open_page(graph)
+    try:
+        start = len(cmd)
+        page.keyboard.down('w')
+        probe.wait_for(lambda: sum(forward(m) for m in cmd.messages[start:]) >= 3, 5, 'driving')
+        page.evaluate("window.dispatchEvent(new Event('blur'))")
+        probe.wait_for(lambda: cmd.last.linear.x == 0.0, 1, 'a zero on blur')
+        count = len(cmd)
+        time.sleep(0.5)
+        assert len(cmd) == count
+        page.keyboard.up('w')
+    finally:
+        page.close()
+
+
+def test_a_gamepad_stick_drives_and_centring_it_stops(graph):
+    probe, cmd = graph['probe'], graph['cmd']
+    page = graph['browser'].new_page()
+    # A gamepad as the Gamepad API reports it: the left stick pushed forward and to the left.
+    page.add_init_script('''window.fakePad = {axes: [0, 0, 0, 0], buttons: [{pressed: false}]};
+        navigator.getGamepads = () => [window.fakePad];''')
+    page.goto(graph['url'])
+    page.wait_for_function('window.consoleView && window.consoleView.ready()', timeout=30000)
+    try:
+        start = len(cmd)
+        page.evaluate('window.fakePad.axes = [-0.5, -1, 0, 0]')
+        probe.wait_for(lambda: sum(forward(m) for m in cmd.messages[start:]) >= 5, 5, 'driving')
+        assert cmd.last.angular.z > 0                     # stick left: turn left
+        page.evaluate('window.fakePad.axes = [0.05, -0.1, 0, 0]')    # inside the dead zone
+        probe.wait_for(lambda: cmd.last.linear.x == 0.0, 1, 'a zero with the stick centred')
+        count = len(cmd)
+        time.sleep(0.5)
+        assert len(cmd) == count
+    finally:
+        page.close()
+
+
 def test_a_page_that_goes_quiet_is_stopped_by_the_deadman(graph):
     cmd = graph['cmd']
     url, headers = websocket(graph)
