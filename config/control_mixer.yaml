@@ -7,3 +7,5 @@ control_mixer:
     max_linear: 1.0
     max_angular: 2.0
     deadman_rate: 20.0
+    state_file: ''
+    resume_window: 30.0

@@ -13,6 +13,7 @@ navigator:
     laser_mount_x: 0.25
     input_timeout: 0.5
     map_frame: map
+    scan_frame: laser
     v_max: 0.4
     w_max: 1.0
     lookahead: 1.0

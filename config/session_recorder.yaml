@@ -1,6 +1,6 @@
 # Defaults of the session_recorder node (teleop_sessions); parameters described in
 # src/teleop_sessions/teleop_sessions/session_recorder_node.py. The topics are the contract's
-# (mi_control/contract.py) except the raw camera frames.
+# (teleop_common/contract.py) except the raw camera frames.
 session_recorder:
   ros__parameters:
     bag_dir: sessions
@@ -38,4 +38,6 @@ session_recorder:
                    '/mi/loa']
     split_seconds: 10.0
     chunk_kb: 64
+    flush_period: 0.5
+    resume: true
     status_period: 0.0

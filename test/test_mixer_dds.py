@@ -1,12 +1,15 @@
 """control_mixer as a process over DDS: forwarding by LOA, zero on change, deadman,
-dropped commands, zero at shutdown."""
+dropped commands, zero at shutdown, restart after a kill, a clock that jumps back."""
+import signal
+import threading
 import time
 
 from geometry_msgs.msg import Twist
 import pytest
+from rosgraph_msgs.msg import Clock
 from std_msgs.msg import Bool, Int8
 
-from ros_harness import LATCHED, NodeProcess, Probe, RELIABLE
+from ros_harness import CLOCK, LATCHED, NodeProcess, Probe, RELIABLE
 
 
 def twist(v, w=0.0):
@@ -16,8 +19,9 @@ def twist(v, w=0.0):
 
 
 @pytest.fixture
-def mixer():
-    node = NodeProcess('mi_control', 'control_mixer', {'initial_loa': 1})
+def mixer(tmp_path):
+    node = NodeProcess('mi_control', 'control_mixer', {'initial_loa': 1,
+                                                       'state_file': str(tmp_path / 'm.json')})
     probe = Probe()
     out = probe.subscribe('/cmd_vel', Twist, RELIABLE)
     loa = probe.subscribe('/mi/loa', Int8, LATCHED)
@@ -92,3 +96,76 @@ def test_zero_command_at_shutdown(mixer):
     pubs['teleop'].publish(twist(0.5))
     assert node.stop() == 0, node.output()[-3000:]
     probe.wait_for(lambda: out.last.linear.x == 0.0, 5, 'the final zero')
+
+
+def test_a_restart_after_a_kill_resumes_the_loa_but_never_autonomy(tmp_path):
+    params = {'initial_loa': 1, 'state_file': str(tmp_path / 'mixer.json')}
+    probe = Probe()
+    loa = probe.subscribe('/mi/loa', Int8, LATCHED)
+    request = probe.publisher('/mi/loa_request', Int8)
+    node = NodeProcess('mi_control', 'control_mixer', params)
+
+    def restart(sig):
+        nonlocal node
+        node.proc.send_signal(sig)
+        node.wait(timeout=15)
+        count = len(loa)
+        node = NodeProcess('mi_control', 'control_mixer', params)
+        probe.wait_for(lambda: len(loa) > count, 20, 'the restarted mixer\'s LOA')
+        return loa.last.data
+
+    try:
+        probe.wait_for(lambda: len(loa) > 0, 20, '/mi/loa')
+        probe.wait_matched(request)
+        for level, resumed in ((0, 0), (2, 1)):          # STOP resumed; autonomy: teleop
+            request.publish(Int8(data=level))
+            probe.wait_for(lambda: loa.last.data == level, 5, f'LOA {level}')
+            assert restart(signal.SIGKILL) == resumed
+            assert f'it held {("STOP", "TELEOP", "AUTONOMY")[level]}' in node.output()
+            probe.wait_matched(request)
+            request.publish(Int8(data=level))
+            probe.wait_for(lambda: loa.last.data == level, 5, f'LOA {level}')
+            assert restart(signal.SIGINT) == 1           # after a clean stop: initial_loa
+            assert 'resumed' not in node.output()
+            probe.wait_matched(request)
+    finally:
+        probe.close()
+        node.stop()
+
+
+def test_a_clock_jumping_back_does_not_disable_the_deadman():
+    probe = Probe()
+    out = probe.subscribe('/cmd_vel', Twist, RELIABLE)
+    clock_pub = probe.publisher('/clock', Clock, CLOCK)
+    teleop = probe.publisher('/teleop/cmd_vel', Twist)
+    sim = {'t': 100.0}
+    stop = threading.Event()
+
+    def tick():
+        while not stop.is_set():
+            sim['t'] += 0.01
+            msg = Clock()
+            msg.clock.sec, msg.clock.nanosec = int(sim['t']), int(sim['t'] % 1 * 1e9)
+            clock_pub.publish(msg)
+            time.sleep(0.01)
+
+    ticker = threading.Thread(target=tick, daemon=True)
+    ticker.start()
+    node = NodeProcess('mi_control', 'control_mixer', {'initial_loa': 1, 'use_sim_time': True,
+                                                       'resume_window': 0.0})
+    try:
+        probe.wait_matched(teleop)
+        send_until(probe, teleop, twist(0.4), out, lambda: last_v(out) == 0.4, 'forwarded')
+        teleop.publish(twist(0.4))
+        sim['t'] = 5.0                                   # the simulator restarted
+        jumped = time.monotonic()
+        probe.wait_for(lambda: out.last.linear.x == 0.0, 3, 'a deadman zero after the jump')
+        assert time.monotonic() - jumped < 1.5
+        send_until(probe, teleop, twist(0.3), out, lambda: last_v(out) == 0.3,
+                   'forwarding on the new timeline')
+        probe.wait_for(lambda: out.last.linear.x == 0.0, 3, 'the deadman on the new timeline')
+    finally:
+        stop.set()
+        ticker.join(2)
+        probe.close()
+        node.stop()

@@ -3,6 +3,12 @@
 Reacts on arrival (a teleop command is forwarded within its own callback, no timer in
 between); a timer only enforces the deadman. /mi/loa is latched so that a restarted node
 elsewhere recovers the LOA, and a zero command goes out on every change and at shutdown.
+
+Restarted after it was killed (its state file, ``state_file``, is still there and younger
+than ``resume_window``), the mixer resumes the LOA it held, except that it never comes back
+in autonomy: a mixer that died in autonomy comes back in teleoperation, so the operator (or
+the MI, through its usual robot-initiated switch and hold-off) decides what drives next.
+After a clean stop it starts at ``initial_loa``.
 """
 import math
 import sys
@@ -10,6 +16,7 @@ import sys
 from geometry_msgs.msg import Twist
 from rclpy.duration import Duration
 from rclpy.node import Node
+from teleop_common.crash_state import CrashState, default_path
 from teleop_common.node_runner import run_node
 from teleop_common.param_spec import Param
 from teleop_common.ros_convert import now_seconds
@@ -29,6 +36,10 @@ PARAMS = (
     Param('max_angular', float, 'Commands turning faster than this (rad/s) are dropped.',
           0.01, 20.0),
     Param('deadman_rate', float, 'Deadman checks per second.', 1.0, 200.0),
+    Param('state_file', str, 'Where it keeps the LOA while it runs, to resume it after a '
+          'kill (empty: a file per ROS domain in the runtime directory).'),
+    Param('resume_window', float, 'A state file older than this (wall s) is not resumed; '
+          '0: never resume.', 0.0, 86400.0),
 )
 
 
@@ -45,9 +56,12 @@ class ControlMixerNode(Node):
         super().__init__(NODE_NAME, context=context)
         p = declare_parameters(self, PARAMS)
         timeout = p['source_timeout']
+        self.state = CrashState(p['state_file'] or default_path(NODE_NAME), p['resume_window'])
+        start, why = self._start_loa(LOA(p['initial_loa']))
         self.mixer = ControlMixer((Source('teleop', LOA.TELEOP, timeout),
                                    Source('nav', LOA.AUTONOMY, timeout)),
-                                  LOA(p['initial_loa']), p['max_linear'], p['max_angular'])
+                                  start, p['max_linear'], p['max_angular'])
+        self.state.save({'loa': int(start)})
         self.pub_cmd = self.create_publisher(Twist, 'cmd_vel', topic_qos('cmd_vel'))
         self.pub_loa = self.create_publisher(Int8, 'mi/loa', topic_qos('mi/loa'))
         for source in ('teleop', 'nav'):
@@ -60,7 +74,29 @@ class ControlMixerNode(Node):
                                  topic_qos('mi/loa_change'))
         self.create_timer(1.0 / p['deadman_rate'], self._on_tick)
         self.pub_loa.publish(Int8(data=int(self.mixer.loa)))
-        self.get_logger().info(f'LOA {self.mixer.loa.name} at start')
+        self.get_logger().info(f'LOA {self.mixer.loa.name} at start{why}')
+
+    def _start_loa(self, initial):
+        """The LOA to start at, and why when it is not ``initial``."""
+        if self.state.max_age == 0:
+            return initial, ''
+        try:
+            found = self.state.load()
+        except ValueError as exc:
+            self.get_logger().warning(f'{exc}; starting at the initial LOA')
+            return initial, ''
+        if found is None:
+            return initial, ''
+        (state, age) = found
+        try:
+            held = LOA(state.get('loa'))
+        except ValueError:
+            self.get_logger().warning(f'state file {self.state.path}: no LOA in {state}')
+            return initial, ''
+        resumed = LOA.TELEOP if held == LOA.AUTONOMY else held
+        self.get_logger().warning(f'restarted after an unclean stop {age:.1f} s ago at LOA '
+                                  f'{held.name}')
+        return resumed, f' (resumed after a restart; it held {held.name})'
 
     def _send(self, command):
         if command is not None:
@@ -81,6 +117,7 @@ class ControlMixerNode(Node):
         if zero is None:
             return
         self._send(zero)
+        self.state.save({'loa': int(self.mixer.loa)})
         self.pub_loa.publish(Int8(data=int(self.mixer.loa)))
         self.get_logger().info(f'LOA {self.mixer.loa.name} ({who})')
 
@@ -104,11 +141,13 @@ class ControlMixerNode(Node):
 
     def _on_tick(self):
         self._send(self.mixer.tick(now_seconds(self)))
+        self.state.touch()
 
     def on_shutdown(self):
         self.pub_cmd.publish(_twist(0.0, 0.0))
         # Let the zero reach the robot before the publisher goes away.
         self.pub_cmd.wait_for_all_acked(Duration(seconds=1.0))
+        self.state.clear()
 
 
 def main(args=None):

@@ -137,6 +137,12 @@ class MIController:
         self.hold_until = max(self.hold_until, t + self.holdoff)
         self.filter.restart()
 
+    def clock_jumped(self, t):
+        """Time went back to t: a hold-off set on the old timeline ends at most
+        ``holdoff`` from now, and the filter restarts (its samples are of another time)."""
+        self.hold_until = min(self.hold_until, t + self.holdoff)
+        self.filter.restart()
+
     def sample(self, t, expert_speed, robot_speed, loa, task=Task.NAVIGATING):
         """One 5 Hz sample while a task is active; returns a :class:`Sample`."""
         error = raw_error(expert_speed, robot_speed)
@@ -219,6 +225,14 @@ class _History:
         while len(self._items) > 2 and self._items[1][0] < t - self.horizon:
             self._items.popleft()
 
+    def restart(self, t, keep):
+        """After the clock went back to t: forget everything, or (``keep``) keep only the
+        latest value, as known from t on."""
+        last = self._items[-1] if self._items else None
+        self._items.clear()
+        if keep and last is not None:
+            self._items.append((t, last[1]))
+
     def at(self, t):
         """(time, value) of the latest entry at or before t, or None."""
         found = None
@@ -245,7 +259,15 @@ class MISampler:
     is not at its end, and the task has begun: the robot has moved or autonomy holds
     control), the expert's suggestion is fresh, and the LOA is teleoperation or autonomy.
     Inputs that are not finite are dropped and counted in ``dropped``.
+
+    Odometry stamped before the last one is dropped as out of order, unless it is more than
+    ``JUMP_BACK`` s before it: then the clock went back (a restarted simulator or bag), and
+    sampling restarts on the new timeline (counted in ``clock_jumps``), keeping the latest
+    LOA, path, goals and belief but no stale pose or suggestion, with the hold-off cut to at
+    most ``holdoff`` from the new time.
     """
+
+    JUMP_BACK = 1.0
 
     def __init__(self, mi, tasks, goal_tolerance=1.0, input_timeout=1.0, rate=5.0,
                  phase=0.05):
@@ -266,6 +288,7 @@ class MISampler:
         self._next_due = None
         self._last = None
         self._begun = False
+        self.clock_jumps = 0
 
     def _add(self, what, t, value, *numbers):
         if all(math.isfinite(v) for v in (t, *numbers)):
@@ -301,13 +324,22 @@ class MISampler:
             return False
         return True
 
+    def _clock_jumped(self, t):
+        self.clock_jumps += 1
+        for what, history in self._in.items():
+            history.restart(t, keep=what in ('path', 'goals', 'belief', 'loa'))
+        self._next_due = None
+        self.mi.clock_jumped(t)
+
     def odom(self, stamp, speed):
         """An odometry message; returns a :class:`Sample` when one falls due and is judged,
         else None (``status`` tells the task's state)."""
         if not all(math.isfinite(v) for v in (stamp, speed)):
             self.dropped['odom'] += 1
             return None
-        if self._last is not None and stamp < self._last:
+        if self._last is not None and stamp < self._last - self.JUMP_BACK:
+            self._clock_jumped(stamp)
+        elif self._last is not None and stamp < self._last:
             self.dropped['odom_out_of_order'] += 1
             return None
         self._last = stamp

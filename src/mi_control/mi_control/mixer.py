@@ -2,7 +2,9 @@
 
 LOA 0 outputs zero; LOA 1 forwards the operator's command, LOA 2 autonomy's. Every LOA
 change first emits one zero command; a source silent for longer than its timeout gives a
-zero output; a non-finite or out-of-limit command is dropped and counted. No rclpy here.
+zero output (so does a clock that jumped back before its last command: the deadman never
+waits for time to catch up); a non-finite or out-of-limit command is dropped and counted.
+No rclpy here.
 """
 from collections import Counter
 from dataclasses import dataclass
@@ -78,6 +80,6 @@ class ControlMixer:
         if active is None:
             return ZERO
         last = self._last.get(active.name)
-        if last is None or now - last > active.timeout:
+        if last is None or not 0 <= now - last <= active.timeout:
             return ZERO
         return None

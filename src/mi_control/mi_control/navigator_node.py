@@ -2,10 +2,13 @@
 
 It steers like the expert (same pursuit) but slows and stops for laser returns in the
 corridor its footprint (config/robot.yaml) sweeps ahead, and slows with the fraction of
-that corridor it cannot see (beams that read NaN), down to a stop when ``blind_stop`` of
-it is unknown; a scan older than ``scan_timeout`` or none at all counts as blind. So a
-degraded laser really degrades autonomy, and a working one stops it before contact.
+that corridor it cannot see (beams that read NaN), down to a stop (no turning either) when
+``blind_stop`` of it is unknown; a scan older than ``scan_timeout`` (or stamped ahead of
+the clock), none at all, or only unusable ones (empty, bad angles, another frame than
+``scan_frame``) counts as blind. So a degraded laser really degrades autonomy, and a
+working one stops it before contact. Refused inputs are counted and logged.
 """
+from collections import Counter
 import math
 import sys
 
@@ -22,7 +25,8 @@ from teleop_common.robot import robot as robot_geometry
 from teleop_common.ros_params import declare_parameters
 
 from .expert_planner_node import pursuit_params, PURSUIT_PARAMS
-from .planning import clear_of_points, look_ahead, pursuit, safe_speed, scan_points
+from .planning import clear_of_points, look_ahead, pursuit, safe_speed, scan_points, \
+    scan_problem
 
 NODE_NAME = 'navigator'
 
@@ -44,6 +48,7 @@ PARAMS = (
     Param('laser_mount_x', float, 'Laser position ahead of base_link (m).', -2.0, 2.0),
     Param('input_timeout', float, 'Seconds without /pose before it stops.', 0.05, 10.0),
     Param('map_frame', str, 'Frame of the path and poses.'),
+    Param('scan_frame', str, 'Frame of /scan; a scan in another frame is refused.'),
 ) + PURSUIT_PARAMS
 
 
@@ -61,6 +66,7 @@ class NavigatorNode(Node):
         self._path = []
         self._pose = None
         self._scan = None
+        self.dropped = Counter()
         robot = robot_geometry()
         self._half_width = robot.width / 2 + p['side_margin']
         self._front = robot.length / 2
@@ -72,23 +78,40 @@ class NavigatorNode(Node):
         self.get_logger().info(f"following /expert/path at up to {self._pursuit.v_max} m/s, "
                                f"stopping {p['stop_distance']} m from laser obstacles")
 
+    def _drop(self, reason, detail):
+        self.dropped[reason] += 1
+        self.get_logger().warning(f'{detail}; dropped so far: {dict(self.dropped)}',
+                                  throttle_duration_sec=2.0)
+
     def _on_path(self, msg):
         if msg.header.frame_id != self.params['map_frame'] and msg.poses:
-            self.get_logger().warning(f'ignored a path in frame {msg.header.frame_id!r}')
+            self._drop('path_frame', f'ignored a path in frame {msg.header.frame_id!r}')
             return
-        self._path = [(p.pose.position.x, p.pose.position.y) for p in msg.poses]
+        path = [(p.pose.position.x, p.pose.position.y) for p in msg.poses]
+        if not all(math.isfinite(v) for xy in path for v in xy):
+            self._drop('path_non_finite', 'ignored a path with a non-finite point')
+            return
+        self._path = path
 
     def _on_pose(self, msg):
         pose = planar_pose(msg, self.params['map_frame'])
-        if pose is not None:
-            self._pose = (now_seconds(self), *pose)
+        if pose is None:
+            self._drop('pose', f'ignored a /pose in frame {msg.header.frame_id!r} or not finite')
+            return
+        self._pose = (now_seconds(self), *pose)
 
     def _on_scan(self, msg):
+        problem = scan_problem(msg.ranges, msg.angle_min, msg.angle_increment,
+                               msg.header.frame_id, self.params['scan_frame'])
+        if problem is not None:
+            self._drop(f'scan_{problem}', f'ignored a /scan ({problem}: {len(msg.ranges)} '
+                       f'beams, frame {msg.header.frame_id!r}, increment {msg.angle_increment})')
+            return
         self._scan = (now_seconds(self), msg)
 
     def _on_tick(self):
         now, p = now_seconds(self), self.params
-        lost = self._pose is None or now - self._pose[0] > p['input_timeout']
+        lost = self._pose is None or not 0 <= now - self._pose[0] <= p['input_timeout']
         blind = self._scan is None or not 0 <= now - self._scan[0] <= p['scan_timeout']
         cmd = Twist()
         if blind and self._path and not lost:
@@ -109,7 +132,8 @@ class NavigatorNode(Node):
                                p['look_distance'], scan.range_max)
             cmd.linear.x = safe_speed(v, ahead.clearance, p['stop_distance'],
                                       p['slow_distance'], ahead.unknown, p['blind_stop'])
-            cmd.angular.z = w
+            # Turning on the spot blind sweeps the corners through what it cannot see.
+            cmd.angular.z = w if ahead.unknown < p['blind_stop'] else 0.0
         self.pub.publish(cmd)
 
 

@@ -161,3 +161,35 @@ def test_sampler_counts_an_loa_change_from_when_it_came():
     sampler.set_loa(1.0, 2)
     sampler.odom(1.05, 0.0)
     assert mi.hold_until == pytest.approx(3.0)
+
+
+def test_sampler_restarts_on_a_clock_that_jumps_back():
+    mi = MIController(ThresholdDecision(0.07), init_samples=1, holdoff=10.0)
+    sampler = MISampler(mi, TaskClassifier(), input_timeout=1.0)
+    sampler.set_loa(0.0, 1)
+    sampler.path_end(0.0, (80.0, 0.0))
+    t = 0.0
+    while t < 100.0:                             # a long session with a switch at its end
+        sampler.pose(t, 0.3 * t * 0.01, 0.0)
+        sampler.expert(t, 0.4)
+        sampler.odom(t, 0.3)
+        t = round(t + 0.02, 2)
+    assert mi.hold_until > 100.0
+    before = sampler.dropped['odom_out_of_order']
+    sampler.odom(99.5, 0.3)                      # a little out of order: dropped
+    assert sampler.dropped['odom_out_of_order'] == before + 1
+    samples = []
+    for k in range(1, 15 * 50):                  # the clock restarts from 1 s
+        t = 1.0 + k * 0.02
+        sampler.pose(t, 0.5, 0.0)
+        sampler.expert(t, 0.4)
+        got = sampler.odom(t, 0.3)
+        if got is not None:
+            samples.append(got)
+        if k == 1:
+            assert sampler.clock_jumps == 1
+            assert mi.hold_until <= t + 10.0     # not ~110 s: the hold-off ends on time
+    assert sampler.clock_jumps == 1
+    judged = [s for s in samples if not s.holding]
+    assert judged and judged[0].t == pytest.approx(11.05, abs=0.05)
+    assert sampler.loa == LOA.TELEOP             # the LOA it knew is kept

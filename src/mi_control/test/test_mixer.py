@@ -54,3 +54,13 @@ def test_bad_commands_dropped_and_counted():
     assert mix.dropped == {'teleop_non_finite': 2, 'teleop_out_of_limit': 1,
                            'nav_out_of_limit': 1}
     assert mix.tick(0.1) == ZERO                 # dropped commands do not feed the deadman
+
+
+def test_a_clock_jumping_back_does_not_disable_the_deadman():
+    mix = ControlMixer(loa=LOA.TELEOP)
+    mix.command('teleop', 0.3, 0.0, 100.0)
+    assert mix.tick(100.2) is None
+    assert mix.tick(3.0) == ZERO                 # time went back: the last command is stale
+    assert mix.command('teleop', 0.3, 0.0, 3.1) == (0.3, 0.0)
+    assert mix.tick(3.3) is None                 # and the new timeline works as before
+    assert mix.tick(3.7) == ZERO

@@ -3,8 +3,10 @@
 A bag is a folder ``<dir>/<name>/`` with split files ``<name>_<k>.mcap`` (ros2 profile,
 ros2msg schemas, CDR messages) and a rosbag2 ``metadata.yaml``. A split is closed (index
 and footer written) every ``split_seconds`` of log time and the metadata rewritten to list
-it, atomically; so a kill loses at most the open split, and :func:`repair_bag` recovers
-the complete chunks of that one too. A restarted recorder adds splits to the same bag.
+it, atomically; the open split's chunk is also completed and flushed at every
+:meth:`BagWriter.flush` (the recorder calls it twice a second), so a kill loses at most the
+messages since the last flush, and :func:`repair_bag` recovers the complete chunks of the
+open split. A restarted recorder repairs the bag and adds splits to it.
 
 Message definitions come from rosbags' typestore (the ROS 2 Jazzy types, in the form
 rosbag2 stores them); records are written with the ``mcap`` library. rosbags' own rosbag2
@@ -65,6 +67,9 @@ class _Split:
         self.start = log_time if self.start is None else min(self.start, log_time)
         self.end = log_time if self.end is None else max(self.end, log_time)
 
+    def flush(self):
+        self.writer.flush()
+
     def close(self):
         self.writer.finish()
         self.handle.close()
@@ -112,16 +117,17 @@ class BagWriter:
     """Writes serialized messages of the given topics into a split, crash-safe bag.
 
     ``topics`` maps a topic name to (type name, :class:`~teleop_common.contract.QosKind`).
-    A kill loses at most the messages of the chunk being filled (``chunk_size`` bytes).
+    A kill loses at most the messages written since the last :meth:`flush` (or the chunk
+    being filled, ``chunk_size`` bytes, if that comes first). With ``resume``, an existing
+    bag of the same topics is repaired and continued in new splits (``recovered`` tells how
+    many messages the repair gave back); otherwise an existing bag is refused.
     """
 
-    def __init__(self, directory, name, topics, split_seconds=10.0, chunk_size=64 * 1024):
+    def __init__(self, directory, name, topics, split_seconds=10.0, chunk_size=64 * 1024,
+                 resume=False):
         if not split_seconds > 0:
             raise ValueError(f'split_seconds must be positive, got {split_seconds}')
         self.directory = os.path.join(directory, name)
-        if os.path.exists(os.path.join(self.directory, 'metadata.yaml')):
-            raise FileExistsError(f'{self.directory} already holds a bag')
-        os.makedirs(self.directory, exist_ok=True)
         self.name = name
         self.topics = dict(topics)
         self._described = {topic: (type_name, rosbag2_qos_yaml(qos))
@@ -131,12 +137,41 @@ class BagWriter:
         self.chunk_size = chunk_size
         self.counts = Counter()
         self.closed_files = []
+        self.recovered = None
         self._split = None
         self._split_started = None
-        write_metadata(self.directory, self._described, [], self.counts)
+        self._next_index = 0
+        if os.path.exists(os.path.join(self.directory, 'metadata.yaml')):
+            if not resume:
+                raise FileExistsError(f'{self.directory} already holds a bag')
+            self._resume()
+        else:
+            os.makedirs(self.directory, exist_ok=True)
+        write_metadata(self.directory, self._described, self.closed_files, self.counts)
+
+    def _resume(self):
+        info = _read_metadata(self.directory)
+        theirs = {e['topic_metadata']['name']: e['topic_metadata']['type']
+                  for e in info['topics_with_message_count']}
+        ours = {topic: type_name for topic, (type_name, _) in self.topics.items()}
+        if theirs != ours:
+            raise ValueError(f'{self.directory} records other topics ({sorted(theirs)}); '
+                             f'cannot continue it with {sorted(ours)}')
+        self.recovered = repair_bag(self.directory)
+        info = _read_metadata(self.directory)
+        self.counts.update({e['topic_metadata']['name']: e['message_count']
+                            for e in info['topics_with_message_count']})
+        for f in info['files']:
+            start = f['starting_time']['nanoseconds_since_epoch']
+            self.closed_files.append({'path': os.path.join(self.directory, f['path']),
+                                      'start': start, 'end': start + f['duration']['nanoseconds'],
+                                      'count': f['message_count']})
+        self._next_index = 1 + max((_split_index(self.name, p) for p in
+                                    os.listdir(self.directory)), default=-1)
 
     def _open_split(self, log_time):
-        path = os.path.join(self.directory, f'{self.name}_{len(self.closed_files)}.mcap')
+        path = os.path.join(self.directory, f'{self.name}_{self._next_index}.mcap')
+        self._next_index += 1
         self._split = _Split(path, self.topics, self.definitions, self.chunk_size)
         self._split_started = log_time
 
@@ -153,17 +188,35 @@ class BagWriter:
             raise KeyError(f'topic {topic!r} is not recorded in this bag')
         if self._split is None:
             self._open_split(log_time)
-        elif log_time - self._split_started >= self.split_ns:
+        elif not 0 <= log_time - self._split_started < self.split_ns:
+            # Time ran out for this split, or jumped back before its start (a restarted
+            # simulator): either way the next messages go into a new split.
             self._close_split()
             self._open_split(log_time)
         self._split.write(topic, data, log_time)
         self.counts[topic] += 1
+
+    def flush(self):
+        """Complete the open split's chunk and hand it to the OS: what a kill would keep."""
+        if self._split is not None:
+            self._split.flush()
 
     def close(self):
         if self._split is not None:
             self._close_split()
         else:
             write_metadata(self.directory, self._described, self.closed_files, self.counts)
+
+
+def _read_metadata(directory):
+    with open(os.path.join(directory, 'metadata.yaml'), encoding='utf-8') as handle:
+        return yaml.safe_load(handle)['rosbag2_bagfile_information']
+
+
+def _split_index(name, filename):
+    """k of '<name>_<k>.mcap', -1 for any other file."""
+    match = re.fullmatch(re.escape(name) + r'_(\d+)\.mcap', filename)
+    return int(match.group(1)) if match else -1
 
 
 def _records(path):
@@ -189,17 +242,15 @@ def repair_bag(directory):
 
     Returns the number of messages recovered from such files.
     """
-    meta_path = os.path.join(directory, 'metadata.yaml')
-    with open(meta_path, encoding='utf-8') as handle:
-        info = yaml.safe_load(handle)['rosbag2_bagfile_information']
+    info = _read_metadata(directory)
     described = [e['topic_metadata'] for e in info['topics_with_message_count']]
     topics = {m['name']: (m['type'], m.get('offered_qos_profiles', '')) for m in described}
     listed = {f['path']: f for f in info.get('files', [])}
     name = os.path.basename(os.path.normpath(directory))
     files, recovered = [], 0
     counts = Counter()
-    splits = sorted((p for p in os.listdir(directory) if re.fullmatch(
-        re.escape(name) + r'_\d+\.mcap', p)), key=lambda p: int(p.rsplit('_', 1)[1][:-5]))
+    splits = sorted((p for p in os.listdir(directory) if _split_index(name, p) >= 0),
+                    key=lambda p: _split_index(name, p))
     for split in splits:
         path = os.path.join(directory, split)
         schemas, channels, messages = _records(path)

@@ -34,6 +34,10 @@ PARAMS = (
     Param('split_seconds', float, 'Close a bag file and start the next after this much log '
           'time (s); a kill loses at most the open file\'s last chunk.', 1.0, 3600.0),
     Param('chunk_kb', int, 'MCAP chunk size (KiB).', 1, 65536),
+    Param('flush_period', float, 'Wall seconds between flushes of the open chunk to disk: '
+          'a kill loses at most this much.', 0.05, 10.0),
+    Param('resume', bool, 'When the bag exists (a restarted recorder), repair it and add '
+          'new splits to it; false: refuse to start.'),
     Param('ready_topics', list, 'Recorded topics that must have a matched publisher before '
           'the recorder logs that it is ready (scripts start simulated time after that).'),
     Param('status_period', float, 'Wall seconds between status lines; 0 disables them.',
@@ -53,8 +57,16 @@ class SessionRecorderNode(Node):
                                  f'expected some of {sorted(TOPICS)}')
         name = p['name'] or 'session-' + datetime.now(timezone.utc).strftime('%Y%m%d-%H%M%S')
         topics = {t: TOPICS[t] for t in p['topics']}
-        self.bag = BagWriter(p['bag_dir'], name, topics, p['split_seconds'],
-                             p['chunk_kb'] * 1024)
+        try:
+            self.bag = BagWriter(p['bag_dir'], name, topics, p['split_seconds'],
+                                 p['chunk_kb'] * 1024, resume=p['resume'])
+        except FileExistsError as exc:
+            raise ParameterError(f"parameter 'resume' is false and {exc}") from None
+        if self.bag.recovered is not None:
+            self.get_logger().warning(
+                f'continuing the bag {self.bag.directory} (a restart): '
+                f'{sum(self.bag.counts.values())} messages in {len(self.bag.closed_files)} '
+                f'files, {self.bag.recovered} of them recovered from a cut-off split')
         unrecorded = [t for t in p['ready_topics'] if t not in topics]
         if unrecorded:
             raise ParameterError(f"parameter 'ready_topics': {unrecorded} are not recorded; "
@@ -68,6 +80,8 @@ class SessionRecorderNode(Node):
         self._waiting_since, self._next_report = time.monotonic(), READY_REPORT
         self._ready_timer = self.create_timer(0.1, self._check_ready,
                                               clock=Clock(clock_type=ClockType.STEADY_TIME))
+        self.create_timer(p['flush_period'], self.bag.flush,
+                          clock=Clock(clock_type=ClockType.STEADY_TIME))
         if p['status_period'] > 0:
             self.create_timer(p['status_period'], self._status,
                               clock=Clock(clock_type=ClockType.STEADY_TIME))

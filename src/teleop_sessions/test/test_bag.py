@@ -14,20 +14,62 @@ from teleop_common.contract import TOPICS
 TYPESTORE = get_typestore(Stores.ROS2_JAZZY)
 
 
-def write(directory, count, close, split_seconds=1.0, chunk_size=2048):
+def write(directory, count, close, split_seconds=1.0, chunk_size=2048, resume=False, t0=0,
+          flush_every=None):
     bag = BagWriter(str(directory), 'b', {t: TOPICS[t] for t in ('/cmd_vel', '/pose')},
-                    split_seconds, chunk_size)
+                    split_seconds, chunk_size, resume=resume)
     for k in range(count):
+        if flush_every and k % flush_every == 0:
+            bag.flush()
         cmd = Twist()
         cmd.linear.x = k * 0.001
-        bag.write('/cmd_vel', serialize_message(cmd), k * 10_000_000)
+        bag.write('/cmd_vel', serialize_message(cmd), t0 + k * 10_000_000)
         pose = PoseStamped()
         pose.header.frame_id = 'map'
         pose.pose.position.x = float(k)
-        bag.write('/pose', serialize_message(pose), k * 10_000_000 + 1)
+        bag.write('/pose', serialize_message(pose), t0 + k * 10_000_000 + 1)
     if close:
         bag.close()
     return os.path.join(str(directory), 'b')
+
+
+def test_a_flush_puts_the_open_chunk_on_disk(tmp_path):
+    # Flushed every 10 messages per topic (0.1 s of log time), in chunks big enough never
+    # to fill: a kill loses only what came after the last flush.
+    path = write(tmp_path, 250, close=False, chunk_size=1 << 20, flush_every=10)
+    recovered = repair_bag(path)
+    messages, _ = read(path)
+    assert len(messages) == 400 + recovered
+    assert len(messages) == 500 - 2 * (250 % 10 or 10)
+
+
+def test_a_restarted_writer_continues_the_bag_in_new_splits(tmp_path):
+    path = write(tmp_path, 250, close=False)           # killed
+    write(tmp_path, 100, close=True, resume=True, t0=5_000_000_000)
+    messages, _ = read(path)
+    assert sum(t >= 5_000_000_000 for _, t, _ in messages) == 200
+    assert 700 > len(messages) > 700 - 2 * 20          # at most the lost chunk is missing
+    with open(os.path.join(path, 'metadata.yaml'), encoding='utf-8') as handle:
+        info = yaml.safe_load(handle)['rosbag2_bagfile_information']
+    assert info['message_count'] == len(messages)
+    assert info['relative_file_paths'][:3] == ['b_0.mcap', 'b_1.mcap', 'b_2.mcap']
+    assert len(set(info['relative_file_paths'])) == len(info['relative_file_paths'])
+
+
+def test_a_bag_of_other_topics_is_not_continued(tmp_path):
+    write(tmp_path, 3, close=True)
+    with pytest.raises(ValueError, match='other topics'):
+        BagWriter(str(tmp_path), 'b', {'/cmd_vel': TOPICS['/cmd_vel']}, resume=True)
+
+
+def test_time_going_back_starts_a_new_split(tmp_path):
+    bag = BagWriter(str(tmp_path), 'b', {'/cmd_vel': TOPICS['/cmd_vel']}, 10.0)
+    for t in (5, 6, 7, 1, 2):                           # a restarted simulator's clock
+        bag.write('/cmd_vel', serialize_message(Twist()), t * 1_000_000_000)
+    bag.close()
+    assert len(bag.closed_files) == 2
+    messages, _ = read(os.path.join(str(tmp_path), 'b'))
+    assert len(messages) == 5
 
 
 def read(path):
