@@ -1,0 +1,89 @@
+"""navigator as a process over DDS: it drives only on scans it can use. An empty scan, a
+scan in another frame or one that sees nothing (all NaN) stops autonomy, turning included."""
+import math
+import threading
+import time
+
+from geometry_msgs.msg import PoseStamped, Twist
+from nav_msgs.msg import Path
+import pytest
+from sensor_msgs.msg import LaserScan
+
+from ros_harness import LATCHED, NodeProcess, Probe, RELIABLE, SENSOR
+
+
+def scan(kind):
+    msg = LaserScan()
+    msg.header.frame_id = 'base_link' if kind == 'frame' else 'laser'
+    msg.angle_min, msg.angle_max = -math.pi / 2, math.pi / 2
+    msg.angle_increment = math.pi / 179
+    msg.range_min, msg.range_max = 0.1, 30.0
+    value = math.nan if kind == 'nan' else 10.0
+    msg.ranges = [] if kind == 'empty' else [value] * 180
+    return msg
+
+
+@pytest.fixture(scope='module')
+def navigator():
+    node = NodeProcess('mi_control', 'navigator', {})
+    probe = Probe('navigator_probe')
+    out = probe.subscribe('/nav/cmd_vel', Twist, RELIABLE)
+    path_pub = probe.publisher('/expert/path', Path, LATCHED)
+    pose_pub = probe.publisher('/pose', PoseStamped, SENSOR)
+    scan_pub = probe.publisher('/scan', LaserScan, SENSOR)
+    feed = {'scan': 'ok', 'turn': False}
+    stop = threading.Event()
+
+    def publish():
+        while not stop.is_set():
+            pose = PoseStamped()
+            pose.header.frame_id = 'map'
+            # Facing +x, or facing away from the path (the navigator turns on the spot).
+            pose.pose.orientation.z, pose.pose.orientation.w = (1.0, 0.0) if feed['turn'] \
+                else (0.0, 1.0)
+            pose_pub.publish(pose)
+            scan_pub.publish(scan(feed['scan']))
+            time.sleep(0.05)
+
+    path = Path()
+    path.header.frame_id = 'map'
+    for k in range(40):
+        p = PoseStamped()
+        p.header.frame_id = 'map'
+        p.pose.position.x = 0.25 * k
+        path.poses.append(p)
+    probe.wait_matched(path_pub)
+    path_pub.publish(path)
+    thread = threading.Thread(target=publish, daemon=True)
+    thread.start()
+    yield node, probe, out, feed
+    stop.set()
+    thread.join(2)
+    probe.close()
+    assert node.stop() == 0
+
+
+def settle(probe, out, seconds=0.8):
+    """The commands of the next ``seconds``, once the last input change has been seen."""
+    time.sleep(0.5)
+    start = len(out)
+    time.sleep(seconds)
+    return out.messages[start:]
+
+
+@pytest.mark.parametrize('kind, reason', [('empty', 'scan_empty'), ('frame', 'scan_frame'),
+                                          ('nan', None)])
+def test_autonomy_drives_only_on_a_scan_it_can_use(navigator, kind, reason):
+    node, probe, out, feed = navigator
+    feed.update(scan='ok', turn=False)
+    assert all(m.linear.x > 0.1 for m in settle(probe, out)), 'no motion on a clear scan'
+    feed['scan'] = kind
+    commands = settle(probe, out)
+    assert commands and all(m.linear.x == 0.0 and m.angular.z == 0.0 for m in commands)
+    if reason:
+        assert reason in node.output()
+    feed['turn'] = True                    # facing away: it would turn on the spot
+    commands = settle(probe, out)
+    assert commands and all(m.angular.z == 0.0 for m in commands)
+    feed['scan'] = 'ok'
+    assert any(abs(m.angular.z) > 0.1 for m in settle(probe, out)), 'no turn on a clear scan'
