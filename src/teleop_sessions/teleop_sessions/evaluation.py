@@ -182,14 +182,45 @@ def intent_metrics(run, segs):
     }
 
 
+def align(times, values, recorded_times, recorded_values, max_lag=2.0):
+    """Index into ``times`` (sorted update times, with the offline ``values``) of the
+    update each recorded message reports, or -1. The messages carry no stamp and the
+    recorder logs them up to a second or so late on a loaded machine, so a message is
+    matched, in order and never to an update taken already, to the update within
+    ``max_lag`` s before its log time (or half a period after it: the recorder's clock
+    may trail) whose offline value is closest to it. A lost message costs only its own
+    update; one that matches no update within reach costs nothing else."""
+    times = np.asarray(times, dtype=float)
+    if len(times) == 0:
+        return np.full(len(recorded_times), -1, dtype=int)
+    values = np.asarray(values, dtype=float).reshape(len(times), -1)
+    slack = 0.5 * float(np.median(np.diff(times))) if len(times) > 1 else 0.0
+    out, last = [], -1
+    for t, value in zip(recorded_times, recorded_values):
+        lo = max(last + 1, int(np.searchsorted(times, t - max_lag, side='left')))
+        hi = int(np.searchsorted(times, t + slack, side='right'))
+        if lo >= hi:
+            out.append(-1)
+            continue
+        gap = np.abs(values[lo:hi] - np.asarray(value, dtype=float).ravel()).max(axis=1)
+        j = lo + int(np.argmin(gap))
+        out.append(j)
+        last = j
+    return np.asarray(out, dtype=int)
+
+
 def live_run(session, reference):
-    """The beliefs the live node published, on the update times of an offline run of the
-    same configuration (one belief message per update)."""
-    beliefs = np.asarray([b for _, b in session.live_beliefs]).reshape(
-        -1, len(reference.names))
-    n = min(len(beliefs), len(reference.times))
-    return IntentRun(reference.names, reference.times[:n], beliefs[:n],
-                     np.argmax(beliefs[:n], axis=1) if n else np.zeros(0, dtype=int))
+    """The beliefs the live node published, each on the offline update it reports
+    (:func:`align`); returns the run and the matched offline indices."""
+    k = len(reference.names)
+    pairs = [(t, b) for t, b in session.live_beliefs if len(b) == k]
+    idx = align(reference.times, reference.beliefs, [t for t, _ in pairs],
+                [b for _, b in pairs])
+    kept = idx >= 0
+    beliefs = np.asarray([b for (_, b), ok in zip(pairs, kept) if ok]).reshape(-1, k)
+    run = IntentRun(reference.names, reference.times[idx[kept]], beliefs,
+                    np.argmax(beliefs, axis=1) if len(beliefs) else np.zeros(0, dtype=int))
+    return run, idx[kept]
 
 
 def _loa_at(loa, t):
@@ -232,8 +263,12 @@ def mi_agreement(session, samples):
     published: samples, decisions equal (within 1e-9) and switches."""
     live = session.mi.get('decision')
     decided = [s for s in samples if not math.isnan(s.decision)]
-    n = min(len(decided), len(live)) if live is not None else 0
-    equal = sum(abs(decided[i].decision - live[i, 1]) <= 1e-9 for i in range(n))
+    equal = 0
+    if live is not None and decided:
+        idx = align([s.t for s in decided], [s.decision for s in decided], live[:, 0],
+                    live[:, 1])
+        equal = sum(abs(decided[j].decision - value) <= 1e-9
+                    for j, value in zip(idx, live[:, 1]) if j >= 0)
     return {'live_samples': int(len(session.mi.get('error', ()))),
             'offline_samples': len(samples), 'live_decisions': int(len(live)) if live is not
             None else 0, 'offline_decisions': len(decided), 'equal_decisions': int(equal),
@@ -386,14 +421,15 @@ def evaluate(session, variants=DEFAULT_VARIANTS, mi_controller=None, mi_variants
             report['intent'][variant.name] = {'config': variant.describe(),
                                               **intent_metrics(runs[variant.name], segs)}
         reference, compared = _live_reference(session, variants, runs, cache)
-        live = live_run(session, reference)
+        live, matched = live_run(session, reference)
         runs['live'] = live
         report['intent']['live'] = {'config': 'as published by the live node',
                                     **intent_metrics(live, segs)}
-        diff = np.abs(live.beliefs - reference.beliefs[:len(live.times)]) \
+        diff = np.abs(live.beliefs - reference.beliefs[matched]) \
             if len(live.times) else np.zeros(1)
         report['live_vs_offline'] = {
             'variant': compared, 'live_updates': len(session.live_beliefs),
+            'matched_updates': int(len(matched)),
             'clicks_received_late': late_clicks(session.events, IntentEstimator().click_latency),
             'offline_updates': int(len(reference.times)),
             'max_abs_difference': float(diff.max()) if diff.size else 0.0}

@@ -4,7 +4,8 @@ import os
 import numpy as np
 import pytest
 
-from teleop_sessions.evaluation import in_time_order, mi_metrics, parse_mi_variant, Variant
+from teleop_sessions.evaluation import align, in_time_order, mi_metrics, parse_mi_variant, \
+    Variant
 from teleop_sessions.session_data import Session
 from teleop_common.scenario import load_scenario
 
@@ -93,3 +94,19 @@ def test_mi_variant_parsing():
         parse_mi_variant('x:controller=fuzzy,speed=3')
     with pytest.raises(ValueError, match='controller'):
         parse_mi_variant('x:alpha=0.1')
+
+
+def test_recorded_messages_are_matched_to_the_updates_they_report():
+    updates = [0.0, 0.25, 0.5, 0.75, 1.0]
+    values = [0.1, 0.2, 0.3, 0.4, 0.5]
+    # One message lost (the update at 0.5): it costs that update only.
+    assert list(align(updates, values, [0.01, 0.26, 0.76, 1.01], [0.1, 0.2, 0.4, 0.5])) == \
+        [0, 1, 3, 4]
+    # One logged 0.3 s late (after the next update), then one on time.
+    assert list(align(updates, values, [0.0, 0.55, 0.51], [0.1, 0.2, 0.3])) == [0, 1, 2]
+    # A recorder whose clock trails a little still finds the right update.
+    assert list(align(updates, values, [-0.02, 0.24], [0.1, 0.2])) == [0, 1]
+    # Never the same update twice, none out of reach.
+    assert list(align(updates, values, [0.26, 0.27], [0.2, 0.2])) == [1, -1]
+    assert list(align(updates, values, [5.0, -0.5], [0.5, 0.1])) == [-1, -1]
+    assert list(align([], [], [0.1], [0.1])) == [-1]
