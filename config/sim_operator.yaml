@@ -10,6 +10,8 @@ sim_operator:
     progress_period: 5.0
     max_duration: 900.0
     map_frame: map
+    state_file: ''
+    resume_window: 30.0
     # Drives straight to the point, reacts quickly, steady hands.
     expert:
       speed: 0.4

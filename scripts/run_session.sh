@@ -136,7 +136,9 @@ if [ "$mi" != off ]; then
   start_node navigator mi_control navigator "${sim_time[@]}"
   start_node mi_controller mi_control mi_controller "${sim_time[@]}" -p "controller:=$mi"
 fi
-start_node control_mixer mi_control control_mixer "${sim_time[@]}" -p "initial_loa:=$loa"
+# State files that let a killed mixer or operator resume are the session's own.
+start_node control_mixer mi_control control_mixer "${sim_time[@]}" -p "initial_loa:=$loa" \
+  -p "state_file:=$log_dir/control_mixer.state.json"
 
 status=0
 if [ $console = 1 ]; then
@@ -144,7 +146,8 @@ if [ $console = 1 ]; then
     -p "port:=$port" -p "url_file:=$session/console.url"
 fi
 [ $human = 1 ] || quiet=0 start_node sim_operator teleop_operator sim_operator "${sim_time[@]}" \
-  -p "scenario:=$scenario" -p "profile:=$profile" -p "seed:=$seed"
+  -p "scenario:=$scenario" -p "profile:=$profile" -p "seed:=$seed" \
+  -p "state_file:=$log_dir/sim_operator.state.json"
 # Simulated time starts once every node is up and has what it needs from the map: the
 # simulator starts paused, and is resumed when the others say they are ready.
 clock_users=$(( ${#names[@]} + keyboard ))

@@ -152,7 +152,11 @@ class ExpertPlannerNode(Node):
     def _on_goals(self, msg):
         if msg.header.frame_id != self.params['map_frame'] or not msg.poses:
             return
-        self._goal_set = [(p.position.x, p.position.y) for p in msg.poses]
+        goal_set = [(p.position.x, p.position.y) for p in msg.poses]
+        if not all(math.isfinite(v) for xy in goal_set for v in xy):
+            self.get_logger().warning('ignored a goal set with a non-finite position')
+            return
+        self._goal_set = goal_set
         self._request(self._goal_set)
 
     def _request(self, goals):
@@ -195,6 +199,9 @@ class ExpertPlannerNode(Node):
             self.get_logger().warning(f'ignored a target in frame {msg.header.frame_id!r}')
             return
         target = (msg.pose.position.x, msg.pose.position.y)
+        if not all(math.isfinite(v) for v in target):
+            self.get_logger().warning(f'ignored a non-finite target {target}')
+            return
         if target != self.target:
             self.target = target
             self._next_path = -math.inf
@@ -203,7 +210,8 @@ class ExpertPlannerNode(Node):
 
     def _on_tick(self):
         now = now_seconds(self)
-        fresh = self._pose is not None and now - self._pose[0] <= self.params['pose_timeout']
+        fresh = self._pose is not None and \
+            0 <= now - self._pose[0] <= self.params['pose_timeout']
         if self.target is None or not fresh or not self.planner.knows(*self.target):
             self.pub_cmd.publish(Twist())
             return

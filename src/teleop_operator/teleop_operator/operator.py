@@ -166,6 +166,24 @@ class SimOperator:
             nx, ny = until.near_point
         return math.hypot(nx - x, ny - y) <= until.distance
 
+    def progress(self):
+        """(leg index, the leg's start time, whether its click is still to come), what a
+        restarted operator needs to :meth:`resume`; None before the first leg."""
+        if self._leg is None:
+            return None
+        return self._index, self._leg.start, self._click_at is not None
+
+    def resume(self, t, x, y, index, started, click_pending):
+        """Carry on with leg ``index``, begun at ``started``, from (x, y) at time t (a
+        restarted operator): no second reaction delay, the click only if it was still to
+        come."""
+        if not 0 <= index < len(self.legs):
+            raise ValueError(f'no leg {index} (the task has {len(self.legs)})')
+        goal, until, click = self.legs[index]
+        self._index = index
+        self._leg = _Leg(goal, until, click, started, self._route(x, y, goal))
+        self._click_at = t if click and click_pending else None
+
     def _start_leg(self, t, x, y, index):
         goal, until, click = self.legs[index]
         self._index = index

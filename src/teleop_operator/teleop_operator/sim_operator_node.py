@@ -10,6 +10,7 @@ import math
 import sys
 
 from geometry_msgs.msg import PointStamped, PoseStamped, Twist
+from teleop_common.crash_state import CrashState, default_path
 from teleop_common.distance_field import FieldConfig, MapUnusable, PlanningGrid
 from nav_msgs.msg import OccupancyGrid
 from rclpy.node import Node
@@ -54,6 +55,10 @@ PARAMS = (
     Param('max_duration', float, 'Give up the task after this many simulated seconds.',
           1.0, 1e6),
     Param('map_frame', str, 'Frame of poses and clicks.'),
+    Param('state_file', str, 'Where it keeps its place in the task while it runs, to resume '
+          'it after a kill (empty: a file per ROS domain in the runtime directory).'),
+    Param('resume_window', float, 'A state file older than this (wall s) is not resumed; '
+          '0: never resume.', 0.0, 86400.0),
 ) + tuple(Param(f'{profile}.{f.name}', float, f'Profile {profile}: {_FIELD_HELP[f.name]}.',
                 0.0, 1000.0)
           for profile in PROFILES for f in fields(OperatorProfile))
@@ -88,6 +93,9 @@ class SimOperatorNode(Node):
         self._done_at = None
         self._next_progress = 0.0
         self._true_goal = None
+        self.state = CrashState(p['state_file'] or default_path(NODE_NAME), p['resume_window'])
+        self._resume = self._load_state() if p['resume_window'] > 0 else None
+        self._saved = None
         self.pub_cmd, self.pub_click, self.pub_loa = operator_publishers(self)
         self.pub_truth = self.create_publisher(Int32, 'operator/true_goal',
                                                topic_qos('operator/true_goal'))
@@ -98,6 +106,34 @@ class SimOperatorNode(Node):
         self.create_timer(1.0 / p['rate'], self._on_step)
         self.get_logger().info(f"{p['profile']} operator (seed {p['seed']}) for scenario "
                                f'{self.scenario.name!r}')
+
+    def _load_state(self):
+        try:
+            found = self.state.load()
+        except ValueError as exc:
+            self.get_logger().warning(f'{exc}; starting the task from its first leg')
+            return None
+        if found is None:
+            return None
+        state, age = found
+        if state.get('scenario') != self.scenario.path or state.get('seed') != \
+                self.params['seed'] or not isinstance(state.get('leg'), int):
+            self.get_logger().warning(f'state file {self.state.path} is of another task; '
+                                      'starting from its first leg')
+            return None
+        self.get_logger().warning(f'restarted after an unclean stop {age:.1f} s ago: '
+                                  f"resuming leg {state['leg'] + 1}")
+        return state
+
+    def _save_state(self):
+        progress = self.operator.progress()
+        if progress is None or progress == self._saved:
+            self.state.touch()
+            return
+        self._saved = progress
+        self.state.save({'scenario': self.scenario.path, 'seed': self.params['seed'],
+                         'leg': progress[0], 'started': progress[1],
+                         'click_pending': progress[2]})
 
     def _on_map(self, msg):
         if self.operator is not None:
@@ -128,7 +164,15 @@ class SimOperatorNode(Node):
         if now >= self.params['max_duration'] and not self.operator.done:
             self.operator.done = True
             self.get_logger().warning(f'giving up the task at t={now:.1f} s')
+        if self._resume is not None:
+            r, self._resume = self._resume, None
+            try:
+                self.operator.resume(now, self._pose[0], self._pose[1], r['leg'],
+                                     float(r['started']), bool(r['click_pending']))
+            except (KeyError, TypeError, ValueError) as exc:
+                self.get_logger().warning(f'cannot resume {r}: {exc}; starting afresh')
         action = self.operator.step(now, *self._pose, self._loa)
+        self._save_state()
         cmd = Twist()
         cmd.linear.x, cmd.angular.z = action.linear, action.angular
         self.pub_cmd.publish(cmd)
@@ -154,6 +198,7 @@ class SimOperatorNode(Node):
                 self.get_logger().info(f'task complete at t={now:.1f} s')
             if now - self._done_at >= self.params['linger']:
                 self.finished = True
+                self.state.clear()
         elif now >= self._next_progress:
             self._next_progress = now + self.params['progress_period']
             gx, gy = self.operator.goals[action.true_goal]
@@ -164,6 +209,7 @@ class SimOperatorNode(Node):
 
     def on_shutdown(self):
         self.pub_cmd.publish(Twist())
+        self.state.clear()
 
 
 def main(args=None):

@@ -151,3 +151,29 @@ def test_backs_off_when_pushing_against_something(s1b):
     assert 0.05 * first == pytest.approx(4.0, abs=0.1)
     backing = [a for a in actions[first:first + 25]]
     assert all(a.linear < 0 for a in backing[:20])
+
+
+def test_a_restarted_operator_resumes_its_leg():
+    scenario, planning = world('s3b')
+    actions = drive(scenario, planning, 'expert', 2, 300.0)
+    # Where the operator was 5 s into its second leg (heading for B, its click done).
+    start_b = next(t for t, a, _ in actions if a.true_goal == 1)
+    t, _, (x, y) = next(item for item in actions if item[0] >= start_b + 5.0)
+    first = SimOperator(scenario, planning, profile('expert'), 2)
+    for at, _, (px, py) in actions:
+        if at > t:
+            break
+        first.step(at, px, py, 0.0)
+    index, started, click_pending = first.progress()
+    assert (index, click_pending) == (1, False) and started == pytest.approx(start_b)
+    restarted = SimOperator(scenario, planning, profile('expert'), 2)
+    restarted.resume(t, x, y, index, started, click_pending)
+    action = restarted.step(t, x, y, 0.0)
+    assert action.true_goal == 1 and action.click is None        # B again, no second click
+    fresh = SimOperator(scenario, planning, profile('expert'), 2).step(t, x, y, 0.0)
+    assert fresh.true_goal == 0                                    # from scratch: leg 1, A
+    pending = SimOperator(scenario, planning, profile('expert'), 2)
+    pending.resume(t, x, y, 1, started, True)
+    assert pending.step(t, x, y, 0.0).click is not None            # a click still to come
+    with pytest.raises(ValueError, match='no leg 7'):
+        restarted.resume(t, x, y, 7, t, False)
