@@ -4,11 +4,8 @@ Reacts on arrival (a teleop command is forwarded within its own callback, no tim
 between); a timer only enforces the deadman. /mi/loa is latched so that a restarted node
 elsewhere recovers the LOA, and a zero command goes out on every change and at shutdown.
 
-Restarted after it was killed (its state file, ``state_file``, is still there and younger
-than ``resume_window``), the mixer resumes the LOA it held, except that it never comes back
-in autonomy: a mixer that died in autonomy comes back in teleoperation, so the operator (or
-the MI, through its usual robot-initiated switch and hold-off) decides what drives next.
-After a clean stop it starts at ``initial_loa``.
+Restarted after a kill (its ``state_file`` left behind), it resumes the LOA it held, but
+never autonomy: killed in autonomy it comes back in teleoperation (README, Faults).
 """
 import math
 import sys
@@ -77,26 +74,13 @@ class ControlMixerNode(Node):
         self.get_logger().info(f'LOA {self.mixer.loa.name} at start{why}')
 
     def _start_loa(self, initial):
-        """The LOA to start at, and why when it is not ``initial``."""
-        if self.state.max_age == 0:
+        """The LOA to start at (a killed mixer's, never autonomy), and why if not initial."""
+        state = self.state.resume(self.get_logger().warning) or {}
+        if state.get('loa') not in tuple(LOA):
             return initial, ''
-        try:
-            found = self.state.load()
-        except ValueError as exc:
-            self.get_logger().warning(f'{exc}; starting at the initial LOA')
-            return initial, ''
-        if found is None:
-            return initial, ''
-        (state, age) = found
-        try:
-            held = LOA(state.get('loa'))
-        except ValueError:
-            self.get_logger().warning(f'state file {self.state.path}: no LOA in {state}')
-            return initial, ''
-        resumed = LOA.TELEOP if held == LOA.AUTONOMY else held
-        self.get_logger().warning(f'restarted after an unclean stop {age:.1f} s ago at LOA '
-                                  f'{held.name}')
-        return resumed, f' (resumed after a restart; it held {held.name})'
+        held = LOA(state['loa'])
+        return (LOA.TELEOP if held == LOA.AUTONOMY else held,
+                f' (resumed after a restart; it held {held.name})')
 
     def _send(self, command):
         if command is not None:

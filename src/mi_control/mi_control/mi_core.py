@@ -226,8 +226,7 @@ class _History:
             self._items.popleft()
 
     def restart(self, t, keep):
-        """After the clock went back to t: forget everything, or (``keep``) keep only the
-        latest value, as known from t on."""
+        """The clock went back to t: forget all, or (``keep``) all but the latest value."""
         last = self._items[-1] if self._items else None
         self._items.clear()
         if keep and last is not None:
@@ -260,11 +259,9 @@ class MISampler:
     control), the expert's suggestion is fresh, and the LOA is teleoperation or autonomy.
     Inputs that are not finite are dropped and counted in ``dropped``.
 
-    Odometry stamped before the last one is dropped as out of order, unless it is more than
-    ``JUMP_BACK`` s before it: then the clock went back (a restarted simulator or bag), and
-    sampling restarts on the new timeline (counted in ``clock_jumps``), keeping the latest
-    LOA, path, goals and belief but no stale pose or suggestion, with the hold-off cut to at
-    most ``holdoff`` from the new time.
+    Odometry stamped before the last is dropped (out of order), unless ``JUMP_BACK`` s or more
+    before it: the clock went back, and sampling restarts on the new timeline (``clock_jumps``)
+    with the latest LOA, path, goals and belief, no pose or suggestion, a shorter hold-off.
     """
 
     JUMP_BACK = 1.0

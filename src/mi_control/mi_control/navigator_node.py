@@ -1,12 +1,10 @@
 """ROS 2 node ``navigator``: autonomy. Follows /expert/path and checks the laser.
 
 It steers like the expert (same pursuit) but slows and stops for laser returns in the
-corridor its footprint (config/robot.yaml) sweeps ahead, and slows with the fraction of
-that corridor it cannot see (beams that read NaN), down to a stop (no turning either) when
-``blind_stop`` of it is unknown; a scan older than ``scan_timeout`` (or stamped ahead of
-the clock), none at all, or only unusable ones (empty, bad angles, another frame than
-``scan_frame``) counts as blind. So a degraded laser really degrades autonomy, and a
-working one stops it before contact. Refused inputs are counted and logged.
+corridor its footprint (config/robot.yaml) sweeps ahead, and with the fraction of it that
+reads NaN, down to a standstill (no turning either) at ``blind_stop``; no usable scan
+(none, older than ``scan_timeout``, empty, ill-formed or in another frame) is blind.
+Refused inputs are counted and logged.
 """
 from collections import Counter
 import math
@@ -18,6 +16,7 @@ from rclpy.node import Node
 from sensor_msgs.msg import LaserScan
 from teleop_common.contract import topic_qos
 from teleop_common.grid_paths import lookahead_point
+from teleop_common.laser import scan_problem
 from teleop_common.node_runner import run_node
 from teleop_common.param_spec import Param
 from teleop_common.ros_convert import now_seconds, planar_pose
@@ -25,8 +24,7 @@ from teleop_common.robot import robot as robot_geometry
 from teleop_common.ros_params import declare_parameters
 
 from .expert_planner_node import pursuit_params, PURSUIT_PARAMS
-from .planning import clear_of_points, look_ahead, pursuit, safe_speed, scan_points, \
-    scan_problem
+from .planning import clear_of_points, look_ahead, pursuit, safe_speed, scan_points
 
 NODE_NAME = 'navigator'
 

@@ -164,19 +164,6 @@ class LookAhead:
     unknown: float
 
 
-def scan_problem(ranges, angle_min, angle_increment, frame_id, expected_frame):
-    """Why a LaserScan cannot be used to check the way ahead, or None if it can: no
-    beams, a non-finite or zero angular step, or another frame than the laser's."""
-    if len(ranges) == 0:
-        return 'empty'
-    if not (math.isfinite(angle_min) and math.isfinite(angle_increment)) or \
-            angle_increment == 0:
-        return 'geometry'
-    if frame_id != expected_frame:
-        return 'frame'
-    return None
-
-
 def look_ahead(ranges, angle_min, angle_increment, mount_x, half_width, front, horizon,
                range_max):
     """The :class:`LookAhead` of a scan for a robot whose footprint spans ``half_width``

@@ -5,8 +5,7 @@ import numpy as np
 import pytest
 
 from teleop_common.distance_field import DistanceFields, FieldConfig, PlanningGrid
-from mi_control.planning import ExpertPlanner, look_ahead, PursuitParams, safe_speed, \
-    scan_problem
+from mi_control.planning import ExpertPlanner, look_ahead, PursuitParams, safe_speed
 from teleop_common.grid_paths import lookahead_point
 from teleop_common.map_io import OccupancyMap
 
@@ -147,14 +146,3 @@ def test_no_plan_for_a_target_without_a_field():
     assert expert.knows(18.0, 1.5) and not expert.knows(10.0, 1.5)
     assert expert.plan(2.0, 1.5, 0.0, 10.0, 1.5).path == []
     assert expert.plan(2.0, 1.5, 0.0, 18.0, 1.5).path != []
-
-
-@pytest.mark.parametrize('ranges, angle_min, step, frame, problem', [
-    ([1.0, 2.0], -0.1, 0.1, 'laser', None),
-    ([], -0.1, 0.1, 'laser', 'empty'),
-    ([1.0], math.nan, 0.1, 'laser', 'geometry'),
-    ([1.0], 0.0, 0.0, 'laser', 'geometry'),
-    ([1.0], 0.0, 0.1, 'base_link', 'frame'),
-])
-def test_scans_autonomy_cannot_use_are_named(ranges, angle_min, step, frame, problem):
-    assert scan_problem(ranges, angle_min, step, frame, 'laser') == problem

@@ -47,6 +47,21 @@ class CrashState:
             raise ValueError(f'state file {self.path}: expected a JSON object')
         return (state, age) if age <= self.max_age else None
 
+    def resume(self, warn):
+        """The state to resume (``load`` without its age), or None; a state file that cannot
+        be read is reported through ``warn(text)`` and not resumed."""
+        if self.max_age == 0:
+            return None
+        try:
+            found = self.load()
+        except ValueError as exc:
+            warn(f'{exc}; not resumed')
+            return None
+        if found is not None:
+            warn(f'restarted after an unclean stop {found[1]:.1f} s ago; resuming '
+                 f'{found[0]} from {self.path}')
+        return None if found is None else found[0]
+
     def save(self, state):
         os.makedirs(os.path.dirname(self.path), exist_ok=True)
         tmp = f'{self.path}.{os.getpid()}.tmp'

@@ -25,6 +25,7 @@ from rclpy.node import Node
 from sensor_msgs.msg import CompressedImage, LaserScan
 from std_msgs.msg import Float32MultiArray, Float64, Int8, Int32, String, UInt32
 from teleop_common.contract import LOA, topic_qos
+from teleop_common.laser import scan_problem
 from teleop_common.node_runner import run_node
 from teleop_common.param_spec import Param, ParameterError
 from teleop_common.ros_convert import from_stamp, msg_to_occupancy, now_seconds, planar_pose
@@ -167,8 +168,11 @@ class ConsoleNode(Node):
 
     def _on_scan(self, msg):
         count = len(msg.ranges)
-        if count == 0 or not _finite(msg.angle_min, msg.angle_increment):
-            self._drop('scan', f'/scan with {count} ranges, angle_min {msg.angle_min}')
+        problem = scan_problem(msg.ranges, msg.angle_min, msg.angle_increment,
+                               msg.header.frame_id)
+        if problem is not None:
+            self._drop('scan', f'/scan refused ({problem}): {count} ranges, increment '
+                       f'{msg.angle_increment}')
             return
         step = max(1, math.ceil(count / self.params['scan_points']))
         ranges = [round(r, 2) if math.isfinite(r) else None for r in msg.ranges[::step]]

@@ -94,7 +94,7 @@ class SimOperatorNode(Node):
         self._next_progress = 0.0
         self._true_goal = None
         self.state = CrashState(p['state_file'] or default_path(NODE_NAME), p['resume_window'])
-        self._resume = self._load_state() if p['resume_window'] > 0 else None
+        self._resume = self._load_state()
         self._saved = None
         self.pub_cmd, self.pub_click, self.pub_loa = operator_publishers(self)
         self.pub_truth = self.create_publisher(Int32, 'operator/true_goal',
@@ -108,21 +108,10 @@ class SimOperatorNode(Node):
                                f'{self.scenario.name!r}')
 
     def _load_state(self):
-        try:
-            found = self.state.load()
-        except ValueError as exc:
-            self.get_logger().warning(f'{exc}; starting the task from its first leg')
+        state = self.state.resume(self.get_logger().warning)
+        if state is None or (state.get('scenario'), state.get('seed')) != \
+                (self.scenario.path, self.params['seed']):
             return None
-        if found is None:
-            return None
-        state, age = found
-        if state.get('scenario') != self.scenario.path or state.get('seed') != \
-                self.params['seed'] or not isinstance(state.get('leg'), int):
-            self.get_logger().warning(f'state file {self.state.path} is of another task; '
-                                      'starting from its first leg')
-            return None
-        self.get_logger().warning(f'restarted after an unclean stop {age:.1f} s ago: '
-                                  f"resuming leg {state['leg'] + 1}")
         return state
 
     def _save_state(self):
@@ -169,6 +158,7 @@ class SimOperatorNode(Node):
             try:
                 self.operator.resume(now, self._pose[0], self._pose[1], r['leg'],
                                      float(r['started']), bool(r['click_pending']))
+                self.get_logger().warning(f"resuming leg {r['leg'] + 1} of the task")
             except (KeyError, TypeError, ValueError) as exc:
                 self.get_logger().warning(f'cannot resume {r}: {exc}; starting afresh')
         action = self.operator.step(now, *self._pose, self._loa)
