@@ -9,6 +9,7 @@ expert_planner:
     path_rate: 2.0
     pose_timeout: 0.5
     map_frame: map
+    max_goals: 200
     v_max: 0.4
     w_max: 1.0
     lookahead: 1.0

@@ -31,5 +31,6 @@ intent_filter:
     planning_resolution: 0.1
     unreachable_length: 1000.0
     map_frame: map
+    max_goals: 200
     marker_rate: 2.0
     status_period: 10.0

@@ -2,4 +2,4 @@
 # Operator -> robot command latency through control_mixer over DDS (median, p99) against a
 # bare publisher -> subscriber pair and a bare relay in the same run; fuzzy decision cost.
 # Usage: scripts/bench_mi.sh [--count N] [--period SECONDS]
-exec "$(dirname "${BASH_SOURCE[0]}")/lib/run_module.sh" --own-domain mi_control.bench_mi "$@"
+exec "$(dirname "${BASH_SOURCE[0]}")/lib/run_module.sh" --own-domain teleop_sessions.bench_mi "$@"

@@ -15,12 +15,14 @@
   <exec_depend>rclpy</exec_depend>
   <exec_depend>ament_index_python</exec_depend>
   <exec_depend>rosgraph_msgs</exec_depend>
+  <exec_depend>geometry_msgs</exec_depend>
   <exec_depend>std_srvs</exec_depend>
   <exec_depend>python3-numpy</exec_depend>
   <exec_depend>python3-scipy</exec_depend>
   <exec_depend>python3-matplotlib</exec_depend>
   <exec_depend>python3-yaml</exec_depend>
-  <!-- rosdep has no key for mcap, rosbags: scripts/setup.sh installs them from the
+  <!-- rosdep has no key for mcap, rosbags, pyfuzzylite (bench_mi compares against it):
+       scripts/setup.sh installs them from the
        workspace's requirements.txt (pinned). -->
 
   <test_depend>python3-pytest</test_depend>

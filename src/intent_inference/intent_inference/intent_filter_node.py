@@ -97,7 +97,9 @@ PARAMS = (
           'map\'s own.', 0.0, 2.0),
     Param('unreachable_length', float, 'Path length reported for a goal that cannot be '
           'reached (m).', 1.0, 1e7),
-    Param('map_frame', str, 'Frame of poses, clicks and goals.'),
+    Param('map_frame', str, 'Frame of the map, poses, clicks and goals.'),
+    Param('max_goals', int, 'A goal set on intent/set_goals with more goals is refused (each '
+          'goal costs a distance field).', 1, 10000),
     Param('marker_rate', float, 'Publications of /intent/markers per second (of /pose '
           'time); 0 disables them.', 0.0, 50.0),
     Param('status_period', float, 'Wall seconds between status lines; 0 disables them.',
@@ -236,6 +238,8 @@ class IntentFilterNode(Node):
         return False
 
     def _on_map(self, msg):
+        if not self._frame_ok(msg.header.frame_id, 'map'):
+            return
         try:
             grid = msg_to_occupancy(msg)
         except ValueError as exc:
@@ -296,6 +300,10 @@ class IntentFilterNode(Node):
 
     def _on_set_goals(self, msg):
         if not self._frame_ok(msg.header.frame_id, 'goal_set'):
+            return
+        if len(msg.poses) > self.params['max_goals']:
+            self._reject('goal_set_too_large', f'ignored a goal set of {len(msg.poses)} goals on '
+                         f"intent/set_goals (max_goals {self.params['max_goals']})")
             return
         try:
             goals = GoalSet.from_points([(p.position.x, p.position.y) for p in msg.poses])

@@ -66,6 +66,8 @@ PARAMS = (
     Param('pose_timeout', float, 'Seconds without /pose before the suggestion is zero.',
           0.05, 10.0),
     Param('map_frame', str, 'Frame of the map, poses and the path.'),
+    Param('max_goals', int, 'A goal set on /intent/goals with more goals is not prepared '
+          '(each goal costs a distance field).', 1, 10000),
 ) + PURSUIT_PARAMS + MAP_PARAMS
 
 
@@ -136,6 +138,9 @@ class ExpertPlannerNode(Node):
             f'v_max {self._pursuit.v_max} m/s')
 
     def _on_map(self, msg):
+        if msg.header.frame_id != self.params['map_frame']:
+            self.get_logger().warning(f'ignored a /map in frame {msg.header.frame_id!r}')
+            return
         try:
             self._grid = msg_to_occupancy(msg)
         except ValueError as exc:
@@ -153,8 +158,10 @@ class ExpertPlannerNode(Node):
         if msg.header.frame_id != self.params['map_frame'] or not msg.poses:
             return
         goal_set = [(p.position.x, p.position.y) for p in msg.poses]
-        if not all(math.isfinite(v) for xy in goal_set for v in xy):
-            self.get_logger().warning('ignored a goal set with a non-finite position')
+        if len(goal_set) > self.params['max_goals'] or \
+                not all(math.isfinite(v) for xy in goal_set for v in xy):
+            self.get_logger().warning(f'ignored a goal set of {len(goal_set)} goals: more than '
+                                      f"max_goals ({self.params['max_goals']}) or not finite")
             return
         self._goal_set = goal_set
         self._request(self._goal_set)
@@ -190,7 +197,7 @@ class ExpertPlannerNode(Node):
         pose = planar_pose(msg, self.params['map_frame'])
         if pose is None:
             self.get_logger().warning(f'ignored a /pose in frame {msg.header.frame_id!r} or '
-                                      'with non-finite values', throttle_duration_sec=5.0)
+                                      'with non-finite values', throttle_duration_sec=2.0)
             return
         self._pose = (now_seconds(self), *pose)
 

@@ -43,6 +43,8 @@ PARAMS = (
     Param('goal_tolerance', float, 'The task is over within this distance of the path\'s '
           'end (m).', 0.05, 10.0),
     Param('input_timeout', float, 'Inputs older than this (s) are not used.', 0.05, 10.0),
+    Param('map_frame', str, 'Frame of /pose, /expert/path and /intent/goals; others are '
+          'dropped.'),
     Param('status_period', float, 'Wall seconds between status lines; 0 disables them.',
           0.0, 3600.0),
 )
@@ -55,6 +57,7 @@ class MIControllerNode(Node):
         super().__init__(NODE_NAME, context=context)
         p = declare_parameters(self, PARAMS)
         self.params = p
+        self._drops_seen = 0
         mi = build_controller(p['controller'], p['rule_base'], p['alpha'], p['init_samples'],
                               p['threshold'], p['holdoff'])
         self.sampler = MISampler(mi, TaskClassifier(p['task_margin']), p['goal_tolerance'],
@@ -75,30 +78,55 @@ class MIControllerNode(Node):
         self.get_logger().info(f"{p['controller']} controller, {p['rate']:g} Hz, hold-off "
                                f"{p['holdoff']:g} s")
 
+    def _framed(self, msg, what):
+        """True for a message in the map frame; else it is dropped and counted."""
+        if msg.header.frame_id == self.params['map_frame']:
+            return True
+        self.sampler.dropped[f'{what}_frame'] += 1
+        return False
+
+    def _check_drops(self, what):
+        total = sum(self.sampler.dropped.values())
+        if total > self._drops_seen:
+            self._drops_seen = total
+            self.get_logger().warning(f'dropped {what} (not finite, another frame, not an LOA '
+                                      f'or out of order): {dict(self.sampler.dropped)}',
+                                      throttle_duration_sec=2.0)
+
     def _on_expert(self, msg):
         self.sampler.expert(now_seconds(self), msg.linear.x)
+        self._check_drops('an expert suggestion')
 
     def _on_pose(self, msg):
-        self.sampler.pose(from_stamp(msg.header.stamp), msg.pose.position.x,
-                          msg.pose.position.y)
+        if self._framed(msg, 'pose'):
+            self.sampler.pose(from_stamp(msg.header.stamp), msg.pose.position.x,
+                              msg.pose.position.y)
+        self._check_drops('a /pose')
 
     def _on_path(self, msg):
-        end = msg.poses[-1].pose.position if msg.poses else None
-        self.sampler.path_end(now_seconds(self), (end.x, end.y) if end is not None else None)
+        if not msg.poses or self._framed(msg, 'path'):
+            end = msg.poses[-1].pose.position if msg.poses else None
+            self.sampler.path_end(now_seconds(self), (end.x, end.y) if end is not None else None)
+        self._check_drops('an /expert/path')
 
     def _on_goals(self, msg):
-        self.sampler.goals(now_seconds(self), [(p.position.x, p.position.y) for p in msg.poses])
+        if self._framed(msg, 'goals'):
+            self.sampler.goals(now_seconds(self), [(p.position.x, p.position.y)
+                                                   for p in msg.poses])
+        self._check_drops('an /intent/goals')
 
     def _on_belief(self, msg):
         self.sampler.belief(now_seconds(self), msg.data)
+        self._check_drops('an /intent/belief')
 
     def _on_loa(self, msg):
-        if not self.sampler.set_loa(now_seconds(self), msg.data):
-            self.get_logger().warning(f'ignored /mi/loa {msg.data}: not an LOA')
+        self.sampler.set_loa(now_seconds(self), msg.data)
+        self._check_drops(f'/mi/loa {msg.data}')
 
     def _on_odom(self, msg):
         now = from_stamp(msg.header.stamp)
         sample = self.sampler.odom(now, msg.twist.twist.linear.x)
+        self._check_drops('an /odom')
         if self.sampler.status != self._status:
             self._status = self.sampler.status
             self.get_logger().info(f'task {self._status.value}')

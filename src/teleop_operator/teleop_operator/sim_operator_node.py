@@ -5,6 +5,7 @@ Runs the scenario's task script with a named profile (config/sim_operator.yaml),
 /clicked_point at intent changes when the script says so. Steps at ``rate`` on simulated
 time; the node exits with code 0 ``linger`` seconds after the script is done.
 """
+from collections import Counter
 from dataclasses import fields
 import math
 import sys
@@ -93,6 +94,7 @@ class SimOperatorNode(Node):
         self._done_at = None
         self._next_progress = 0.0
         self._true_goal = None
+        self.dropped = Counter()
         self.state = CrashState(p['state_file'] or default_path(NODE_NAME), p['resume_window'])
         self._resume = self._load_state()
         self._saved = None
@@ -126,6 +128,11 @@ class SimOperatorNode(Node):
 
     def _on_map(self, msg):
         if self.operator is not None:
+            self.get_logger().warning('ignored a second /map: the operator plans its task on '
+                                      'the first', throttle_duration_sec=2.0)
+            return
+        if msg.header.frame_id != self.params['map_frame']:
+            self.get_logger().warning(f'ignored a /map in frame {msg.header.frame_id!r}')
             return
         cfg = FieldConfig()
         try:
@@ -139,12 +146,22 @@ class SimOperatorNode(Node):
         self.get_logger().info(f'task: {legs}')
 
     def _on_loa(self, msg):
+        if msg.data not in (0, 1, 2):
+            self._drop('loa', f'ignored /mi/loa {msg.data}: not an LOA')
+            return
         self._loa = msg.data
 
     def _on_pose(self, msg):
         pose = planar_pose(msg, self.params['map_frame'])
-        if pose is not None:
-            self._pose = pose
+        if pose is None:
+            self._drop('pose', f'ignored a /pose in frame {msg.header.frame_id!r} or not finite')
+            return
+        self._pose = pose
+
+    def _drop(self, reason, detail):
+        self.dropped[reason] += 1
+        self.get_logger().warning(f'{detail}; dropped so far: {dict(self.dropped)}',
+                                  throttle_duration_sec=2.0)
 
     def _on_step(self):
         now = now_seconds(self)

@@ -116,7 +116,7 @@ def fuzzy_costs(calls):
 
     from teleop_common.paths import resolve_config_path
 
-    from .fuzzy import FuzzyEngine
+    from mi_control.fuzzy import FuzzyEngine
     path = resolve_config_path('config/fuzzy/mi_fuzzy_intent.fll')
     engine = FuzzyEngine.from_fll(path)
     ref = fl.FllImporter().from_file(path)
@@ -164,7 +164,7 @@ def main(argv=None):
     procs = [subprocess.Popen([exe, '--ros-args', '-p', 'initial_loa:=1', '-p',
                                'deadman_rate:=1.0', '-p', 'source_timeout:=10.0'],
                               stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL),
-             subprocess.Popen([sys.executable, '-m', 'mi_control.bench_mi', '--relay'],
+             subprocess.Popen([sys.executable, '-m', 'teleop_sessions.bench_mi', '--relay'],
                               stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)]
     try:
         print(f'{args.count} commands per path, one every {args.period * 1e3:g} ms', flush=True)

@@ -1,0 +1,448 @@
+"""Fault injection in a running graph: the eight nodes of a session (simulator, intent
+filter, expert, navigator, MI, mixer, simulated operator, recorder) over real DDS, then
+
+- malformed input on every topic they subscribe to (non-finite fields, empty and huge
+  arrays, wrong frames, zero, future and backward stamps, duplicates, out of order, values
+  out of range), each node's reaction read from its own log;
+- SIGKILL and restart of each node mid-session: how long its output stopped, what it says
+  when it comes back;
+- a clock jump backwards (the simulator killed and restarted: simulated time starts again);
+
+and a table of the results. ``test_faults.py`` runs it in CI; ``scripts/fault_campaign.sh``
+runs it in full and writes docs/results/reliability.md.
+"""
+import argparse
+import math
+import os
+import signal
+import sys
+import tempfile
+import time
+
+from geometry_msgs.msg import PointStamped, Pose, PoseArray, PoseStamped, Twist
+from nav_msgs.msg import OccupancyGrid, Odometry, Path
+from rosbags.rosbag2 import Reader
+from rosgraph_msgs.msg import Clock
+from sensor_msgs.msg import LaserScan
+from std_msgs.msg import Bool, Float32MultiArray, Int8
+
+from ros_harness import CLOCK, NodeProcess, Probe, WORKSPACE
+from teleop_common import contract
+from teleop_sessions.bag import repair_bag
+
+SCENARIO = os.path.join(WORKSPACE, 'test', 'scenarios', 'patrol.yaml')
+NAN, INF = math.nan, math.inf
+
+# Who subscribes to what (the recorder takes every topic, as serialized bytes).
+SUBSCRIBERS = {
+    '/cmd_vel': ['husky_sim'],
+    '/map': ['intent_filter', 'expert_planner', 'sim_operator'],
+    '/pose': ['intent_filter', 'expert_planner', 'navigator', 'mi_controller', 'sim_operator'],
+    '/clicked_point': ['intent_filter'],
+    '/goal_pose': ['intent_filter'],
+    '/intent/set_goals': ['intent_filter'],
+    '/mi/loa': ['intent_filter', 'mi_controller', 'sim_operator'],
+    '/intent/goal_pose': ['expert_planner'],
+    '/intent/goals': ['expert_planner', 'mi_controller'],
+    '/intent/belief': ['mi_controller'],
+    '/expert/path': ['navigator', 'mi_controller'],
+    '/expert/cmd_vel': ['mi_controller'],
+    '/odom': ['mi_controller'],
+    '/scan': ['navigator'],
+    '/teleop/cmd_vel': ['control_mixer'],
+    '/nav/cmd_vel': ['control_mixer'],
+    '/mi/loa_request': ['control_mixer'],
+    '/mi/loa_change': ['control_mixer'],
+}
+# The topic whose messages show that a node is working (None: its log and its process).
+OUTPUT = {'husky_sim': '/clock', 'intent_filter': '/intent/belief',
+          'expert_planner': '/expert/cmd_vel', 'navigator': '/nav/cmd_vel',
+          'mi_controller': None, 'control_mixer': '/cmd_vel', 'sim_operator': '/teleop/cmd_vel',
+          'session_recorder': None}
+OUTPUT_TYPES = {'/clock': Clock, '/intent/belief': Float32MultiArray, '/expert/cmd_vel': Twist,
+                '/nav/cmd_vel': Twist, '/cmd_vel': Twist, '/teleop/cmd_vel': Twist}
+
+
+def graph_spec(tmp):
+    sim_time = {'use_sim_time': True}
+    return {
+        'husky_sim': ('sim_bridge', {'scenario': SCENARIO, 'camera_enabled': False,
+                                     'real_time_factor': 1.0, 'status_period': 0.0}),
+        'session_recorder': ('teleop_sessions', {**sim_time, 'bag_dir': tmp, 'name': 'faults',
+                                                 'ready_topics': ['/clock']}),
+        'intent_filter': ('intent_inference', {**sim_time, 'scenario': SCENARIO}),
+        'expert_planner': ('mi_control', {**sim_time, 'scenario': SCENARIO,
+                                          'target_source': 'intent'}),
+        'navigator': ('mi_control', {**sim_time}),
+        'mi_controller': ('mi_control', {**sim_time, 'controller': 'fuzzy_intent'}),
+        'control_mixer': ('mi_control', {**sim_time, 'initial_loa': 1,
+                                         'state_file': os.path.join(tmp, 'mixer.json')}),
+        'sim_operator': ('teleop_operator', {**sim_time, 'scenario': SCENARIO,
+                                             'profile': 'novice', 'seed': 1,
+                                             'state_file': os.path.join(tmp, 'operator.json')}),
+    }
+
+
+def _stamp(msg, t, frame='map'):
+    msg.header.frame_id = frame
+    msg.header.stamp.sec, msg.header.stamp.nanosec = max(0, int(t)), int((t % 1) * 1e9)
+    return msg
+
+
+def _pose_stamped(t, x=0.5, y=0.5, frame='map', w=1.0):
+    msg = _stamp(PoseStamped(), t, frame)
+    msg.pose.position.x, msg.pose.position.y, msg.pose.orientation.w = x, y, w
+    return msg
+
+
+def _twist(v, w=0.0):
+    msg = Twist()
+    msg.linear.x, msg.angular.z = v, w
+    return msg
+
+
+def _poses(n, value=1.0):
+    out = []
+    for _ in range(n):
+        pose = Pose()
+        pose.position.x = pose.position.y = value
+        pose.orientation.w = 1.0
+        out.append(pose)
+    return out
+
+
+def _path(t, n, value=1.0, frame='map'):
+    msg = _stamp(Path(), t, frame)
+    for pose in _poses(n, value):
+        ps = PoseStamped()
+        ps.header.frame_id = frame
+        ps.pose = pose
+        msg.poses.append(ps)
+    return msg
+
+
+def _scan(t, ranges, frame='laser', increment=0.01, angle_min=-1.0):
+    msg = _stamp(LaserScan(), t, frame)
+    msg.angle_min, msg.angle_increment = angle_min, increment
+    msg.angle_max = angle_min + increment * max(0, len(ranges) - 1) if math.isfinite(
+        angle_min * increment) else angle_min
+    msg.range_min, msg.range_max = 0.1, 30.0
+    msg.ranges = ranges
+    return msg
+
+
+def _odom(t, v, frame='odom'):
+    msg = _stamp(Odometry(), t, frame)
+    msg.child_frame_id = 'base_link'
+    msg.twist.twist.linear.x = v
+    msg.pose.pose.orientation.w = 1.0
+    return msg
+
+
+def _grid(t, width, height, cells=None, frame='map', yaw=False):
+    msg = _stamp(OccupancyGrid(), t, frame)
+    msg.info.resolution, msg.info.width, msg.info.height = 0.05, width, height
+    if yaw:
+        msg.info.origin.orientation.z = msg.info.origin.orientation.w = math.sqrt(0.5)
+    else:
+        msg.info.origin.orientation.w = 1.0
+    msg.data = [0] * (width * height if cells is None else cells)
+    return msg
+
+
+def _array(values):
+    return Float32MultiArray(data=[float(v) for v in values])
+
+
+def malformed(topic, t):
+    """[(fault class, [messages])] for ``topic`` at simulated time t: what a buggy or hostile
+    publisher might send."""
+    stamped_pose = {
+        'non-finite': [_pose_stamped(t, NAN, INF)],
+        'wrong frame': [_pose_stamped(t, frame='odom'), _pose_stamped(t, frame='')],
+        'zero stamp': [_pose_stamped(0.0)],
+        'future stamp': [_pose_stamped(t + 1e6)],
+        'backward stamp': [_pose_stamped(max(0.0, t - 100.0))],
+        'duplicate': [_pose_stamped(t)] * 3,
+        'out of order': [_pose_stamped(t + 0.2), _pose_stamped(t + 0.1)],
+        'bad value': [_pose_stamped(t, w=0.0)],                  # a zero quaternion
+    }
+    twist = {'non-finite': [_twist(NAN), _twist(0.1, INF)], 'bad value': [_twist(1e308, -1e308)],
+             'duplicate': [_twist(0.0)] * 3}
+    point = {'non-finite': [_stamp(PointStamped(), t)], 'wrong frame': [_stamp(PointStamped(), t,
+                                                                               'odom')],
+             'zero stamp': [_stamp(PointStamped(), 0.0)],
+             'future stamp': [_stamp(PointStamped(), t + 1e6)],
+             'duplicate': [_stamp(PointStamped(), t)] * 3}
+    point['non-finite'][0].point.x = NAN
+    pose_array = {'empty': [_stamp(PoseArray(), t)],
+                  'huge': [_stamp(PoseArray(poses=_poses(20000)), t)],
+                  'non-finite': [_stamp(PoseArray(poses=_poses(3, NAN)), t)],
+                  'wrong frame': [_stamp(PoseArray(poses=_poses(3)), t, 'odom')]}
+    loa = {'bad value': [Int8(data=7), Int8(data=-1)], 'duplicate': [Int8(data=1)] * 3}
+    table = {
+        '/cmd_vel': twist, '/teleop/cmd_vel': twist, '/nav/cmd_vel': twist,
+        '/expert/cmd_vel': twist,
+        '/pose': stamped_pose, '/goal_pose': stamped_pose, '/intent/goal_pose': stamped_pose,
+        '/clicked_point': point,
+        '/intent/set_goals': pose_array, '/intent/goals': pose_array,
+        '/mi/loa': loa, '/mi/loa_request': loa,
+        '/mi/loa_change': {'duplicate': [Bool(data=False)] * 3},
+        '/intent/belief': {'empty': [_array([])], 'huge': [_array([0.001] * 100000)],
+                           'non-finite': [_array([NAN, INF, 0.0])],
+                           'bad value': [_array([-1.0, 2.0, 0.5])]},
+        '/expert/path': {'empty': [_path(t, 0)], 'huge': [_path(t, 50000)],
+                         'non-finite': [_path(t, 5, NAN)], 'wrong frame': [_path(t, 5, 1.0,
+                                                                                 'odom')]},
+        '/odom': {'non-finite': [_odom(t, NAN)], 'future stamp': [_odom(t + 1e6, 0.1)],
+                  'backward stamp': [_odom(max(0.0, t - 100.0), 0.1)],
+                  'out of order': [_odom(t + 0.2, 0.1), _odom(t + 0.1, 0.1)],
+                  'zero stamp': [_odom(0.0, 0.1)]},
+        '/scan': {'empty': [_scan(t, [])], 'huge': [_scan(t, [5.0] * 200000, increment=1e-5)],
+                  'non-finite': [_scan(t, [NAN] * 360), _scan(t, [5.0] * 360, angle_min=NAN)],
+                  'bad value': [_scan(t, [5.0] * 360, increment=0.0)],
+                  'wrong frame': [_scan(t, [5.0] * 360, frame='base_link')],
+                  'future stamp': [_scan(t + 1e6, [5.0] * 360)]},
+        '/map': {'empty': [_grid(t, 0, 0)], 'bad value': [_grid(t, 100, 100, cells=7),
+                                                          _grid(t, 100, 100, yaw=True)],
+                 'huge': [_grid(t, 3000, 3000, cells=10)],
+                 'wrong frame': [_grid(t, 100, 100, frame='odom')]},
+    }
+    return list(table[topic].items())
+
+
+class Graph:
+    """The eight nodes as processes, a probe watching their outputs."""
+
+    def __init__(self, tmp):
+        self.tmp = tmp
+        self.spec = graph_spec(tmp)
+        self.procs = {}
+        self.probe = Probe('fault_probe')
+        self.clock = self.probe.subscribe('/clock', Clock, CLOCK)
+        self.outputs = {topic: self.probe.subscribe(topic, kind, contract.qos_profile(
+            contract.TOPICS[topic][1], 10)) for topic, kind in OUTPUT_TYPES.items()}
+        for name in self.spec:
+            self.start(name)
+
+    def start(self, name):
+        package, params = self.spec[name]
+        self.procs[name] = NodeProcess(package, name, params)
+
+    def now(self):
+        last = self.clock.last
+        return last.clock.sec + last.clock.nanosec * 1e-9 if last else 0.0
+
+    def output_count(self, name):
+        topic = OUTPUT[name]
+        return len(self.outputs[topic]) if topic else None
+
+    def alive(self, name):
+        return self.procs[name].proc.poll() is None
+
+    def log(self, name):
+        return self.procs[name].output()
+
+    def wait_outputs(self, names, timeout):
+        """True once every node of ``names`` with an output topic has published again."""
+        counts = {n: self.output_count(n) for n in names}
+        deadline = time.monotonic() + timeout
+        while time.monotonic() < deadline:
+            if all(counts[n] is None or self.output_count(n) > counts[n] for n in names):
+                return True
+            time.sleep(0.05)
+        return False
+
+    def close(self):
+        codes = {}
+        for name in reversed(list(self.procs)):
+            try:
+                codes[name] = self.procs[name].stop()
+            except AssertionError:
+                codes[name] = 'hung'
+        self.probe.close()
+        return codes
+
+
+def _new_warnings(text, since):
+    lines = [line for line in text[since:].splitlines() if '[WARN]' in line or
+             '[ERROR]' in line or '[FATAL]' in line or 'Traceback' in line]
+    return lines
+
+
+def _short(line, width=110):
+    line = line.split(']: ', 1)[-1] if ']: ' in line else line
+    return line if len(line) <= width else line[:width - 3] + '...'
+
+
+def inject(graph, settle):
+    """Malformed input on every subscribed topic; one row per (topic, fault, node)."""
+    rows = []
+    for topic, nodes in SUBSCRIBERS.items():
+        kind = contract.message_class(contract.TOPICS[topic][0])
+        pub = graph.probe.publisher(topic, kind, contract.qos_profile(contract.TOPICS[topic][1]))
+        graph.probe.wait_for(lambda: pub.get_subscription_count() >= len(nodes), 20,
+                             f'the subscribers of {topic}')
+        for fault, messages in malformed(topic, graph.now()):
+            marks = {n: len(graph.log(n)) for n in nodes}
+            for msg in messages:
+                pub.publish(msg)
+            time.sleep(settle)
+            for node in nodes:
+                seen = _new_warnings(graph.log(node), marks[node])
+                rows.append({'node': node, 'topic': topic, 'fault': fault,
+                             'messages': len(messages), 'survived': graph.alive(node),
+                             'log': _short(seen[0]) if seen else ''})
+        # A latched sample of the probe would reach nodes that start later: gone with it.
+        graph.probe.node.destroy_publisher(pub)
+        working = graph.wait_outputs(nodes, 5.0)
+        for row in rows:
+            if row['topic'] == topic:
+                row['working'] = working and graph.alive(row['node'])
+    return rows
+
+
+RECOVERY_WORDS = ('resum', 'continu', 'restarted', 'at start', 'ready', 'task:', 'loaded',
+                  'recording', 'following', 'path lengths')
+
+
+def kill_and_restart(graph, name, timeout=40.0):
+    """SIGKILL ``name``, start it again; how long its output stopped and what it said."""
+    topic = OUTPUT[name]
+    proc = graph.procs[name]
+    killed = time.monotonic()
+    proc.proc.send_signal(signal.SIGKILL)
+    proc.wait(timeout=10)
+    count = graph.output_count(name)
+    graph.start(name)
+    deadline = killed + timeout
+    resumed = None
+    while time.monotonic() < deadline:
+        if topic is not None and graph.output_count(name) > count:
+            resumed = time.monotonic()
+            break
+        if topic is None and graph.log(name).strip():      # it has started and said so
+            resumed = time.monotonic()
+            break
+        time.sleep(0.05)
+    said = graph.log(name).splitlines()
+    lines = [_short(line) for line in said if any(w in line for w in RECOVERY_WORDS)]
+    return {'node': name, 'survived': graph.alive(name),
+            'gap': None if resumed is None else resumed - killed,
+            'log': (lines or [_short(line) for line in said[:1]] or [''])[0]}
+
+
+def clock_jump(graph, timeout=40.0):
+    """The simulator killed and restarted: simulated time starts again from zero."""
+    before = graph.now()
+    others = [n for n in graph.procs if n != 'husky_sim']
+    marks = {n: len(graph.log(n)) for n in others}
+    row = kill_and_restart(graph, 'husky_sim', timeout)
+    graph.probe.wait_for(lambda: graph.now() > 3.0, timeout, 'simulated time again')
+    working = graph.wait_outputs(others, 15.0)
+    rows = [dict(row, fault=f'clock {before:.0f} s -> 0 s', working=working)]
+    for name in others:
+        seen = _new_warnings(graph.log(name), marks[name])
+        rows.append({'node': name, 'survived': graph.alive(name), 'working':
+                     graph.alive(name) and graph.wait_outputs([name], 10.0),
+                     'log': _short(seen[0]) if seen else ''})
+    return rows
+
+
+def run(tmp, full=False):
+    """Run the campaign in ``tmp``; returns the results as a dict."""
+    os.environ.setdefault('ROS_AUTOMATIC_DISCOVERY_RANGE', 'LOCALHOST')
+    graph = Graph(tmp)
+    results = {'started': time.time()}
+    try:
+        graph.probe.wait_for(lambda: 'ready' in graph.log('session_recorder') and
+                             graph.now() > 5.0, 90, 'the graph')
+        if not graph.wait_outputs([n for n in graph.procs], 60.0):
+            raise AssertionError('the graph did not come up: ' + ', '.join(
+                n for n in graph.procs if graph.output_count(n) == 0))
+        # Full: longer than the nodes' 2 s warning throttle, so each fault shows its own line.
+        results['injections'] = inject(graph, 2.2 if full else 0.3)
+        results['restarts'] = [kill_and_restart(graph, name) for name in graph.procs
+                               if name != 'husky_sim']
+        results['clock_jump'] = clock_jump(graph)
+    finally:
+        results['exit_codes'] = graph.close()
+    path = os.path.join(tmp, 'faults')
+    results['repaired'] = repair_bag(path)
+    with Reader(path) as reader:
+        results['bag_messages'] = reader.message_count
+        results['bag_readable'] = sum(1 for _ in reader.messages()) == reader.message_count
+        results['bag_files'] = len(reader.paths) if hasattr(reader, 'paths') else None
+    return results
+
+
+def markdown(results):
+    inj = results['injections']
+    crashed = [r for r in inj if not r['survived']]
+    lines = ['# Reliability: faults in a running graph', '',
+             'Written by `scripts/fault_campaign.sh` (`test/fault_campaign.py`; CI runs the '
+             'same campaign, with shorter waits, in `test/test_faults.py`). The eight nodes of a '
+             'session run as processes over real DDS on simulated time (scenario '
+             '`test/scenarios/patrol.yaml`, a novice simulated operator, the intent-aware fuzzy '
+             'MI, the expert serving the inferred goal); a probe publishes malformed messages on '
+             'every topic they subscribe to, kills and restarts each node, and restarts the '
+             'simulator (simulated time jumps back to zero).', '',
+             f"Malformed input: {len(inj)} (node, topic, fault) cases, "
+             f"{sum(r['messages'] for r in inj)} messages published; "
+             f"{len(crashed)} crashes; every node kept working afterwards: "
+             f"{'yes' if all(r.get('working') for r in inj) else 'no'}. The recorder takes every "
+             'message as bytes and is not listed per topic; its bag was read back with rosbags at '
+             f"the end ({results['bag_messages']} messages, readable: "
+             f"{'yes' if results['bag_readable'] else 'no'}).", '',
+             '## Malformed input', '',
+             'What the user sees is the node\'s first warning after the injection (warnings are '
+             'rate-limited, so a second fault of the same kind within a second or two may show '
+             'none); "accepted" means the node took the message as valid input (a duplicate, a '
+             'value inside its range) or it had no effect worth a warning.', '',
+             '| node | topic | fault | messages | survived | still working | what the user sees |',
+             '|---|---|---|---:|---|---|---|']
+    for r in inj:
+        lines.append(f"| {r['node']} | `{r['topic']}` | {r['fault']} | {r['messages']} | "
+                     f"{'yes' if r['survived'] else '**no**'} | "
+                     f"{'yes' if r.get('working') else '**no**'} | "
+                     f"{r['log'].replace('|', '/') or 'accepted (no warning)'} |")
+    lines += ['', '## SIGKILL and restart', '',
+              'Each node killed with SIGKILL mid-session and started again with the same '
+              'parameters; "output back after" runs from the kill to its first output message '
+              '(or its first log line, for the MI and the recorder): what was lost is that '
+              'stretch of its output.', '',
+              '| node | restarted | output back after (s) | what it says |', '|---|---|---:|---|']
+    for r in results['restarts']:
+        gap = '-' if r['gap'] is None else f"{r['gap']:.1f}"
+        lines.append(f"| {r['node']} | {'yes' if r['survived'] else '**no**'} | {gap} | "
+                     f"{r['log'].replace('|', '/')} |")
+    lines += ['', '## Clock jump backwards', '',
+              'The simulator killed and started again: simulated time goes back to zero and the '
+              'world to its start.', '',
+              '| node | survived | working after | what the user sees |', '|---|---|---|---|']
+    for r in results['clock_jump']:
+        lines.append(f"| {r['node']} | {'yes' if r['survived'] else '**no**'} | "
+                     f"{'yes' if r.get('working') else '**no**'} | "
+                     f"{r['log'].replace('|', '/') or 'no warning'} |")
+    lines += ['', f"Exit codes at the end (SIGINT): {results['exit_codes']}; messages "
+              f"recovered from the recorder's open split by the repair: {results['repaired']}.",
+              '']
+    return '\n'.join(lines)
+
+
+def main(argv=None):
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument('--out', default=os.path.join(WORKSPACE, 'docs', 'results',
+                                                      'reliability.md'))
+    args = parser.parse_args(argv)
+    with tempfile.TemporaryDirectory(prefix='faults-') as tmp:
+        results = run(tmp, full=True)
+    with open(args.out, 'w', encoding='utf-8') as handle:
+        handle.write(markdown(results))
+    print(f'wrote {args.out}')
+    crashed = [r for r in results['injections'] if not r['survived']]
+    return 1 if crashed else 0
+
+
+if __name__ == '__main__':
+    sys.exit(main())
