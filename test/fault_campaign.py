@@ -283,11 +283,17 @@ def inject(graph, settle):
         pub = graph.probe.publisher(topic, kind, contract.qos_profile(contract.TOPICS[topic][1]))
         graph.probe.wait_for(lambda: pub.get_subscription_count() >= len(nodes), 20,
                              f'the subscribers of {topic}')
+        time.sleep(max(0.0, 2.1 - settle))   # past the warning throttle of the last topic
         for fault, messages in malformed(topic, graph.now()):
             marks = {n: len(graph.log(n)) for n in nodes}
+            sent = graph.now()
             for msg in messages:
                 pub.publish(msg)
             time.sleep(settle)
+            # The nodes rate-limit warnings on their (simulated) clock: let it pass too.
+            deadline = time.monotonic() + 10.0
+            while graph.now() < sent + settle and time.monotonic() < deadline:
+                time.sleep(0.05)
             for node in nodes:
                 seen = _new_warnings(graph.log(node), marks[node])
                 rows.append({'node': node, 'topic': topic, 'fault': fault,
@@ -343,6 +349,7 @@ def clock_jump(graph, timeout=40.0):
     rows = [dict(row, fault=f'clock {before:.0f} s -> 0 s', working=working)]
     for name in others:
         seen = _new_warnings(graph.log(name), marks[name])
+        seen = [line for line in seen if 'clock' in line or 'time' in line] or seen
         rows.append({'node': name, 'survived': graph.alive(name), 'working':
                      graph.alive(name) and graph.wait_outputs([name], 10.0),
                      'log': _short(seen[0]) if seen else ''})
@@ -360,8 +367,9 @@ def run(tmp, full=False):
         if not graph.wait_outputs([n for n in graph.procs], 60.0):
             raise AssertionError('the graph did not come up: ' + ', '.join(
                 n for n in graph.procs if graph.output_count(n) == 0))
-        # Full: longer than the nodes' 2 s warning throttle, so each fault shows its own line.
-        results['injections'] = inject(graph, 2.2 if full else 0.3)
+        # Full: longer than the nodes' 2 s warning throttle (and the time a huge message
+        # takes to arrive), so that each fault shows its own line.
+        results['injections'] = inject(graph, 3.0 if full else 0.3)
         results['restarts'] = [kill_and_restart(graph, name) for name in graph.procs
                                if name != 'husky_sim']
         results['clock_jump'] = clock_jump(graph)

@@ -36,6 +36,11 @@ def test_every_node_comes_back_after_sigkill(results):
 
 
 def test_the_graph_survives_a_clock_jump_and_the_bag_stays_readable(results):
-    assert all(r['survived'] and r['working'] for r in results['clock_jump'])
+    rows = {r['node']: r for r in results['clock_jump']}
+    assert all(r['survived'] and r['working'] for r in rows.values())
+    # The MI restarts its sampling, the recorder a split; the mixer's deadman has its own
+    # test (test_mixer_dds.py).
+    assert 'clock went back' in rows['mi_controller']['log']
+    assert 'clock went back' in rows['session_recorder']['log']
     assert results['bag_readable'] and results['bag_messages'] > 1000
     assert set(results['exit_codes'].values()) == {0}

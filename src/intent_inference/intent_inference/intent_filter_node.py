@@ -264,6 +264,9 @@ class IntentFilterNode(Node):
             self._publish(update)
 
     def _on_loa(self, msg):
+        if msg.data not in tuple(LOA):
+            self._reject('loa_invalid', f'ignored /mi/loa {msg.data}: not an LOA')
+            return
         now = self.get_clock().now().nanoseconds * 1e-9
         self.estimator.loa(msg.data, now)
         held = msg.data == LOA.AUTONOMY

@@ -7,7 +7,6 @@ elsewhere recovers the LOA, and a zero command goes out on every change and at s
 Restarted after a kill (its ``state_file`` left behind), it resumes the LOA it held, but
 never autonomy: killed in autonomy it comes back in teleoperation (README, Faults).
 """
-import math
 import sys
 
 from geometry_msgs.msg import Twist
@@ -90,12 +89,10 @@ class ControlMixerNode(Node):
         before = sum(self.mixer.dropped.values())
         self._send(self.mixer.command(source, msg.linear.x, msg.angular.z, now_seconds(self)))
         if sum(self.mixer.dropped.values()) != before:
-            total = sum(self.mixer.dropped.values())
-            if math.log10(total).is_integer():
-                self.get_logger().warning(
-                    f'dropped a {source} command (linear.x={msg.linear.x}, angular.z='
-                    f'{msg.angular.z}): non-finite or beyond the limits; dropped so far: '
-                    f'{dict(self.mixer.dropped)}')
+            self.get_logger().warning(
+                f'dropped a {source} command (linear.x={msg.linear.x}, angular.z='
+                f'{msg.angular.z}): non-finite or beyond the limits; dropped so far: '
+                f'{dict(self.mixer.dropped)}', throttle_duration_sec=2.0)
 
     def _changed(self, zero, who):
         if zero is None:

@@ -155,7 +155,10 @@ class ExpertPlannerNode(Node):
         self._request([self.target] if self.target else None)
 
     def _on_goals(self, msg):
-        if msg.header.frame_id != self.params['map_frame'] or not msg.poses:
+        if msg.poses and msg.header.frame_id != self.params['map_frame']:
+            self.get_logger().warning(f'ignored a goal set in frame {msg.header.frame_id!r}')
+            return
+        if not msg.poses:
             return
         goal_set = [(p.position.x, p.position.y) for p in msg.poses]
         if len(goal_set) > self.params['max_goals'] or \

@@ -125,8 +125,12 @@ class MIControllerNode(Node):
 
     def _on_odom(self, msg):
         now = from_stamp(msg.header.stamp)
+        jumps = self.sampler.clock_jumps
         sample = self.sampler.odom(now, msg.twist.twist.linear.x)
         self._check_drops('an /odom')
+        if self.sampler.clock_jumps > jumps:
+            self.get_logger().warning(f'/odom stamped {now:.2f} s, before the last: the clock '
+                                      'went back; sampling restarts on the new timeline')
         if self.sampler.status != self._status:
             self._status = self.sampler.status
             self.get_logger().info(f'task {self._status.value}')

@@ -138,6 +138,7 @@ class BagWriter:
         self.counts = Counter()
         self.closed_files = []
         self.recovered = None
+        self.clock_jumps = 0
         self._split = None
         self._split_started = None
         self._next_index = 0
@@ -191,6 +192,7 @@ class BagWriter:
         elif not 0 <= log_time - self._split_started < self.split_ns:
             # Time ran out for this split, or jumped back before its start (a restarted
             # simulator): either way the next messages go into a new split.
+            self.clock_jumps += log_time < self._split_started
             self._close_split()
             self._open_split(log_time)
         self._split.write(topic, data, log_time)

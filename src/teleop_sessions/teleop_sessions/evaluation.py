@@ -83,13 +83,29 @@ class IntentRun:
     estimates: np.ndarray
 
 
-def replay_intent(session, variant, rate=None, cache=None):
+def goal_set_spans(session):
+    """[(start, end, names, xy)]: the stretches during which one goal set stood (a filter
+    that restarts and announces the same goals again does not start a new one)."""
+    spans = []
+    for start, names, xy in session.goal_sets:
+        if spans and spans[-1][2] == tuple(names) and np.array_equal(spans[-1][3], xy):
+            continue
+        if spans:
+            spans[-1] = (spans[-1][0], start, spans[-1][2], spans[-1][3])
+        spans.append((start, math.inf, tuple(names), np.asarray(xy)))
+    return spans
+
+
+def replay_intent(session, variant, rate=None, cache=None, span=None):
     """Re-run the filter on the session's poses, clicks and LOA changes, starting where the
-    live filter started (each /intent/goals stamp). Returns an :class:`IntentRun`.
-    ``cache`` (a dict) shares path models between variants that need the same one."""
+    live filter started (each /intent/goals stamp). Returns an :class:`IntentRun` of the
+    updates within ``span`` (one of :func:`goal_set_spans`; default: the last goal set, the
+    whole session when it had one). ``cache`` (a dict) shares path models between
+    variants that need the same one."""
     if not session.goal_sets:
         raise ValueError(f'{session.path}: no /intent/goals in the bag (was the intent '
                          'filter running?)')
+    span = span or goal_set_spans(session)[-1]
     params = make_params(variant.profile, **dict(variant.overrides))
     est = IntentEstimator(params, rate or variant.rate)
     pending = list(session.goal_sets)
@@ -107,7 +123,7 @@ def replay_intent(session, variant, rate=None, cache=None):
             if current is None or frame != 'map':
                 continue
             update = est.pose(x, y, yaw, stamp)
-            if update is not None:
+            if update is not None and span[0] <= update.t < span[1]:
                 times.append(update.t)
                 beliefs.append(update.belief)
                 estimates.append(update.estimate)
@@ -117,8 +133,22 @@ def replay_intent(session, variant, rate=None, cache=None):
         elif kind == 'loa':
             est.loa(payload, t)
     beliefs = np.asarray(beliefs).reshape(len(times), -1)
-    return IntentRun(current.names if current else (), np.asarray(times), beliefs,
-                     np.asarray(estimates, dtype=int))
+    return IntentRun(span[2], np.asarray(times), beliefs, np.asarray(estimates, dtype=int))
+
+
+def span_segments(segs, span, truth_xy):
+    """The true-goal segments within ``span``, their goals renumbered into the span's goal
+    set (by position; ``truth_xy`` are the positions the true-goal indices refer to); a
+    segment whose goal is not in the set is left out."""
+    out = []
+    for seg in segs:
+        start, end = max(seg.start, span[0]), min(seg.end, span[1])
+        if end <= start or seg.goal >= len(truth_xy):
+            continue
+        near = np.hypot(*(span[3] - truth_xy[seg.goal]).T) < 0.05
+        if near.any():
+            out.append(metrics.Segment(start, end, int(np.argmax(near))))
+    return out
 
 
 def late_clicks(events, click_latency):
@@ -213,7 +243,8 @@ def live_run(session, reference):
     """The beliefs the live node published, each on the offline update it reports
     (:func:`align`); returns the run and the matched offline indices."""
     k = len(reference.names)
-    pairs = [(t, b) for t, b in session.live_beliefs if len(b) == k]
+    first = reference.times[0] if len(reference.times) else math.inf
+    pairs = [(t, b) for t, b in session.live_beliefs if len(b) == k and t >= first - 2.0]
     idx = align(reference.times, reference.beliefs, [t for t, _ in pairs],
                 [b for _, b in pairs])
     kept = idx >= 0
@@ -416,6 +447,10 @@ def evaluate(session, variants=DEFAULT_VARIANTS, mi_controller=None, mi_variants
     }
     runs, cache = {}, {}
     if session.goal_sets:
+        spans = goal_set_spans(session)
+        if len(spans) > 1:      # the metrics below are of the last goal set
+            report['intent_by_goal_set'] = _by_goal_set(session, variants, spans, segs, cache)
+            segs = span_segments(segs, spans[-1], _truth_xy(session, spans))
         for variant in variants:
             runs[variant.name] = replay_intent(session, variant, cache=cache)
             report['intent'][variant.name] = {'config': variant.describe(),
@@ -450,6 +485,26 @@ def evaluate(session, variants=DEFAULT_VARIANTS, mi_controller=None, mi_variants
                 'samples': len(samples), 'switches': [round(s.t, 2) for s in samples
                                                       if s.switch]}
     return _plain(report), runs, segs
+
+
+def _truth_xy(session, spans):
+    """Where the goals the true-goal indices count are: the scenario's, else the first set."""
+    goals = getattr(session.scenario, 'goals', None)
+    return np.array([(x, y) for _, x, y in goals]) if goals else spans[0][3]
+
+
+def _by_goal_set(session, variants, spans, segs, cache):
+    """Intent metrics of each goal set the session had (``intent`` holds the last one's)."""
+    truth_xy = _truth_xy(session, spans)
+    out = []
+    for span in spans:
+        part = span_segments(segs, span, truth_xy)
+        out.append({'names': list(span[2]), 'from': span[0],
+                    'to': None if math.isinf(span[1]) else span[1],
+                    'intent': {v.name: intent_metrics(replay_intent(session, v, cache=cache,
+                                                                    span=span), part)
+                               for v in variants}})
+    return out
 
 
 def _live_reference(session, variants, runs, cache):

@@ -115,7 +115,11 @@ class SessionRecorderNode(Node):
         for early_topic, early_data in self._early:
             self.bag.write(early_topic, early_data, now)
         self._early.clear()
+        jumps = self.bag.clock_jumps
         self.bag.write(topic, data, now)
+        if self.bag.clock_jumps > jumps:
+            self.get_logger().warning(f'the clock went back to {now * 1e-9:.2f} s: the bag '
+                                      'goes on in a new split')
 
     def _status(self):
         counts = self.bag.counts

@@ -67,7 +67,7 @@ def test_time_going_back_starts_a_new_split(tmp_path):
     for t in (5, 6, 7, 1, 2):                           # a restarted simulator's clock
         bag.write('/cmd_vel', serialize_message(Twist()), t * 1_000_000_000)
     bag.close()
-    assert len(bag.closed_files) == 2
+    assert len(bag.closed_files) == 2 and bag.clock_jumps == 1
     messages, _ = read(os.path.join(str(tmp_path), 'b'))
     assert len(messages) == 5
 

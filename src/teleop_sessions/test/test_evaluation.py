@@ -1,4 +1,6 @@
-"""MI metrics on a synthetic session: who switched, false switches, reaction times."""
+"""Evaluation on synthetic sessions: MI switches by initiator, false switches, reaction
+times; messages matched to updates; goal sets changed at run time."""
+import math
 import os
 
 import numpy as np
@@ -110,3 +112,30 @@ def test_recorded_messages_are_matched_to_the_updates_they_report():
     assert list(align(updates, values, [0.26, 0.27], [0.2, 0.2])) == [1, -1]
     assert list(align(updates, values, [5.0, -0.5], [0.5, 0.1])) == [-1, -1]
     assert list(align([], [], [0.1], [0.1])) == [-1]
+
+
+def test_a_goal_set_changed_at_run_time_is_evaluated_per_goal_set():
+    """Three goals, then (at 10 s, on /intent/set_goals) two of them: each set gets its own
+    metrics, the true goal renumbered into it, and the run goes on across the change."""
+    from types import SimpleNamespace
+    from teleop_sessions.evaluation import evaluate, goal_set_spans
+    goals = [('A', 5.0, 0.0), ('B', 0.0, 5.0), ('C', -5.0, 0.0)]
+    s = Session('two-sets', {}, SimpleNamespace(goals=goals))
+    t = np.arange(0.0, 20.0, 0.05)
+    s.poses = np.column_stack([t, 0.2 * t, np.zeros_like(t), np.zeros_like(t)])
+    s.events = [('pose', stamp, ((stamp, x, y, yaw), 'map')) for stamp, x, y, yaw in s.poses]
+    s.goal_sets = [[0.0, ('A', 'B', 'C'), np.array([g[1:] for g in goals])],
+                   [10.0, ('B', 'A'), np.array([goals[1][1:], goals[0][1:]])]]
+    s.truth = [(0.0, 0)]                                  # heading for A all along
+    s.start, s.end = 0.0, 20.0
+    report, _, _ = evaluate(s, variants=(Variant('euclidean', path_model='euclidean'),))
+    spans = goal_set_spans(s)
+    assert [(a, b, names) for a, b, names, _ in spans] == [(0.0, 10.0, ('A', 'B', 'C')),
+                                                           (10.0, math.inf, ('B', 'A'))]
+    first, second = report['intent_by_goal_set']
+    assert first['names'] == ['A', 'B', 'C'] and second['names'] == ['B', 'A']
+    # Driving straight at A: recognised in both sets, A being index 1 in the second.
+    assert first['intent']['euclidean']['accuracy'] > 0.8
+    assert second['intent']['euclidean']['accuracy'] > 0.95
+    assert report['intent']['euclidean']['accuracy'] == second['intent']['euclidean'][
+        'accuracy']
