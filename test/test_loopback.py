@@ -1,15 +1,12 @@
-"""DDS stays on loopback: while a graph runs, nothing leaves through another interface and
-no interface but lo joins the DDS discovery multicast group."""
+"""DDS stays on loopback: while the eight nodes of a session run, nothing leaves through
+another interface and no interface but lo joins the DDS discovery multicast group."""
 import os
 import time
 
-from std_msgs.msg import Float32MultiArray
 import pytest
 
-from ros_harness import NodeProcess, Probe, RELIABLE
+from fault_campaign import Graph
 
-HERE = os.path.dirname(os.path.abspath(__file__))
-SCENARIO = os.path.join(HERE, 'scenarios', 'three_goals.yaml')
 # 239.255.0.1, the RTPS discovery group, as /proc/net/igmp prints it (little-endian hex).
 DDS_GROUP = '0100FFEF'
 
@@ -39,28 +36,21 @@ def groups_off_loopback():
 
 @pytest.mark.skipif(not os.path.exists('/proc/net/dev') or not sent_packets(),
                     reason='no network interface but lo to watch')
-def test_no_packet_leaves_loopback_while_the_graph_runs():
+def test_no_packet_leaves_loopback_while_the_whole_graph_runs(tmp_path):
     assert os.environ['ROS_AUTOMATIC_DISCOVERY_RANGE'] == 'LOCALHOST'
-    procs = [NodeProcess('sim_bridge', 'husky_sim', {'scenario': SCENARIO,
-                                                     'camera_enabled': False}),
-             NodeProcess('intent_inference', 'intent_filter', {'scenario': SCENARIO,
-                                                               'use_sim_time': True}),
-             NodeProcess('mi_control', 'control_mixer', {'use_sim_time': True,
-                                                         'resume_window': 0.0})]
-    probe = Probe()
+    graph = Graph(str(tmp_path))          # the eight nodes of a session, and a probe
     try:
-        beliefs = probe.subscribe('/intent/belief', Float32MultiArray, RELIABLE)
-        probe.wait_for(lambda: len(beliefs) > 4, 60, 'the graph talking over DDS')
+        beliefs = graph.outputs['/intent/belief']
+        graph.probe.wait_for(lambda: len(beliefs) > 4 and len(graph.outputs['/cmd_vel']) > 4,
+                             90, 'the graph talking over DDS')
         before = sent_packets()
         assert DDS_GROUP not in groups_off_loopback()
         time.sleep(8.0)             # several discovery announcements of every participant
         after = sent_packets()
-        count = len(beliefs)
-        assert count > 20           # DDS was busy meanwhile
+        assert len(beliefs) > 20    # DDS was busy meanwhile
     finally:
-        probe.close()
-        for proc in procs:
-            proc.stop()
+        codes = graph.close()
+    assert set(codes.values()) == {0}
     # Two packets of slack for the kernel's own neighbour discovery; leaked DDS discovery
     # alone would be several packets a second.
     leaked = {name: after[name] - before[name] for name in before}

@@ -1,5 +1,6 @@
 """The recorder killed with SIGKILL mid-session: what it wrote before is still readable."""
 import os
+import re
 import signal
 import time
 
@@ -72,18 +73,25 @@ def test_sigkill_loses_at_most_a_second_and_a_restart_continues_the_bag(tmp_path
         assert repair_bag(path) > 0
         last, count = last_log_time(path)
         assert killed_at - last <= 1.0, f'lost {killed_at - last:.2f} s of messages'
-        # The same recorder started again continues the same bag.
-        restarted = NodeProcess('teleop_sessions', 'session_recorder', params)
+        # The same recorder started again continues the same bag. (A participant that
+        # replaces a SIGKILLed one can wait a few seconds before DDS delivers to it: the
+        # test waits for what it records, from its status lines.)
+        restarted = NodeProcess('teleop_sessions', 'session_recorder',
+                                {**params, 'status_period': 0.5})
         probe.wait_for(lambda: 'ready' in restarted.output(), 30, 'the restarted recorder')
         assert 'continuing the bag' in restarted.output()
-        resumed_at = clock.last.clock.sec
-        probe.wait_for(lambda: clock.last.clock.sec >= resumed_at + 3, 30, '3 s more')
+
+        def recorded():
+            totals = re.findall(r'\]: (\d+) messages, ', restarted.output())
+            return int(totals[-1]) if totals else 0
+
+        probe.wait_for(lambda: recorded() > count + 250, 60, '250 messages more in the bag')
         assert restarted.stop() == 0, restarted.output()
     finally:
         probe.close()
         sim.stop()
     with Reader(path) as reader:
-        assert reader.message_count > count + 150             # 3 s of /clock and more
+        assert reader.message_count > count + 250
         assert sum(1 for _ in reader.messages()) == reader.message_count
         assert {c.topic for c in reader.connections} == {'/clock', '/pose', '/odom'}
     _, total = last_log_time(path)
