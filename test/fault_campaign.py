@@ -360,7 +360,7 @@ def run(tmp, full=False):
     """Run the campaign in ``tmp``; returns the results as a dict."""
     os.environ.setdefault('ROS_AUTOMATIC_DISCOVERY_RANGE', 'LOCALHOST')
     graph = Graph(tmp)
-    results = {'started': time.time()}
+    results = {}
     try:
         graph.probe.wait_for(lambda: 'ready' in graph.log('session_recorder') and
                              graph.now() > 5.0, 90, 'the graph')
@@ -380,7 +380,6 @@ def run(tmp, full=False):
     with Reader(path) as reader:
         results['bag_messages'] = reader.message_count
         results['bag_readable'] = sum(1 for _ in reader.messages()) == reader.message_count
-        results['bag_files'] = len(reader.paths) if hasattr(reader, 'paths') else None
     return results
 
 

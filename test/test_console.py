@@ -125,6 +125,13 @@ def forward(msg):
     return msg.linear.x > 0.0
 
 
+def assert_quiet(cmd, seconds, why='commands kept coming'):
+    """No command at all for ``seconds``: after its zero the console says nothing."""
+    count = len(cmd)
+    time.sleep(seconds)
+    assert len(cmd) == count, why
+
+
 def test_holding_w_drives_and_release_stops_within_100_ms(graph):
     probe, cmd = graph['probe'], graph['cmd']
     page = open_page(graph)
@@ -141,9 +148,7 @@ def test_holding_w_drives_and_release_stops_within_100_ms(graph):
                   if forward(m) and released - 1.5 <= a < released - 0.5]
         assert len(window) >= 15, f'{len(window)} forward commands in the held second'
         assert zero_at - released <= 0.1, f'zero {1000 * (zero_at - released):.0f} ms after'
-        count = len(cmd)
-        time.sleep(0.6)
-        assert len(cmd) == count, 'commands kept coming after the release'
+        assert_quiet(cmd, 0.6, 'commands kept coming after the release')
     finally:
         page.close()
 
@@ -156,9 +161,7 @@ def test_closing_the_page_with_w_held_gives_a_zero_then_nothing(graph):
     probe.wait_for(lambda: sum(forward(m) for m in cmd.messages[start:]) >= 5, 5, 'driving')
     page.close()
     probe.wait_for(lambda: cmd.last.linear.x == 0.0, 2, 'a zero when the page closed')
-    count = len(cmd)
-    time.sleep(0.8)
-    assert len(cmd) == count
+    assert_quiet(cmd, 0.8)
 
 
 def test_leaving_the_window_with_w_held_stops_the_robot(graph):
@@ -170,9 +173,7 @@ def test_leaving_the_window_with_w_held_stops_the_robot(graph):
         probe.wait_for(lambda: sum(forward(m) for m in cmd.messages[start:]) >= 3, 5, 'driving')
         page.evaluate("window.dispatchEvent(new Event('blur'))")
         probe.wait_for(lambda: cmd.last.linear.x == 0.0, 1, 'a zero on blur')
-        count = len(cmd)
-        time.sleep(0.5)
-        assert len(cmd) == count
+        assert_quiet(cmd, 0.5)
         page.keyboard.up('w')
     finally:
         page.close()
@@ -193,9 +194,7 @@ def test_a_gamepad_stick_drives_and_centring_it_stops(graph):
         assert cmd.last.angular.z > 0                     # stick left: turn left
         page.evaluate('window.fakePad.axes = [0.05, -0.1, 0, 0]')    # inside the dead zone
         probe.wait_for(lambda: cmd.last.linear.x == 0.0, 1, 'a zero with the stick centred')
-        count = len(cmd)
-        time.sleep(0.5)
-        assert len(cmd) == count
+        assert_quiet(cmd, 0.5)
     finally:
         page.close()
 

@@ -10,7 +10,7 @@ other target are built in a worker process from the shared field cache (the inte
 filter's fields when it has built them), never in the command timer: until a target's
 field is ready the suggestion is zero.
 """
-from collections import Counter, deque
+from collections import deque
 from concurrent.futures import ProcessPoolExecutor
 import math
 import multiprocessing
@@ -24,6 +24,7 @@ from rclpy.node import Node
 from teleop_common.contract import topic_qos
 from teleop_common.distance_field import FieldConfig
 from teleop_common.field_cache import cached_fields
+from teleop_common.drops import Drops
 from teleop_common.node_runner import run_node
 from teleop_common.param_spec import Param, ParameterError
 from teleop_common.paths import resolve_config_path
@@ -112,7 +113,7 @@ class ExpertPlannerNode(Node):
                                      f'goal of the scenario; expected one of {sorted(goals)}')
             self.target = goals[p['fixed_goal']]
         self.planner = ExpertPlanner(self._pursuit)
-        self.dropped = Counter()
+        self.dropped = Drops(self.get_logger())
         self._grid = None
         self._generation = 0
         self._requested = set()
@@ -138,20 +139,14 @@ class ExpertPlannerNode(Node):
             f"target: {'the intent filter' if self.target is None else p['fixed_goal']}; "
             f'v_max {self._pursuit.v_max} m/s')
 
-    def _drop(self, reason, detail):
-        """Count a refused input and say so (at most every 2 s)."""
-        self.dropped[reason] += 1
-        self.get_logger().warning(f'{detail}; dropped so far: {dict(self.dropped)}',
-                                  throttle_duration_sec=2.0)
-
     def _on_map(self, msg):
         if msg.header.frame_id != self.params['map_frame']:
-            self._drop('map', f'ignored a /map in frame {msg.header.frame_id!r}')
+            self.dropped.drop('map', f'ignored a /map in frame {msg.header.frame_id!r}')
             return
         try:
             self._grid = msg_to_occupancy(msg)
         except ValueError as exc:
-            self._drop('map', f'ignored a /map: {exc}')
+            self.dropped.drop('map', f'ignored a /map: {exc}')
             return
         self._generation += 1
         self._requested = set()
@@ -163,15 +158,15 @@ class ExpertPlannerNode(Node):
 
     def _on_goals(self, msg):
         if msg.poses and msg.header.frame_id != self.params['map_frame']:
-            self._drop('goals', f'ignored a goal set in frame {msg.header.frame_id!r}')
+            self.dropped.drop('goals', f'ignored a goal set in frame {msg.header.frame_id!r}')
             return
         if not msg.poses:
             return
         goal_set = [(p.position.x, p.position.y) for p in msg.poses]
         if len(goal_set) > self.params['max_goals'] or \
                 not all(math.isfinite(v) for xy in goal_set for v in xy):
-            self._drop('goals', f'ignored a goal set of {len(goal_set)} goals: more than '
-                       f"max_goals ({self.params['max_goals']}) or not finite")
+            self.dropped.drop('goals', f'ignored a goal set of {len(goal_set)} goals: more than '
+                              f"max_goals ({self.params['max_goals']}) or not finite")
             return
         self._goal_set = goal_set
         self._request(self._goal_set)
@@ -206,18 +201,18 @@ class ExpertPlannerNode(Node):
     def _on_pose(self, msg):
         pose = planar_pose(msg, self.params['map_frame'])
         if pose is None:
-            self._drop('pose', f'ignored a /pose in frame {msg.header.frame_id!r} or with '
-                       'non-finite values')
+            self.dropped.drop('pose', f'ignored a /pose in frame {msg.header.frame_id!r} or with '
+                              'non-finite values')
             return
         self._pose = (now_seconds(self), *pose)
 
     def _on_target(self, msg):
         if msg.header.frame_id != self.params['map_frame']:
-            self._drop('target', f'ignored a target in frame {msg.header.frame_id!r}')
+            self.dropped.drop('target', f'ignored a target in frame {msg.header.frame_id!r}')
             return
         target = (msg.pose.position.x, msg.pose.position.y)
         if not all(math.isfinite(v) for v in target):
-            self._drop('target', f'ignored a non-finite target {target}')
+            self.dropped.drop('target', f'ignored a non-finite target {target}')
             return
         if target != self.target:
             self.target = target

@@ -6,7 +6,6 @@ reads NaN, down to a standstill (no turning either) at ``blind_stop``; no usable
 (none, older than ``scan_timeout``, empty, ill-formed or in another frame) is blind.
 Refused inputs are counted and logged.
 """
-from collections import Counter
 import math
 import sys
 
@@ -17,6 +16,7 @@ from sensor_msgs.msg import LaserScan
 from teleop_common.contract import topic_qos
 from teleop_common.grid_paths import lookahead_point
 from teleop_common.laser import scan_problem
+from teleop_common.drops import Drops
 from teleop_common.node_runner import run_node
 from teleop_common.param_spec import Param
 from teleop_common.ros_convert import now_seconds, planar_pose
@@ -64,7 +64,7 @@ class NavigatorNode(Node):
         self._path = []
         self._pose = None
         self._scan = None
-        self.dropped = Counter()
+        self.dropped = Drops(self.get_logger())
         robot = robot_geometry()
         self._half_width = robot.width / 2 + p['side_margin']
         self._front = robot.length / 2
@@ -76,25 +76,21 @@ class NavigatorNode(Node):
         self.get_logger().info(f"following /expert/path at up to {self._pursuit.v_max} m/s, "
                                f"stopping {p['stop_distance']} m from laser obstacles")
 
-    def _drop(self, reason, detail):
-        self.dropped[reason] += 1
-        self.get_logger().warning(f'{detail}; dropped so far: {dict(self.dropped)}',
-                                  throttle_duration_sec=2.0)
-
     def _on_path(self, msg):
         if msg.header.frame_id != self.params['map_frame'] and msg.poses:
-            self._drop('path_frame', f'ignored a path in frame {msg.header.frame_id!r}')
+            self.dropped.drop('path_frame', f'ignored a path in frame {msg.header.frame_id!r}')
             return
         path = [(p.pose.position.x, p.pose.position.y) for p in msg.poses]
         if not all(math.isfinite(v) for xy in path for v in xy):
-            self._drop('path_non_finite', 'ignored a path with a non-finite point')
+            self.dropped.drop('path_non_finite', 'ignored a path with a non-finite point')
             return
         self._path = path
 
     def _on_pose(self, msg):
         pose = planar_pose(msg, self.params['map_frame'])
         if pose is None:
-            self._drop('pose', f'ignored a /pose in frame {msg.header.frame_id!r} or not finite')
+            self.dropped.drop('pose', f'ignored a /pose in frame {msg.header.frame_id!r} or '
+                              'not finite')
             return
         self._pose = (now_seconds(self), *pose)
 
@@ -102,8 +98,9 @@ class NavigatorNode(Node):
         problem = scan_problem(msg.ranges, msg.angle_min, msg.angle_increment,
                                msg.header.frame_id, self.params['scan_frame'])
         if problem is not None:
-            self._drop(f'scan_{problem}', f'ignored a /scan ({problem}: {len(msg.ranges)} '
-                       f'beams, frame {msg.header.frame_id!r}, increment {msg.angle_increment})')
+            self.dropped.drop(f'scan_{problem}', f'ignored a /scan ({problem}: '
+                              f'{len(msg.ranges)} beams, frame {msg.header.frame_id!r}, '
+                              f'increment {msg.angle_increment})')
             return
         self._scan = (now_seconds(self), msg)
 

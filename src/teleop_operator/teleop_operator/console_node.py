@@ -8,7 +8,6 @@ asks for an LOA on /mi/loa_request. Binds loopback unless told otherwise; the ad
 logs carries a token that is new at every start.
 """
 import base64
-import collections
 import math
 import os
 import secrets
@@ -26,6 +25,7 @@ from sensor_msgs.msg import CompressedImage, LaserScan
 from std_msgs.msg import Float32MultiArray, Float64, Int8, Int32, String, UInt32
 from teleop_common.contract import LOA, topic_qos
 from teleop_common.laser import scan_problem
+from teleop_common.drops import Drops
 from teleop_common.node_runner import run_node
 from teleop_common.param_spec import Param, ParameterError
 from teleop_common.ros_convert import from_stamp, msg_to_occupancy, now_seconds, planar_pose
@@ -82,8 +82,7 @@ class ConsoleNode(Node):
         self._lock = threading.Lock()
         self.gate = DriveGate(p['max_linear'], p['max_angular'], p['deadman_timeout'])
         self.pages = Clients()
-        self.dropped = collections.Counter()
-        self._last_drop_log = 0.0
+        self.dropped = Drops(self.get_logger(), every=1.0)
         self._map_message = None
         self._state = {'pose': None, 'scan': None, 'goals': [], 'names': [], 'belief': [],
                        'goal': -1, 'loa': None, 'path': [], 'error': None, 'ema': None,
@@ -136,8 +135,8 @@ class ConsoleNode(Node):
         kind = msg.format.lower()
         code = 1 if 'png' in kind else 0 if ('jpeg' in kind or 'jpg' in kind) else None
         if code is None or not msg.data:
-            self._drop('camera_format', f'camera frame format {msg.format!r}, '
-                       f'{len(msg.data)} bytes')
+            self.dropped.drop('camera_format', f'camera frame format {msg.format!r}, '
+                              f'{len(msg.data)} bytes')
             return
         self.frames += 1
         header = FRAME_HEADER.pack(from_stamp(msg.header.stamp), now_seconds(self), code)
@@ -147,11 +146,11 @@ class ConsoleNode(Node):
         try:
             grid = msg_to_occupancy(msg)
         except ValueError as exc:
-            self._drop('map', f'/map refused: {exc}')
+            self.dropped.drop('map', f'/map refused: {exc}')
             return
         if msg.header.frame_id != self.params['map_frame']:
-            self._drop('frame', f"/map in frame {msg.header.frame_id!r}, expected "
-                       f"{self.params['map_frame']!r}")
+            self.dropped.drop('frame', f"/map in frame {msg.header.frame_id!r}, expected "
+                              f"{self.params['map_frame']!r}")
             return
         self._map_message = {
             'type': 'map', 'width': grid.width, 'height': grid.height,
@@ -162,7 +161,7 @@ class ConsoleNode(Node):
     def _on_pose(self, msg):
         pose = planar_pose(msg, self.params['map_frame'])
         if pose is None:
-            self._drop('pose', f'/pose in frame {msg.header.frame_id!r} or not finite')
+            self.dropped.drop('pose', f'/pose in frame {msg.header.frame_id!r} or not finite')
             return
         self._state['pose'] = [round(v, 3) for v in pose]
 
@@ -171,8 +170,8 @@ class ConsoleNode(Node):
         problem = scan_problem(msg.ranges, msg.angle_min, msg.angle_increment,
                                msg.header.frame_id)
         if problem is not None:
-            self._drop('scan', f'/scan refused ({problem}): {count} ranges, increment '
-                       f'{msg.angle_increment}')
+            self.dropped.drop('scan', f'/scan refused ({problem}): {count} ranges, increment '
+                              f'{msg.angle_increment}')
             return
         step = max(1, math.ceil(count / self.params['scan_points']))
         ranges = [round(r, 2) if math.isfinite(r) else None for r in msg.ranges[::step]]
@@ -182,7 +181,7 @@ class ConsoleNode(Node):
     def _on_goals(self, msg):
         goals = [[p.position.x, p.position.y] for p in msg.poses]
         if not all(_finite(x, y) for x, y in goals):
-            self._drop('goals', '/intent/goals with a non-finite position')
+            self.dropped.drop('goals', '/intent/goals with a non-finite position')
             return
         self._state['goals'] = goals
 
@@ -192,7 +191,7 @@ class ConsoleNode(Node):
     def _on_belief(self, msg):
         belief = [float(b) for b in msg.data]
         if not all(math.isfinite(b) for b in belief):
-            self._drop('belief', '/intent/belief with a non-finite value')
+            self.dropped.drop('belief', '/intent/belief with a non-finite value')
             return
         self._state['belief'] = [round(b, 4) for b in belief]
 
@@ -201,7 +200,7 @@ class ConsoleNode(Node):
 
     def _on_path(self, msg):
         if msg.poses and msg.header.frame_id != self.params['map_frame']:
-            self._drop('frame', f'/expert/path in frame {msg.header.frame_id!r}')
+            self.dropped.drop('frame', f'/expert/path in frame {msg.header.frame_id!r}')
             return
         points = [[p.pose.position.x, p.pose.position.y] for p in msg.poses]
         step = max(1, math.ceil(len(points) / MAX_PATH_POINTS))
@@ -242,8 +241,8 @@ class ConsoleNode(Node):
         kind = msg['type']
         with self._lock:
             if client_id != self.pages.driver and kind != 'heartbeat':
-                self._drop('not_driver', f'page {client_id} is viewing, not driving: '
-                           f'{kind} ignored')
+                self.dropped.drop('not_driver', f'page {client_id} is viewing, not driving: '
+                                  f'{kind} ignored')
                 return
             if kind == 'drive':
                 self._publish(self.gate.drive(msg['linear'], msg['angular'], time.monotonic()))
@@ -265,7 +264,7 @@ class ConsoleNode(Node):
             self.get_logger().info(f"LOA {LOA(msg['loa']).name} requested")
 
     def on_bad(self, client_id, reason, detail):
-        self._drop(reason, f'page {client_id} sent a bad message ({detail})')
+        self.dropped.drop(reason, f'page {client_id} sent a bad message ({detail})')
 
     def on_close(self, client_id):
         with self._lock:
@@ -289,16 +288,6 @@ class ConsoleNode(Node):
     def _on_command_tick(self):
         with self._lock:
             self._publish(self.gate.tick(time.monotonic()))
-
-    def _drop(self, reason, detail):
-        """Count a refused input; log it, at most once a second."""
-        self.dropped[reason] += 1
-        now = time.monotonic()
-        if now - self._last_drop_log >= 1.0:
-            self._last_drop_log = now
-            total = sum(self.dropped.values())
-            self.get_logger().warn(f'{detail}; dropped so far: {total} '
-                                   f'({dict(self.dropped)})')
 
     def on_shutdown(self):
         with self._lock:

@@ -33,7 +33,6 @@ class _Client:
         self.state = None          # latest state text
         self.frame = None          # latest camera frame bytes
         self.wake = asyncio.Event()
-        self.frames_skipped = 0
 
 
 class ConsoleServer:
@@ -201,8 +200,6 @@ class ConsoleServer:
 
     def _set_latest(self, slot, value):
         for client in self._clients.values():
-            if slot == 'frame' and client.frame is not None:
-                client.frames_skipped += 1
             setattr(client, slot, value)
             client.wake.set()
 

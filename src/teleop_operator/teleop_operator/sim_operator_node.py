@@ -5,7 +5,6 @@ Runs the scenario's task script with a named profile (config/sim_operator.yaml),
 /clicked_point at intent changes when the script says so. Steps at ``rate`` on simulated
 time; the node exits with code 0 ``linger`` seconds after the script is done.
 """
-from collections import Counter
 from dataclasses import fields
 import math
 import sys
@@ -15,6 +14,7 @@ from teleop_common.crash_state import CrashState, default_path
 from teleop_common.distance_field import FieldConfig, MapUnusable, PlanningGrid
 from nav_msgs.msg import OccupancyGrid
 from rclpy.node import Node
+from teleop_common.drops import Drops
 from teleop_common.node_runner import run_node
 from teleop_common.param_spec import Param, ParameterError
 from teleop_common.paths import resolve_config_path
@@ -94,7 +94,7 @@ class SimOperatorNode(Node):
         self._done_at = None
         self._next_progress = 0.0
         self._true_goal = None
-        self.dropped = Counter()
+        self.dropped = Drops(self.get_logger())
         self.state = CrashState(p['state_file'] or default_path(NODE_NAME), p['resume_window'])
         self._resume = self._load_state()
         self._saved = None
@@ -147,21 +147,17 @@ class SimOperatorNode(Node):
 
     def _on_loa(self, msg):
         if msg.data not in (0, 1, 2):
-            self._drop('loa', f'ignored /mi/loa {msg.data}: not an LOA')
+            self.dropped.drop('loa', f'ignored /mi/loa {msg.data}: not an LOA')
             return
         self._loa = msg.data
 
     def _on_pose(self, msg):
         pose = planar_pose(msg, self.params['map_frame'])
         if pose is None:
-            self._drop('pose', f'ignored a /pose in frame {msg.header.frame_id!r} or not finite')
+            self.dropped.drop('pose', f'ignored a /pose in frame {msg.header.frame_id!r} or '
+                              'not finite')
             return
         self._pose = pose
-
-    def _drop(self, reason, detail):
-        self.dropped[reason] += 1
-        self.get_logger().warning(f'{detail}; dropped so far: {dict(self.dropped)}',
-                                  throttle_duration_sec=2.0)
 
     def _on_step(self):
         now = now_seconds(self)
