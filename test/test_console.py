@@ -61,10 +61,14 @@ def graph():
             os.unlink(url_file)
 
 
-def open_page(graph):
+def open_page(graph, role='driving'):
+    """A new page, once it shows `role` (a page closed just before may hold the drive until
+    the server notices it left)."""
     page = graph['browser'].new_page(viewport={'width': 1400, 'height': 850})
     page.goto(graph['url'])
     page.wait_for_function('window.consoleView && window.consoleView.ready()', timeout=30000)
+    page.wait_for_function(f"document.getElementById('role').innerText.includes('{role}')",
+                           timeout=10000)
     return page
 
 
@@ -199,6 +203,19 @@ def test_a_gamepad_stick_drives_and_centring_it_stops(graph):
         page.close()
 
 
+async def until_driving(ws, timeout=10.0):
+    """Wait for this socket's role to be 'driver': a page closed just before may not have
+    been noticed yet by the server, and until then this socket only views."""
+    deadline = time.monotonic() + timeout
+    while time.monotonic() < deadline:
+        msg = await ws.receive(timeout=deadline - time.monotonic())
+        if msg.type == aiohttp.WSMsgType.TEXT:
+            data = json.loads(msg.data)
+            if data.get('type') == 'hello' and data.get('role') == 'driver':
+                return
+    raise AssertionError('the raw client was never given the drive')
+
+
 def test_a_page_that_goes_quiet_is_stopped_by_the_deadman(graph):
     cmd = graph['cmd']
     url, headers = websocket(graph)
@@ -206,6 +223,7 @@ def test_a_page_that_goes_quiet_is_stopped_by_the_deadman(graph):
     async def drive_then_hang():
         async with aiohttp.ClientSession() as session:
             async with session.ws_connect(url, headers=headers) as ws:
+                await until_driving(ws)
                 await ws.send_str(json.dumps({'type': 'drive', 'linear': 0.5, 'angular': 0}))
                 sent = time.monotonic()
                 await asyncio.sleep(1.0)          # open, but no heartbeat
@@ -213,6 +231,8 @@ def test_a_page_that_goes_quiet_is_stopped_by_the_deadman(graph):
 
     start = len(cmd)
     sent = run_async(drive_then_hang())
+    graph['probe'].wait_for(lambda: any(m.linear.x == 0.0 for m in cmd.messages[start:]), 5,
+                            'the deadman zero')
     moving = [a for a, m in zip(cmd.arrivals[start:], cmd.messages[start:]) if forward(m)]
     zeros = [a for a, m in zip(cmd.arrivals[start:], cmd.messages[start:])
              if m.linear.x == 0.0]
@@ -312,7 +332,7 @@ def test_malformed_messages_are_counted_and_change_nothing(graph):
 def test_a_second_page_views_while_the_first_drives(graph):
     probe, cmd = graph['probe'], graph['cmd']
     driver = open_page(graph)
-    viewer = open_page(graph)
+    viewer = open_page(graph, role='viewing')
     try:
         assert 'driving' in driver.inner_text('#role')
         assert 'viewing' in viewer.inner_text('#role')

@@ -67,7 +67,7 @@ def test_summary_matches_evaluate_sh(session, tmp_path):
     assert float(printed.group(1)) == pytest.approx(live['accuracy'], abs=0.05)
     assert float(printed.group(3)) == pytest.approx(live['log_loss'], abs=5e-4)
     delays = [float(d) for d in re.findall(r' ([\d.]+) s', printed.group(2))]
-    assert delays == pytest.approx([s['delay'] for s in live['segments']], abs=0.05)
+    assert delays == [float(f"{s['delay']:.1f}") for s in live['segments']]
     mi = re.search(r'MI: (\d+) robot-initiated and (\d+) operator switches, (\d+) false, '
                    r'(\d+) collisions', stdout)
     expected = [report['mi'][k] for k in ('robot_switches', 'operator_switches',
