@@ -10,6 +10,9 @@ navigator:
     blind_stop: 0.6
     scan_timeout: 0.3
     corner_clearance: 0.4
+    turn_horizon: 0.5
+    back_speed: 0.15
+    back_distance: 0.4
     laser_mount_x: 0.25
     input_timeout: 0.5
     map_frame: map

@@ -2,7 +2,9 @@
 
 It steers like the expert (same pursuit) but slows and stops for laser returns in the
 corridor its footprint (config/robot.yaml) sweeps ahead, and with the fraction of it that
-reads NaN, down to a standstill (no turning either) at ``blind_stop``; no usable scan
+reads NaN, down to a standstill (no turning either) at ``blind_stop``; it turns only
+where the footprint's corners clear what the laser shows (backing off a little to make room
+first); no usable scan
 (none, older than ``scan_timeout``, empty, ill-formed or in another frame) is blind.
 Refused inputs are counted and logged.
 """
@@ -24,7 +26,8 @@ from teleop_common.robot import robot as robot_geometry
 from teleop_common.ros_params import declare_parameters
 
 from .expert_planner_node import pursuit_params, PURSUIT_PARAMS
-from .planning import clear_of_points, look_ahead, pursuit, safe_speed, scan_points
+from .planning import clear_of_points, look_ahead, pursuit, safe_speed, scan_points, \
+    turn_clear
 
 NODE_NAME = 'navigator'
 
@@ -43,6 +46,12 @@ PARAMS = (
           0.05, 10.0),
     Param('corner_clearance', float, 'It steers only at path points it sees a way to that '
           'passes laser returns by this much (m): no cutting corners.', 0.0, 3.0),
+    Param('turn_horizon', float, 'A turn goes ahead only if the footprint\'s corners clear '
+          'every laser return over this many seconds of it at the commanded rate (s).',
+          0.05, 5.0),
+    Param('back_speed', float, 'Reversing speed when a turn has no room (m/s).', 0.0, 1.0),
+    Param('back_distance', float, 'It reverses at most this far to make room for a turn '
+          '(m): behind the robot is out of the laser\'s view.', 0.0, 2.0),
     Param('laser_mount_x', float, 'Laser position ahead of base_link (m).', -2.0, 2.0),
     Param('input_timeout', float, 'Seconds without /pose before it stops.', 0.05, 10.0),
     Param('map_frame', str, 'Frame of the path and poses.'),
@@ -64,6 +73,7 @@ class NavigatorNode(Node):
         self._path = []
         self._pose = None
         self._scan = None
+        self._backing_from = None
         self.dropped = Drops(self.get_logger())
         robot = robot_geometry()
         self._half_width = robot.width / 2 + p['side_margin']
@@ -104,6 +114,21 @@ class NavigatorNode(Node):
             return
         self._scan = (now_seconds(self), msg)
 
+    def _back_off(self, x, y):
+        """Reverse (up to ``back_distance`` from where the turn was first refused) to make
+        room for the corners; then stand still: behind the robot is out of the laser's view,
+        known free only as far as it came."""
+        if self._backing_from is None:
+            self._backing_from = (x, y)
+            self.get_logger().info('a turn would sweep a corner into what the laser sees: '
+                                   'backing off to make room')
+        backed = math.hypot(x - self._backing_from[0], y - self._backing_from[1])
+        if backed < self.params['back_distance']:
+            return -self.params['back_speed']
+        self.get_logger().warning('no room to turn after backing off: standing still',
+                                  throttle_duration_sec=5.0)
+        return 0.0
+
     def _on_tick(self):
         now, p = now_seconds(self), self.params
         lost = self._pose is None or not 0 <= now - self._pose[0] <= p['input_timeout']
@@ -127,8 +152,19 @@ class NavigatorNode(Node):
                                p['look_distance'], scan.range_max)
             cmd.linear.x = safe_speed(v, ahead.clearance, p['stop_distance'],
                                       p['slow_distance'], ahead.unknown, p['blind_stop'])
-            # Turning on the spot blind sweeps the corners through what it cannot see.
-            cmd.angular.z = w if ahead.unknown < p['blind_stop'] else 0.0
+            # Turning on the spot blind sweeps the corners through what it cannot see; and
+            # seeing, it turns only where the corners pass what the laser shows.
+            turn = w * p['turn_horizon']
+            if ahead.unknown < p['blind_stop'] and turn_clear(
+                    scan.ranges, scan.angle_min, scan.angle_increment, p['laser_mount_x'],
+                    self._half_width, self._front + p['side_margin'], turn):
+                cmd.angular.z = w
+                self._backing_from = None
+            elif w and ahead.unknown < p['blind_stop'] and cmd.linear.x == 0.0:
+                cmd.linear.x = self._back_off(x, y)
+            elif w:
+                self.get_logger().warning('a turn would sweep a corner into what the laser '
+                                          'cannot see: not turning', throttle_duration_sec=5.0)
         self.pub.publish(cmd)
 
 

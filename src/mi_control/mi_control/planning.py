@@ -196,6 +196,31 @@ def look_ahead(ranges, angle_min, angle_increment, mount_x, half_width, front, h
     return LookAhead(clearance, unknown)
 
 
+def turn_clear(ranges, angle_min, angle_increment, mount_x, half_width, front, turn):
+    """Whether turning on the spot by ``turn`` radians (positive: left) keeps the footprint
+    (``half_width`` either side of base_link, ``front`` ahead and behind it) off every laser
+    return: a rectangle turning sweeps its corners out to its half-diagonal, through what
+    the straight-ahead corridor does not cover. Returns already inside the footprint (at
+    the laser itself) are the corridor check's business, not a turn's."""
+    r = np.asarray(ranges, dtype=float)
+    angles = angle_min + angle_increment * np.arange(len(r))
+    hits = np.where(np.isneginf(r), 0.0, r)
+    seen = np.isfinite(hits) & (hits > 0)
+    px = mount_x + hits[seen] * np.cos(angles[seen])
+    py = hits[seen] * np.sin(angles[seen])
+    near = np.hypot(px, py) <= math.hypot(front, half_width)
+    outside = ~((np.abs(px[near]) <= front) & (np.abs(py[near]) <= half_width))
+    px, py = px[near][outside], py[near][outside]
+    if not len(px) or turn == 0:
+        return True
+    # Turning the body by +d moves a fixed point by -d in the body's frame; 2-degree steps
+    # leave at most a few millimetres between two checked poses at the corners.
+    steps = np.linspace(0.0, -turn, max(2, int(math.ceil(abs(turn) / math.radians(2))) + 1))
+    c, s = np.cos(steps)[:, None], np.sin(steps)[:, None]
+    qx, qy = c * px - s * py, s * px + c * py
+    return not bool(((np.abs(qx) <= front) & (np.abs(qy) <= half_width)).any())
+
+
 def safe_speed(linear, clearance, stop_distance, slow_distance, unknown=0.0, blind=1.0):
     """Scale a forward speed down linearly from ``slow_distance`` to 0 at ``stop_distance``,
     and with the unknown fraction ahead down to 0 when ``blind`` of it is unknown."""

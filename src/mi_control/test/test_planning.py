@@ -5,7 +5,8 @@ import numpy as np
 import pytest
 
 from teleop_common.distance_field import DistanceFields, FieldConfig, PlanningGrid
-from mi_control.planning import ExpertPlanner, look_ahead, PursuitParams, safe_speed
+from mi_control.planning import ExpertPlanner, look_ahead, PursuitParams, safe_speed, \
+    turn_clear
 from teleop_common.grid_paths import lookahead_point
 from teleop_common.map_io import OccupancyMap
 
@@ -146,3 +147,29 @@ def test_no_plan_for_a_target_without_a_field():
     assert expert.knows(18.0, 1.5) and not expert.knows(10.0, 1.5)
     assert expert.plan(2.0, 1.5, 0.0, 10.0, 1.5).path == []
     assert expert.plan(2.0, 1.5, 0.0, 18.0, 1.5).path != []
+
+
+def test_a_turn_is_refused_only_where_a_corner_would_hit_a_return():
+    def turn(ranges, angle):
+        return turn_clear(ranges, BEAMS[0], STEP, MOUNT, HALF, FRONT, angle)
+
+    free = np.full(360, np.inf)
+    assert turn(free, 1.0) and turn(free, -1.0)
+    # A box face 0.6 m ahead of base_link (10 cm off the bumper), across the way: half a
+    # radian either way sweeps a front corner (0.63 m out) into it; a few degrees do not.
+    face = np.full(360, np.inf)
+    for i, a in enumerate(BEAMS):
+        if abs(a) < 1.2:
+            face[i] = (0.6 - MOUNT) / math.cos(a)
+    assert not turn(face, 0.5) and not turn(face, -0.5)
+    assert turn(face, 0.1) and turn(face, -0.1) and turn(face, 0.0)
+    # A return 5 cm off the left side, beside the front half: turning left swings the
+    # front of that side into it, turning right swings it away.
+    side = np.full(360, np.inf)
+    point = (0.3, HALF + 0.05)                        # in base_link
+    side[beam(math.atan2(point[1], point[0] - MOUNT))] = math.hypot(point[0] - MOUNT, point[1])
+    assert not turn(side, 0.5) and turn(side, -0.5)
+    # A return beyond the half-diagonal never blocks a turn.
+    far = np.full(360, np.inf)
+    far[beam(math.pi / 4)] = 1.5
+    assert turn(far, math.pi) and turn(far, -math.pi)

@@ -122,24 +122,36 @@ class World:
         xmin, ymin, xmax, ymax = self.bounds
         width = int(math.ceil((xmax - xmin) / resolution - 1e-9))
         height = int(math.ceil((ymax - ymin) / resolution - 1e-9))
-        data = np.full((height, width), FREE, dtype=np.int8)
-        grid = OccupancyMap(data, resolution, xmin, ymin)
-        for obstacle in self.obstacles:
-            if not obstacle.mapped:
-                continue
-            bx0, by0, bx1, by1 = obstacle.bbox()
-            r0, c0 = grid.world_to_cell(bx0, by0)
-            r1, c1 = grid.world_to_cell(bx1, by1)
-            r0, c0 = max(int(r0), 0), max(int(c0), 0)
-            r1, c1 = min(int(r1) + 1, height), min(int(c1) + 1, width)
-            if r0 >= r1 or c0 >= c1:
-                continue
-            rows, cols = np.mgrid[r0:r1, c0:c1]
-            x, y = grid.cell_center(rows, cols)
-            # A cell is occupied when the obstacle covers its centre or, for obstacles
-            # thinner than a cell, when it passes within half a cell of the centre.
-            inside = obstacle.contains(x, y, 0.0)
-            if min(getattr(obstacle, 'sx', 1e9), getattr(obstacle, 'sy', 1e9)) < resolution:
-                inside |= obstacle.contains(x, y, resolution / 2)
-            data[r0:r1, c0:c1][inside] = OCCUPIED
+        grid = OccupancyMap(np.full((height, width), FREE, dtype=np.int8), resolution, xmin,
+                            ymin)
+        _stamp(grid, [o for o in self.obstacles if o.mapped])
         return grid
+
+    def as_seen(self, grid):
+        """A copy of ``grid`` (the known map) with the obstacles the map leaves out marked
+        occupied: the world as a person watching the camera knows it."""
+        seen = OccupancyMap(grid.data.copy(), grid.resolution, grid.origin_x, grid.origin_y)
+        _stamp(seen, [o for o in self.obstacles if not o.mapped])
+        return seen
+
+
+def _stamp(grid, obstacles):
+    """Mark the cells of ``grid`` that ``obstacles`` cover occupied (in place)."""
+    data, resolution = grid.data, grid.resolution
+    height, width = data.shape
+    for obstacle in obstacles:
+        bx0, by0, bx1, by1 = obstacle.bbox()
+        r0, c0 = grid.world_to_cell(bx0, by0)
+        r1, c1 = grid.world_to_cell(bx1, by1)
+        r0, c0 = max(int(r0), 0), max(int(c0), 0)
+        r1, c1 = min(int(r1) + 1, height), min(int(c1) + 1, width)
+        if r0 >= r1 or c0 >= c1:
+            continue
+        rows, cols = np.mgrid[r0:r1, c0:c1]
+        x, y = grid.cell_center(rows, cols)
+        # A cell is occupied when the obstacle covers its centre or, for obstacles thinner
+        # than a cell, when it passes within half a cell of the centre.
+        inside = obstacle.contains(x, y, 0.0)
+        if min(getattr(obstacle, 'sx', 1e9), getattr(obstacle, 'sy', 1e9)) < resolution:
+            inside |= obstacle.contains(x, y, resolution / 2)
+        data[r0:r1, c0:c1][inside] = OCCUPIED

@@ -2,8 +2,9 @@
 
 Runs the scenario's task script with a named profile (config/sim_operator.yaml), publishes
 /operator/true_goal (latched; ground truth for evaluation only) and clicks on
-/clicked_point at intent changes when the script says so. Steps at ``rate`` on simulated
-time; the node exits with code 0 ``linger`` seconds after the script is done.
+/clicked_point at intent changes when the script says so. It plans on /map plus the
+scenario's unmapped obstacles (a person sees those on the camera). Steps at ``rate`` on
+simulated time; the node exits with code 0 ``linger`` seconds after the script is done.
 """
 from dataclasses import fields
 import math
@@ -136,7 +137,9 @@ class SimOperatorNode(Node):
             return
         cfg = FieldConfig()
         try:
-            planning = PlanningGrid(msg_to_occupancy(msg), cfg)
+            # A person watching the camera sees the obstacles the map leaves out; the
+            # simulated operator plans around them too (autonomy plans on the map only).
+            planning = PlanningGrid(self.scenario.world.as_seen(msg_to_occupancy(msg)), cfg)
         except (ValueError, MapUnusable) as exc:
             self.get_logger().warning(f'ignored a /map: {exc}')
             return
