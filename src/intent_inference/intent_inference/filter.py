@@ -191,14 +191,15 @@ def select_goal(x, y, goals, radius):
 
 
 def click_terms(n, clicked, t_click, t, params):
-    """h(t) per goal for a click on goal ``clicked`` at ``t_click`` (ones outside the window).
+    """h(t) per goal for a click on goal ``clicked`` at ``t_click`` (None, all ones, outside
+    the window).
 
     The clicked goal's term falls linearly from A at the click to tB at the end of the
     window; the others share the rest, (1 - h) / (n - 1) each.
     """
-    h = np.ones(n)
     if clicked is None or not t_click <= t <= t_click + params.click_window:
-        return h
+        return None
+    h = np.ones(n)
     rate = (params.click_a - params.click_tb) / params.click_window
     term = params.click_a - rate * (t - t_click)
     if n > 1:
@@ -282,7 +283,7 @@ class GoalFilter:
         p = self.params
         periods = self._periods(t)
         clicks = click_terms(self.n, self.clicked, self.t_click, t, p)
-        if periods != 1.0:
+        if clicks is not None and periods != 1.0:
             clicks = clicks ** periods
         if held:
             prior, evidence = self.belief, np.ones(self.n)
@@ -294,7 +295,7 @@ class GoalFilter:
                 evidence = np.exp(log_lik - log_lik.max())
             else:
                 evidence = likelihood(phi, path_length, p)
-        posterior = evidence * prior * clicks
+        posterior = evidence * prior if clicks is None else evidence * prior * clicks
         total = posterior.sum()
         if not total > 0:
             # Every term underflowed: keep the prediction rather than divide by zero.

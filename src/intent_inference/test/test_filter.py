@@ -69,11 +69,11 @@ def test_click_selection_and_rejection():
 def test_click_decay_over_the_window():
     p = PROFILES['boir']
     at = {t: click_terms(3, 1, 10.0, t, p) for t in (9.99, 10.0, 15.0, 20.0, 20.01)}
-    assert at[9.99].tolist() == [1.0, 1.0, 1.0]
+    assert at[9.99] is None                          # outside the window: no click term
     assert at[10.0].tolist() == pytest.approx([0.025, 0.95, 0.025])
     assert at[15.0].tolist() == pytest.approx([0.175, 0.65, 0.175])   # halfway: (A + tB) / 2
     assert at[20.0].tolist() == pytest.approx([0.325, 0.35, 0.325])   # tB at t_c + w
-    assert at[20.01].tolist() == [1.0, 1.0, 1.0]
+    assert at[20.01] is None
 
 
 def test_second_click_restarts_the_window():

@@ -220,31 +220,33 @@ class DistanceFields:
         pl = self.planning
         row, col = pl.snapped_cell(x, y)
         h, w = pl.shape
-        unreachable = self.cfg.unreachable_length
-
-        def at(r, c):
-            if 0 <= r < h and 0 <= c < w and pl.free[r, c]:
-                value = self._values[pl.index[r, c]].astype(np.float64)
-                return np.where(value < unreachable, value, np.nan)
-            return None
-
-        centre = at(row, col)
+        # The cell and its four neighbours in one gather (this runs at every filter update):
+        # centre, left, right, below, above; ok is False for one off the grid or blocked.
+        cells = ((row, col), (row, col - 1), (row, col + 1), (row - 1, col), (row + 1, col))
+        ok = [0 <= r < h and 0 <= c < w and bool(pl.free[r, c]) for r, c in cells]
+        index = [pl.index[r, c] if good else pl.index[row, col]
+                 for (r, c), good in zip(cells, ok)]
+        values = self._values[index].astype(np.float64)
+        values[values >= self.cfg.unreachable_length] = np.nan
+        centre = values[0]
         slopes = []
-        for (r0, c0), (r1, c1) in (((row, col - 1), (row, col + 1)),
-                                   ((row - 1, col), (row + 1, col))):
-            low, high = at(r0, c0), at(r1, c1)
-            if low is not None and high is not None:
-                slopes.append((high - low) / (2 * pl.resolution))
-            elif high is not None:
-                slopes.append((high - centre) / pl.resolution)
-            elif low is not None:
-                slopes.append((centre - low) / pl.resolution)
+        for low, high in ((1, 2), (3, 4)):
+            if ok[low] and ok[high]:
+                slopes.append((values[high] - values[low]) / (2 * pl.resolution))
+            elif ok[high]:
+                slopes.append((values[high] - centre) / pl.resolution)
+            elif ok[low]:
+                slopes.append((centre - values[low]) / pl.resolution)
             else:
                 slopes.append(np.zeros(self.n))
         gx, gy = slopes
-        straight = np.arctan2(self.goals[:, 1] - y, self.goals[:, 0] - x)
-        usable = np.isfinite(gx) & np.isfinite(gy) & (np.hypot(gx, gy) > 0.5)
-        return np.where(usable, np.arctan2(-gy, -gx), straight)
+        out = np.arctan2(-gy, -gx)
+        # A NaN slope (unreachable) compares False too.
+        straight = ~(gx * gx + gy * gy > 0.25)
+        if straight.any():
+            out[straight] = np.arctan2(self.goals[straight, 1] - y,
+                                       self.goals[straight, 0] - x)
+        return out
 
     def field(self, i):
         """Goal i's field as a 2-D array over the planning grid (inf where blocked)."""
