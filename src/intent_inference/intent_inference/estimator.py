@@ -231,7 +231,7 @@ class IntentEstimator:
 
     def pose(self, x, y, yaw, t):
         """A pose stamped ``t``; returns an :class:`Update` when one falls due, else None."""
-        if not all(math.isfinite(v) for v in (x, y, yaw, t)):
+        if not all(map(math.isfinite, (x, y, yaw, t))):
             self.reject('pose_non_finite')
             return None
         if self._last_t is not None and t < self._last_t:

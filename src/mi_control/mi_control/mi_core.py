@@ -288,7 +288,7 @@ class MISampler:
         self.clock_jumps = 0
 
     def _add(self, what, t, value, *numbers):
-        if all(math.isfinite(v) for v in (t, *numbers)):
+        if all(map(math.isfinite, (t, *numbers))):
             self._in[what].add(t, value)
         else:
             self.dropped[what] += 1
@@ -331,7 +331,7 @@ class MISampler:
     def odom(self, stamp, speed):
         """An odometry message; returns a :class:`Sample` when one falls due and is judged,
         else None (``status`` tells the task's state)."""
-        if not all(math.isfinite(v) for v in (stamp, speed)):
+        if not all(map(math.isfinite, (stamp, speed))):
             self.dropped['odom'] += 1
             return None
         if self._last is not None and stamp < self._last - self.JUMP_BACK:

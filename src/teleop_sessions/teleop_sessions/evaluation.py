@@ -170,20 +170,23 @@ def in_time_order(events, click_latency):
     live filter receives a click in time (a bag records messages in the recorder's arrival
     order, which can put a click after that pose). Clicks whose stamps the filter clamps
     (0, another clock) stay where they arrived."""
+    clicks = [k for k, e in enumerate(events) if e[0] == 'click']
+    if not clicks:
+        return list(events)
     where = np.array([k for k, e in enumerate(events) if e[0] == 'pose'], dtype=int)
     stamps = np.array([events[k][2][0][0] for k in where])
-    keyed = []
-    for k, event in enumerate(events):
-        key = k
-        if event[0] == 'click' and len(where):
-            stamp = event[2][2]
-            before = int(np.searchsorted(where, k)) - 1
-            if stamp > 0 and before >= 0 and abs(stamp - stamps[before]) <= CLICK_MAX_SKEW:
-                first = int(np.searchsorted(stamps, stamp + click_latency, side='right'))
-                if first < len(where) and where[first] < k:
-                    key = where[first] - 0.5
-        keyed.append((key, event))
-    return [e for _, e in sorted(keyed, key=lambda item: item[0])]
+    moved = {}
+    for k in clicks:
+        stamp = events[k][2][2]
+        before = int(np.searchsorted(where, k)) - 1
+        if stamp > 0 and before >= 0 and abs(stamp - stamps[before]) <= CLICK_MAX_SKEW:
+            first = int(np.searchsorted(stamps, stamp + click_latency, side='right'))
+            if first < len(where) and where[first] < k:
+                moved[k] = where[first] - 0.5
+    if not moved:
+        return list(events)
+    order = sorted(range(len(events)), key=lambda k: moved.get(k, k))
+    return [events[k] for k in order]
 
 
 def _paths(session, xy, path_model, robot_radius, l_norm_auto, l_norm, cache=None):

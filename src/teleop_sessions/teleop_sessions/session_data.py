@@ -3,14 +3,19 @@
 :func:`load_session` returns plain timelines (seconds, numpy arrays) of what the
 evaluation needs; a bag left by a killed recorder is repaired first. Records are read with
 the ``mcap`` library (ten times faster here than rosbags' reader) and decoded with
-rosbags' CDR typestore: nothing of the writer's code is used to read. No rclpy here.
+rosbags' CDR typestore (except the two fields read of each /odom and /expert/path, below):
+nothing of the writer's code is used to read. No rclpy here.
 """
 from dataclasses import dataclass, field
 import math
 import os
+import struct
 
 import numpy as np
 from mcap.reader import make_reader
+from mcap.data_stream import ReadDataStream
+from mcap.records import Chunk
+from mcap.stream_reader import get_chunk_data_stream
 from rosbags.typesys import get_typestore, Stores
 import yaml
 
@@ -28,12 +33,68 @@ _TYPESTORE = get_typestore(Stores.ROS2_JAZZY)
 _LOADER = getattr(yaml, 'CSafeLoader', yaml.SafeLoader)
 
 
+# rosbags deserialises a whole message into Python objects: for the messages the
+# evaluator reads at length (/pose and /odom at 50 Hz, commands, /expert/path with every
+# pose) that is most of a session's load time, and the evaluator wants a few numbers of
+# each. These read just those from the CDR bytes (little-endian, offsets aligned from the
+# byte after the 4-byte encapsulation header); test_session_data checks them against
+# rosbags.
+_ALIGN_BASE = 4
+
+
+def _string_end(raw, pos):
+    """Offset after the CDR string at ``pos`` (4-aligned uint32 length, then the bytes)."""
+    pos = _aligned(pos, 4)
+    return pos + 4 + struct.unpack_from('<I', raw, pos)[0]
+
+
+def _aligned(pos, size):
+    return pos + (-(pos - _ALIGN_BASE) % size)
+
+
+def odom_stamp_speed(raw):
+    """(header stamp in s, twist.twist.linear.x) of a CDR nav_msgs/Odometry."""
+    sec, nanosec = struct.unpack_from('<iI', raw, _ALIGN_BASE)
+    pos = _string_end(raw, _string_end(raw, _ALIGN_BASE + 8))   # frame_id, child_frame_id
+    pos = _aligned(pos, 8) + 7 * 8 + 36 * 8                      # pose, its covariance
+    return sec + nanosec * 1e-9, struct.unpack_from('<d', raw, pos)[0]
+
+
+def pose_stamped(raw):
+    """((stamp in s, x, y, yaw), frame_id) of a CDR geometry_msgs/PoseStamped."""
+    sec, nanosec = struct.unpack_from('<iI', raw, _ALIGN_BASE)
+    start = _aligned(_ALIGN_BASE + 8, 4) + 4
+    pos = _string_end(raw, _ALIGN_BASE + 8)
+    frame = raw[start:pos - 1].decode()                         # without the NUL
+    x, y, _, qx, qy, qz, qw = struct.unpack_from('<7d', raw, _aligned(pos, 8))
+    yaw = math.atan2(2.0 * (qw * qz + qx * qy), 1.0 - 2.0 * (qy * qy + qz * qz))
+    return (sec + nanosec * 1e-9, x, y, yaw), frame
+
+
+def twist_linear_x(raw):
+    """linear.x of a CDR geometry_msgs/Twist."""
+    return struct.unpack_from('<d', raw, _ALIGN_BASE)[0]
+
+
+def path_end(raw):
+    """(x, y) of the last pose of a CDR nav_msgs/Path, None for an empty path."""
+    pos = _aligned(_string_end(raw, _ALIGN_BASE + 8), 4)
+    count = struct.unpack_from('<I', raw, pos)[0]
+    pos += 4
+    end = None
+    unpack = struct.unpack_from
+    for _ in range(count):
+        # Each pose: 4-aligned stamp (8 bytes) and frame_id length, then 8-aligned doubles
+        # (aligned from byte 4, as _aligned; for 4 that is the same as from 0).
+        pos += -pos % 4 + 8
+        pos += 4 + unpack('<I', raw, pos)[0]
+        end = pos + (-(pos - _ALIGN_BASE) % 8)
+        pos = end + 7 * 8
+    return None if end is None else unpack('<2d', raw, end)
+
+
 def _seconds(stamp):
     return stamp.sec + stamp.nanosec * 1e-9
-
-
-def _yaw(q):
-    return math.atan2(2.0 * (q.w * q.z + q.x * q.y), 1.0 - 2.0 * (q.y * q.y + q.z * q.z))
 
 
 @dataclass
@@ -69,14 +130,52 @@ class Session:
 
 
 def _messages(path, listed):
-    """(topic, type, log time ns, raw) of the needed topics, split file by split file."""
+    """(topic, type, log time ns, raw) of the needed topics, split file by split file, in
+    the order the recorder wrote them (arrival order: no re-sorting needed, or wanted)."""
     for name in listed:
         with open(os.path.join(path, name), 'rb') as handle:
-            reader = make_reader(handle)
-            # The recorder writes in arrival order: no re-sorting needed (or wanted).
-            for schema, channel, message in reader.iter_messages(topics=list(NEEDED),
-                                                                 log_time_order=False):
-                yield channel.topic, schema.name, message.log_time, message.data
+            summary = make_reader(handle).get_summary()
+            if summary is None or not summary.chunk_indexes:
+                handle.seek(0)
+                yield from _messages_generic(handle)
+                continue
+            wanted = {cid: (ch.topic, summary.schemas[ch.schema_id].name)
+                      for cid, ch in summary.channels.items() if ch.topic in NEEDED}
+            # Chunk by chunk from the summary's index, in file order, skipping the message
+            # index records between them (as long to parse as the messages).
+            for index in sorted(summary.chunk_indexes, key=lambda c: c.chunk_start_offset):
+                handle.seek(index.chunk_start_offset + 9)      # opcode and record length
+                chunk = Chunk.read(ReadDataStream(handle))
+                stream, size = get_chunk_data_stream(chunk)
+                yield from _chunk_messages(stream.read(size), wanted)
+
+
+def _messages_generic(handle):
+    """The same through mcap's message iterator, for a file without a summary section."""
+    for schema, channel, message in make_reader(handle).iter_messages(
+            topics=list(NEEDED), log_time_order=False):
+        yield channel.topic, schema.name, message.log_time, message.data
+
+
+_MESSAGE = 0x05
+
+
+def _chunk_messages(data, wanted):
+    """The Message records of ``wanted`` channels in a decompressed chunk. mcap's reader
+    builds an object for every record of every topic; a session's bag is mostly topics
+    the evaluation does not read (/clock, /scan, the camera), so this walks the records
+    by their length prefix and unpacks only the wanted ones (MCAP spec: opcode, uint64
+    length; a Message is channel id, sequence, log time, publish time, data)."""
+    pos, end = 0, len(data)
+    while pos < end:
+        opcode, length = struct.unpack_from('<BQ', data, pos)
+        body = pos + 9
+        if opcode == _MESSAGE:
+            channel = struct.unpack_from('<H', data, body)[0]
+            if channel in wanted:
+                log_time = struct.unpack_from('<Q', data, body + 6)[0]
+                yield (*wanted[channel], log_time, data[body + 22:body + length])
+        pos = body + length
 
 
 def _series(rows):
@@ -109,15 +208,30 @@ def load_session(path):
     for topic, msgtype, log_ns, raw in _messages(path, listed):
         t = log_ns * 1e-9
         times.append(t)
-        msg = _TYPESTORE.deserialize_cdr(raw, msgtype)
         if topic == '/pose':
-            p = msg.pose
-            row = (_seconds(msg.header.stamp), p.position.x, p.position.y,
-                   _yaw(p.orientation))
+            row, frame = pose_stamped(raw)
             poses.append(row)
-            s.events.append(('pose', t, (row, msg.header.frame_id)))
+            s.events.append(('pose', t, (row, frame)))
             s.mi_inputs.append(('pose', t, row[:3]))
-        elif topic in ('/clicked_point', '/goal_pose'):
+            continue
+        if topic == '/expert/cmd_vel':
+            speed = twist_linear_x(raw)
+            expert.append((t, speed))
+            s.mi_inputs.append(('expert', t, speed))
+            continue
+        if topic == '/teleop/cmd_vel':
+            teleop.append((t, twist_linear_x(raw)))
+            continue
+        if topic == '/odom':
+            row = odom_stamp_speed(raw)
+            odom.append(row)
+            s.mi_inputs.append(('odom', t, row))
+            continue
+        if topic == '/expert/path':
+            s.mi_inputs.append(('path', t, path_end(raw)))
+            continue
+        msg = _TYPESTORE.deserialize_cdr(raw, msgtype)
+        if topic in ('/clicked_point', '/goal_pose'):
             point = msg.point if topic == '/clicked_point' else msg.pose.position
             s.events.append(('click', t, (point.x, point.y, _seconds(msg.header.stamp),
                                           msg.header.frame_id)))
@@ -143,18 +257,6 @@ def load_session(path):
                 s.loa_changes.append(t)
         elif topic in mi:
             mi[topic].append((t, msg.data))
-        elif topic == '/expert/cmd_vel':
-            expert.append((t, msg.linear.x))
-            s.mi_inputs.append(('expert', t, msg.linear.x))
-        elif topic == '/expert/path':
-            end = msg.poses[-1].pose.position if len(msg.poses) else None
-            s.mi_inputs.append(('path', t, (end.x, end.y) if end is not None else None))
-        elif topic == '/teleop/cmd_vel':
-            teleop.append((t, msg.linear.x))
-        elif topic == '/odom':
-            odom.append((_seconds(msg.header.stamp), msg.twist.twist.linear.x))
-            s.mi_inputs.append(('odom', t, (_seconds(msg.header.stamp),
-                                            msg.twist.twist.linear.x)))
         elif topic == '/sim/collisions':
             count = int(msg.data)
             s.collision_times += [t] * max(0, count - s.collisions)

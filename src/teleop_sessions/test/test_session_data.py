@@ -1,0 +1,84 @@
+"""The session reader's direct CDR field reads agree with rosbags' full deserialisation."""
+import math
+
+import numpy as np
+from rosbags.typesys import get_typestore, Stores
+
+from teleop_sessions.session_data import odom_stamp_speed, path_end, pose_stamped, \
+    twist_linear_x
+
+TS = get_typestore(Stores.ROS2_JAZZY)
+Header = TS.types['std_msgs/msg/Header']
+Time = TS.types['builtin_interfaces/msg/Time']
+Point = TS.types['geometry_msgs/msg/Point']
+Quaternion = TS.types['geometry_msgs/msg/Quaternion']
+Pose = TS.types['geometry_msgs/msg/Pose']
+Vector3 = TS.types['geometry_msgs/msg/Vector3']
+Twist = TS.types['geometry_msgs/msg/Twist']
+
+
+def header(rng, k):
+    # Frame ids of every length modulo 8 move the later fields across alignments.
+    return Header(stamp=Time(sec=int(rng.integers(0, 10 ** 6)),
+                             nanosec=int(rng.integers(0, 10 ** 9))), frame_id='f' * k)
+
+
+def pose(rng):
+    return Pose(position=Point(x=rng.normal(), y=rng.normal(), z=0.0),
+                orientation=Quaternion(x=0.0, y=0.0, z=rng.normal(), w=1.0))
+
+
+def test_odometry_stamp_and_speed_match_rosbags():
+    rng = np.random.default_rng(1)
+    Odometry = TS.types['nav_msgs/msg/Odometry']
+    for k in range(17):
+        msg = Odometry(
+            header=header(rng, k), child_frame_id='c' * (k * 3 % 11),
+            pose=TS.types['geometry_msgs/msg/PoseWithCovariance'](
+                pose=pose(rng), covariance=rng.normal(size=36)),
+            twist=TS.types['geometry_msgs/msg/TwistWithCovariance'](
+                twist=Twist(linear=Vector3(x=rng.normal(), y=0.0, z=0.0),
+                            angular=Vector3(x=0.0, y=0.0, z=rng.normal())),
+                covariance=rng.normal(size=36)))
+        raw = bytes(TS.serialize_cdr(msg, 'nav_msgs/msg/Odometry'))
+        back = TS.deserialize_cdr(raw, 'nav_msgs/msg/Odometry')
+        stamp, speed = odom_stamp_speed(raw)
+        assert stamp == back.header.stamp.sec + back.header.stamp.nanosec * 1e-9
+        assert speed == back.twist.twist.linear.x == msg.twist.twist.linear.x
+
+
+def test_the_last_pose_of_a_path_matches_rosbags():
+    rng = np.random.default_rng(2)
+    Path = TS.types['nav_msgs/msg/Path']
+    PoseStamped = TS.types['geometry_msgs/msg/PoseStamped']
+    for k in range(12):
+        poses = [PoseStamped(header=header(rng, (k + j) % 9), pose=pose(rng))
+                 for j in range(k)]
+        raw = bytes(TS.serialize_cdr(Path(header=header(rng, k), poses=poses),
+                                     'nav_msgs/msg/Path'))
+        end = path_end(raw)
+        if not poses:
+            assert end is None
+            continue
+        last = TS.deserialize_cdr(raw, 'nav_msgs/msg/Path').poses[-1].pose.position
+        assert end == (last.x, last.y) == (poses[-1].pose.position.x,
+                                           poses[-1].pose.position.y)
+
+
+def test_pose_and_twist_match_rosbags():
+    rng = np.random.default_rng(3)
+    PoseStamped = TS.types['geometry_msgs/msg/PoseStamped']
+    for k in range(17):
+        msg = PoseStamped(header=header(rng, k), pose=pose(rng))
+        raw = bytes(TS.serialize_cdr(msg, 'geometry_msgs/msg/PoseStamped'))
+        (stamp, x, y, yaw), frame = pose_stamped(raw)
+        q = msg.pose.orientation
+        assert frame == 'f' * k
+        assert stamp == msg.header.stamp.sec + msg.header.stamp.nanosec * 1e-9
+        assert (x, y) == (msg.pose.position.x, msg.pose.position.y)
+        assert yaw == math.atan2(2.0 * (q.w * q.z + q.x * q.y),
+                                 1.0 - 2.0 * (q.y * q.y + q.z * q.z))
+        twist = Twist(linear=Vector3(x=rng.normal(), y=1.0, z=2.0),
+                      angular=Vector3(x=3.0, y=4.0, z=rng.normal()))
+        assert twist_linear_x(bytes(TS.serialize_cdr(twist, 'geometry_msgs/msg/Twist'))) == \
+            twist.linear.x
