@@ -33,6 +33,12 @@ def test_rasterised_map_matches_obstacles():
     # An obstacle marked unmapped is in the world but not in the known map.
     assert world.blocked(-1.0, -1.0) and not grid.is_occupied(-1.0, -1.0)
     assert grid.data[grid.world_to_cell(1.5, 1.5)] == FREE
+    # As a person on the camera sees it: the unmapped box too, the known map untouched.
+    seen = world.as_seen(grid)
+    assert seen.is_occupied(-1.0, -1.0) and seen.is_occupied(0.5, 0.0)
+    assert (seen.data == OCCUPIED).sum() - (grid.data == OCCUPIED).sum() == \
+        pytest.approx(0.4 ** 2 / 0.05 ** 2, rel=0.2)
+    assert not grid.is_occupied(-1.0, -1.0)
 
 
 def test_thin_wall_still_rasterised():
