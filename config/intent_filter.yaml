@@ -14,6 +14,7 @@ intent_filter:
     l_norm: -1.0
     delta: -1.0
     angle_speed: -1.0
+    transition_speed: -1.0
     beta: -1.0
     near_radius: -1.0
     near_weight: -1.0

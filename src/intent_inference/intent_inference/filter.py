@@ -34,7 +34,10 @@ class FilterParams:
     proximity and click terms and the transition are rates: an update ``dt`` seconds after
     the last weighs ``dt / evidence_period`` periods, so the belief does not depend on the
     update rate (the progress term needs no such scaling: it sums to ``beta * (L(start) -
-    L(now))`` at any rate). 0 weighs every update as one period, as the original.
+    L(now))`` at any rate). 0 weighs every update as one period, as the original. The
+    transition is weighed by ``min(1, speed / transition_speed)`` when that is > 0: an
+    operator who stands still (distracted, talking) is taken not to change goal meanwhile;
+    a change shows when they drive again.
     """
 
     w_phi: float = 0.6
@@ -44,6 +47,7 @@ class FilterParams:
     likelihood: str = 'product'
     angle_model: str = 'straight'
     angle_speed: float = 0.0
+    transition_speed: float = 0.0
     beta: float = 0.0
     near_radius: float = 0.0
     near_weight: float = 0.0
@@ -76,8 +80,8 @@ class FilterParams:
         for name in positive:
             if getattr(self, name) <= 0:
                 raise ValueError(f'{name} must be positive, got {getattr(self, name)}')
-        for name in ('w_l', 'angle_speed', 'beta', 'near_radius', 'near_weight',
-                     'evidence_period'):
+        for name in ('w_l', 'angle_speed', 'transition_speed', 'beta', 'near_radius',
+                     'near_weight', 'evidence_period'):
             if getattr(self, name) < 0:
                 raise ValueError(f'{name} must be >= 0, got {getattr(self, name)}')
         if not 0 <= self.delta < 1:
@@ -105,10 +109,12 @@ PROFILES = {
     # the path rather than through walls, heading evidence only while moving, a longer
     # memory (Delta), rates per 0.25 s (the original's update period) so that 4 Hz and
     # 20 Hz agree, and a click that sets aside what was inferred before it. Chosen on
-    # the seeds 1-2 trials (reproduce.py's grid search).
+    # the seeds 1-2 trials (reproduce.py's grid search). No change of goal while the
+    # operator stands still (transition_speed): neutral on those trials (79.2 % against
+    # 79.1 % without), and it keeps a distracted operator's goal for the MI (m1).
     'progress': FilterParams(w_phi=0.6, w_l=0.0, angle_model='path', angle_speed=0.2,
-                             beta=10.0, delta=0.02, evidence_period=0.25,
-                             click_restarts=True),
+                             transition_speed=0.1, beta=10.0, delta=0.02,
+                             evidence_period=0.25, click_restarts=True),
 }
 
 
@@ -140,9 +146,7 @@ def log_likelihood(phi, path_length, previous, periods, params, speed=None):
     progress term is ``beta * (previous - path_length)`` (none without a previous reading).
     """
     length = np.asarray(path_length, dtype=float)
-    heading = periods
-    if params.angle_speed > 0:
-        heading *= min(1.0, speed / params.angle_speed) if speed is not None else 0.0
+    heading = periods * _moving(speed, params.angle_speed)
     out = -heading / params.w_phi * np.asarray(phi, dtype=float) / np.pi
     if params.w_l > 0:
         out -= periods / params.w_l * length / params.l_norm
@@ -151,6 +155,14 @@ def log_likelihood(phi, path_length, previous, periods, params, speed=None):
     if params.near_radius > 0 and params.near_weight > 0:
         out += periods * params.near_weight * np.maximum(0.0, 1.0 - length / params.near_radius)
     return out
+
+
+def _moving(speed, full):
+    """How much of an evidence period a motion at ``speed`` counts for: all of it from
+    ``full`` m/s on (or always, ``full`` 0), in proportion below, none without a speed."""
+    if full <= 0:
+        return 1.0
+    return min(1.0, speed / full) if speed is not None else 0.0
 
 
 def transition_matrix(n, delta):
@@ -288,7 +300,8 @@ class GoalFilter:
         if held:
             prior, evidence = self.belief, np.ones(self.n)
         else:
-            prior = predict(self.belief, p.delta, periods)
+            moving = _moving(speed, p.transition_speed)
+            prior = predict(self.belief, p.delta, periods * moving)
             if p.likelihood == 'product':
                 previous = None if reversing else self._last_lengths
                 log_lik = log_likelihood(phi, path_length, previous, periods, p, speed)

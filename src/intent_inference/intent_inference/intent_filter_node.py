@@ -39,9 +39,9 @@ from .goals import GoalSet, GoalSetError, load_goals
 NODE_NAME = 'intent_filter'
 POSE_QUEUE = 1000
 FROM_PROFILE = -1.0
-_OVERRIDES = ('w_phi', 'w_l', 'l_norm', 'delta', 'angle_speed', 'beta', 'near_radius',
-              'near_weight', 'evidence_period', 'click_radius', 'click_window', 'click_a',
-              'click_tb', 'floor')
+_OVERRIDES = ('w_phi', 'w_l', 'l_norm', 'delta', 'angle_speed', 'transition_speed', 'beta',
+              'near_radius', 'near_weight', 'evidence_period', 'click_radius', 'click_window',
+              'click_a', 'click_tb', 'floor')
 _PROFILE_NOTE = ' -1 takes the profile\'s value.'
 
 PARAMS = (
@@ -66,6 +66,9 @@ PARAMS = (
     Param('angle_speed', float, 'The angle term weighs fully from this speed (m/s) and less '
           'below it: a robot standing still (an operator looking around) says little; 0 '
           'weighs it always (the original).' + _PROFILE_NOTE, -1.0, 10.0),
+    Param('transition_speed', float, 'The transition (Delta) acts fully from this speed '
+          '(m/s) and less below it: an operator standing still is taken not to change goal; '
+          '0 applies it always (the original).' + _PROFILE_NOTE, -1.0, 10.0),
     Param('beta', float, 'Progress evidence per metre of path-length progress (1/m; '
           '0 leaves the progress term out).' + _PROFILE_NOTE, -1.0, 100.0),
     Param('near_radius', float, 'Proximity evidence acts within this path length of a goal '

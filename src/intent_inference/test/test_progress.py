@@ -103,6 +103,27 @@ def test_standing_still_changes_nothing():
     assert not np.allclose(moving[0], moving[1])
 
 
+def test_an_operator_who_stops_keeps_their_goal():
+    grid = occupancy(12.0, 10.0)
+    goals = GoalSet(('A', 'B'), np.array([(10.0, 2.0), (10.0, 8.0)]))
+    kept = {}
+    for transition_speed in (PROFILES['progress'].transition_speed, 0.0):
+        est, _ = running(goals, grid, transition_speed=transition_speed)
+        k = 0
+        for k in range(60):                               # 3 s toward A
+            est.pose(2.0 + 0.02 * k, 5.0 - 0.02 * k, -0.245, 0.05 * k)
+        driving = est.last_update.belief[0]
+        for j in range(1, 401):                           # then 20 s standing still
+            est.pose(2.0 + 0.02 * k, 5.0 - 0.02 * k, -0.245, 0.05 * (k + j))
+        kept[transition_speed] = (driving, est.last_update.belief[0])
+    assert PROFILES['progress'].transition_speed > 0
+    driving, after = kept[PROFILES['progress'].transition_speed]
+    assert driving > 0.9 and after == pytest.approx(driving, abs=0.01)
+    # Without it the Markov transition drifts the belief toward uniform meanwhile.
+    driving, after = kept[0.0]
+    assert after < driving - 0.2
+
+
 def test_a_detour_round_a_wall_keeps_the_goal_ahead_of_the_goal_it_passes():
     # A wall from the south edge to y = 7 at x = 5; G is behind it, P on this side beside
     # the way up to the wall's end. The operator drives G's shortest path.
