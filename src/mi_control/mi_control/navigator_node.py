@@ -154,17 +154,19 @@ class NavigatorNode(Node):
                                       p['slow_distance'], ahead.unknown, p['blind_stop'])
             # Turning on the spot blind sweeps the corners through what it cannot see; and
             # seeing, it turns only where the corners pass what the laser shows.
-            turn = w * p['turn_horizon']
-            if ahead.unknown < p['blind_stop'] and turn_clear(
-                    scan.ranges, scan.angle_min, scan.angle_increment, p['laser_mount_x'],
-                    self._half_width, self._front + p['side_margin'], turn):
+            seeing = ahead.unknown < p['blind_stop']
+            if seeing and turn_clear(scan.ranges, scan.angle_min, scan.angle_increment,
+                                     p['laser_mount_x'], self._half_width,
+                                     self._front + p['side_margin'], w * p['turn_horizon']):
                 cmd.angular.z = w
                 self._backing_from = None
-            elif w and ahead.unknown < p['blind_stop'] and cmd.linear.x == 0.0:
+            elif w and seeing and cmd.linear.x == 0.0:
                 cmd.linear.x = self._back_off(x, y)
             elif w:
-                self.get_logger().warning('a turn would sweep a corner into what the laser '
-                                          'cannot see: not turning', throttle_duration_sec=5.0)
+                self.get_logger().warning('not turning: ' + (
+                    'a corner would sweep into what the laser sees' if seeing else
+                    'the laser cannot see where the corners would sweep'),
+                    throttle_duration_sec=5.0)
         self.pub.publish(cmd)
 
 

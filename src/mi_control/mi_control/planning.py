@@ -150,6 +150,16 @@ def scan_points(ranges, angle_min, angle_increment, mount_x, x, y, yaw):
     return np.column_stack([x + c * px - s * py, y + s * px + c * py])
 
 
+def body_points(ranges, angle_min, angle_increment, mount_x):
+    """The laser returns as points (px, py) in base_link: -inf (closer than the sensor's
+    minimum) at the laser itself, no return (+inf) and NaN left out."""
+    r = np.asarray(ranges, dtype=float)
+    angles = angle_min + angle_increment * np.arange(len(r))
+    hits = np.where(np.isneginf(r), 0.0, r)
+    seen = np.isfinite(hits)
+    return mount_x + hits[seen] * np.cos(angles[seen]), hits[seen] * np.sin(angles[seen])
+
+
 @dataclass(frozen=True)
 class LookAhead:
     """What the laser says about the corridor the footprint sweeps driving straight on.
@@ -183,10 +193,7 @@ def look_ahead(ranges, angle_min, angle_increment, mount_x, half_width, front, h
     px, py = mount_x + np.outer(c, d), np.outer(s, d)
     aimed = ((px >= front) & (px <= front + horizon) & (np.abs(py) <= half_width)).any(axis=1)
     unknown = float(np.isnan(r[aimed]).mean()) if aimed.any() else 0.0
-    hits = np.where(np.isneginf(r), 0.0, r)
-    seen = np.isfinite(hits)
-    px = mount_x + hits[seen] * c[seen]
-    py = hits[seen] * s[seen]
+    px, py = body_points(r, angle_min, angle_increment, mount_x)
     inside = np.abs(py) <= half_width
     body = inside & (px <= front) & (px >= -front)
     if body.any():
@@ -202,12 +209,7 @@ def turn_clear(ranges, angle_min, angle_increment, mount_x, half_width, front, t
     return: a rectangle turning sweeps its corners out to its half-diagonal, through what
     the straight-ahead corridor does not cover. Returns already inside the footprint (at
     the laser itself) are the corridor check's business, not a turn's."""
-    r = np.asarray(ranges, dtype=float)
-    angles = angle_min + angle_increment * np.arange(len(r))
-    hits = np.where(np.isneginf(r), 0.0, r)
-    seen = np.isfinite(hits) & (hits > 0)
-    px = mount_x + hits[seen] * np.cos(angles[seen])
-    py = hits[seen] * np.sin(angles[seen])
+    px, py = body_points(ranges, angle_min, angle_increment, mount_x)
     near = np.hypot(px, py) <= math.hypot(front, half_width)
     outside = ~((np.abs(px[near]) <= front) & (np.abs(py[near]) <= half_width))
     px, py = px[near][outside], py[near][outside]

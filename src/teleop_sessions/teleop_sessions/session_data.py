@@ -3,8 +3,8 @@
 :func:`load_session` returns plain timelines (seconds, numpy arrays) of what the
 evaluation needs; a bag left by a killed recorder is repaired first. Records are read with
 the ``mcap`` library (ten times faster here than rosbags' reader) and decoded with
-rosbags' CDR typestore (except the two fields read of each /odom and /expert/path, below):
-nothing of the writer's code is used to read. No rclpy here.
+rosbags' CDR typestore (except the few fields read of /pose, /odom, the commands and
+/expert/path, below): nothing of the writer's code is used to read. No rclpy here.
 """
 from dataclasses import dataclass, field
 import math
@@ -85,7 +85,8 @@ def path_end(raw):
     unpack = struct.unpack_from
     for _ in range(count):
         # Each pose: 4-aligned stamp (8 bytes) and frame_id length, then 8-aligned doubles
-        # (aligned from byte 4, as _aligned; for 4 that is the same as from 0).
+        # (aligned from byte 4, as _aligned; for 4 that is the same as from 0). Inlined:
+        # this runs for every pose of every path.
         pos += -pos % 4 + 8
         pos += 4 + unpack('<I', raw, pos)[0]
         end = pos + (-(pos - _ALIGN_BASE) % 8)
