@@ -74,14 +74,18 @@ class Probe:
     def publisher(self, topic, msg_type, qos=RELIABLE):
         return self.node.create_publisher(msg_type, topic, qos)
 
-    def wait_for(self, predicate, timeout, what='condition'):
-        """Block until ``predicate()`` is true; fail the test after ``timeout`` seconds."""
+    def wait_for(self, predicate, timeout, what='condition', logs=()):
+        """Block until ``predicate()`` is true; fail the test after ``timeout`` seconds,
+        with the end of the output of the node processes in ``logs``."""
         deadline = time.monotonic() + timeout
         with self._cond:
             while not predicate():
                 remaining = deadline - time.monotonic()
                 if remaining <= 0:
-                    raise AssertionError(f'timed out after {timeout} s waiting for {what}')
+                    tails = ''.join(f'\n--- {p.name} (exit {p.proc.poll()}):\n'
+                                    f'{p.output()[-3000:]}' for p in logs)
+                    raise AssertionError(f'timed out after {timeout} s waiting for {what}'
+                                         + tails)
                 self._cond.wait(min(remaining, 0.1))
 
     def wait_matched(self, publisher, timeout=10.0):

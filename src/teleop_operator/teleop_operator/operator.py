@@ -111,6 +111,7 @@ class SimOperator:
         self._look = None
         self._look_until = -math.inf
         self._watch = []
+        self._watched = False
         self._reclaimed_at = -math.inf
         self._pushing = []
         self._backing_until = -math.inf
@@ -250,9 +251,15 @@ class SimOperator:
         if loa == AUTONOMY:
             self._last = (0.0, 0.0)
             self._look = None
+            self._watched = True
             return Action(0.0, 0.0, goal, click, status='watching',
                           loa_request=self._watching(t, x, y))
         self._watch = []
+        if self._watched:
+            # Autonomy has moved the robot: a person picks a way on from where it is now,
+            # not back to a point of the way they had in mind before.
+            self._watched = False
+            self._leg.waypoints = self._route(x, y, goal)
         if t < self._react_until:
             # Still going the old way while deciding: a person does not turn at once.
             return Action(*self._last, goal, click, status='reacting')

@@ -134,6 +134,31 @@ def test_watches_autonomy_and_takes_control_back_when_it_goes_elsewhere(s1b):
     assert all(b - a > 6.0 for a, b in zip(requests, requests[1:]))
 
 
+def test_after_autonomy_it_drives_on_from_where_the_robot_is():
+    scenario, planning = world('s1a')
+    gx, gy = scenario.goals[1][1:]                        # B, straight ahead
+    backs = []
+    for seed in range(1, 6):
+        op = SimOperator(scenario, planning, profile('distracted'), seed)
+        op.step(0.0, *scenario.start)                     # plans its own way, via points
+        # Autonomy takes the robot most of the way there; then the operator has it back.
+        x, y, yaw = gx + 0.5, gy - 1.5, math.pi / 2
+        op.step(1.0, x, y, yaw, AUTONOMY)
+        handed = math.hypot(gx - x, gy - y)
+        farthest, t = handed, 1.0
+        while t < 30.0:
+            a = op.step(t, x, y, yaw)
+            if a.done:
+                break
+            x += a.linear * math.cos(yaw) * 0.05
+            y += a.linear * math.sin(yaw) * 0.05
+            yaw += a.angular * 0.05
+            farthest, t = max(farthest, math.hypot(gx - x, gy - y)), t + 0.05
+        backs.append(farthest - handed)
+    # Not back to the via points it had in mind at the start, 2-3 m behind.
+    assert max(backs) < 0.3, backs
+
+
 def test_bad_profile_refused():
     with pytest.raises(ValueError, match='speed'):
         OperatorProfile(speed=0.0)
