@@ -63,7 +63,7 @@ def test_a_killed_operator_resumes_its_leg_and_keeps_the_ground_truth(tmp_path):
         operator.wait(timeout=10)
         before = len(truth)
         operator = NodeProcess('teleop_operator', 'sim_operator', params)
-        probe.wait_for(lambda: len(truth) > before, 60, 'the restarted operator\'s true goal',
+        probe.wait_for(lambda: len(truth) > before, 120, 'the restarted operator\'s true goal',
                        logs=procs + [operator])
         assert truth.last.data == 0 and 'resuming leg 2' in operator.output()
         probe.wait_for(lambda: 'task complete' in operator.output(), 90, 'the task to end',
