@@ -105,6 +105,32 @@ def executable(package, name):
     return os.path.join(get_package_prefix(package), 'lib', package, name)
 
 
+def child_pids(pid):
+    """The processes whose parent is ``pid`` (from /proc)."""
+    found = []
+    for entry in os.listdir('/proc'):
+        if not entry.isdigit():
+            continue
+        try:
+            with open(f'/proc/{entry}/stat', encoding='ascii', errors='replace') as handle:
+                stat = handle.read()
+        except OSError:
+            continue
+        # The command name (in parentheses) may hold spaces; the parent pid follows it.
+        if int(stat.rsplit(')', 1)[1].split()[1]) == pid:
+            found.append(int(entry))
+    return found
+
+
+def alive(pid):
+    """True while ``pid`` is a running (not zombie) process."""
+    try:
+        with open(f'/proc/{pid}/stat', encoding='ascii', errors='replace') as handle:
+            return handle.read().rsplit(')', 1)[1].split()[0] != 'Z'
+    except OSError:
+        return False
+
+
 class NodeProcess:
     """A node started from its installed executable, output captured to files."""
 

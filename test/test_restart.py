@@ -1,12 +1,13 @@
 """A node killed and restarted rejoins and recovers its state from transient-local topics."""
 import os
 import signal
+import time
 
 from geometry_msgs.msg import PointStamped, PoseArray, Twist
 from nav_msgs.msg import Path
 from std_msgs.msg import Float32MultiArray, Int32
 
-from ros_harness import LATCHED, NodeProcess, Probe, RELIABLE
+from ros_harness import alive, child_pids, LATCHED, NodeProcess, Probe, RELIABLE
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 SCENARIO = os.path.join(HERE, 'scenarios', 'three_goals.yaml')
@@ -89,8 +90,16 @@ def test_a_restarted_intent_filter_announces_its_goals_again():
         goals = probe.subscribe('/intent/goals', PoseArray, LATCHED)
         beliefs = probe.subscribe('/intent/belief', Float32MultiArray, RELIABLE)
         probe.wait_for(lambda: len(goals) > 0 and len(beliefs) > 4, 60, 'goals and beliefs')
+        # It built its fields in a worker process, which is there while the node lives...
+        workers = child_pids(intent.proc.pid)
+        assert workers and all(alive(pid) for pid in workers)
         intent.proc.send_signal(signal.SIGKILL)
         intent.wait(timeout=10)
+        # ...and goes with it, not left running orphaned.
+        deadline = time.monotonic() + 10.0
+        while any(alive(pid) for pid in workers) and time.monotonic() < deadline:
+            time.sleep(0.1)
+        assert not any(alive(pid) for pid in workers), workers
         counts = (len(goals), len(beliefs))
         intent = NodeProcess('intent_inference', 'intent_filter', params)
         probe.wait_for(lambda: len(goals) > counts[0] and len(beliefs) > counts[1] + 4, 60,

@@ -7,10 +7,7 @@ the first /pose of each update period, at that pose's stamp, so that a recorded 
 replayed offline gives the same beliefs.
 """
 from collections import deque
-from concurrent.futures import ProcessPoolExecutor
 import math
-import multiprocessing
-import signal
 import sys
 import time
 
@@ -20,6 +17,7 @@ from rclpy.clock import Clock, ClockType
 from rclpy.node import Node
 from rcl_interfaces.msg import SetParametersResult
 from teleop_common.contract import LOA, topic_qos
+from teleop_common.field_cache import builder_pool
 from teleop_common.node_runner import run_node
 from teleop_common.param_spec import Param, ParameterError
 from teleop_common.paths import resolve_config_path
@@ -143,11 +141,6 @@ def filter_settings(p):
     return params, rate, l_norm_auto
 
 
-def _ignore_interrupts():
-    """In the field-building worker: the node itself handles Ctrl-C and stops the worker."""
-    signal.signal(signal.SIGINT, signal.SIG_IGN)
-
-
 def _colour(p):
     """Blue (unlikely) to red (likely)."""
     return ColorRGBA(r=float(p), g=0.2, b=float(1.0 - p), a=0.9)
@@ -168,8 +161,7 @@ class IntentFilterNode(Node):
         self._grid = None
         self._built = deque()
         self._generation = 0
-        self._builder = ProcessPoolExecutor(1, mp_context=multiprocessing.get_context('spawn'),
-                                            initializer=_ignore_interrupts)
+        self._builder = builder_pool()
         self._published_estimate = None
         self._announced_start = None
         self._next_markers = -math.inf

@@ -11,10 +11,7 @@ filter's fields when it has built them), never in the command timer: until a tar
 field is ready the suggestion is zero.
 """
 from collections import deque
-from concurrent.futures import ProcessPoolExecutor
 import math
-import multiprocessing
-import signal
 import sys
 
 from geometry_msgs.msg import PoseArray, PoseStamped, Twist
@@ -23,7 +20,7 @@ from rclpy.clock import Clock, ClockType
 from rclpy.node import Node
 from teleop_common.contract import topic_qos
 from teleop_common.distance_field import FieldConfig
-from teleop_common.field_cache import cached_fields
+from teleop_common.field_cache import builder_pool, cached_fields
 from teleop_common.drops import Drops
 from teleop_common.node_runner import run_node
 from teleop_common.param_spec import Param, ParameterError
@@ -83,11 +80,6 @@ def field_config(p):
     return FieldConfig(None, p['unknown_blocked'], p['planning_resolution'])
 
 
-def _ignore_interrupts():
-    """In the field-building worker: the node itself handles Ctrl-C and stops the worker."""
-    signal.signal(signal.SIGINT, signal.SIG_IGN)
-
-
 class ExpertPlannerNode(Node):
     """Suggests the near-optimal command toward the current target goal."""
 
@@ -118,8 +110,7 @@ class ExpertPlannerNode(Node):
         self._generation = 0
         self._requested = set()
         self._built = deque()
-        self._builder = ProcessPoolExecutor(1, mp_context=multiprocessing.get_context('spawn'),
-                                            initializer=_ignore_interrupts)
+        self._builder = builder_pool()
         self._pose = None
         self._next_path = -math.inf
         self.pub_cmd = self.create_publisher(Twist, 'expert/cmd_vel', topic_qos('expert/cmd_vel'))

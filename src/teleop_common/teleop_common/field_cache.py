@@ -6,11 +6,18 @@ placement, the goals and the :class:`FieldConfig`, stores them under the cache f
 (``TELEOP_FIELD_CACHE``, else ``$XDG_CACHE_HOME/teleop_common/fields``, else
 ``~/.cache/teleop_common/fields``) and takes a file lock while building, so that two
 processes asking for the same fields at once build them once: the second waits and
-loads. A cache that cannot be written (read-only home) only costs the build. No rclpy.
+loads. A cache that cannot be written (read-only home) only costs the build.
+:func:`builder_pool` is the one-worker process pool the nodes build fields in, off their
+executor. No rclpy.
 """
+from concurrent.futures import ProcessPoolExecutor
 import fcntl
 import hashlib
+import multiprocessing
+import multiprocessing.connection
 import os
+import signal
+import threading
 
 import numpy as np
 
@@ -26,6 +33,29 @@ def cache_dir():
         return explicit
     base = os.environ.get('XDG_CACHE_HOME') or os.path.join(os.path.expanduser('~'), '.cache')
     return os.path.join(base, 'teleop_common', 'fields')
+
+
+def builder_pool():
+    """A pool of one spawned worker process for building fields while the node goes on.
+
+    The worker ignores Ctrl-C (the node handles it and shuts the pool down) and exits as
+    soon as the node's process is gone, however it went: a node killed with SIGKILL would
+    otherwise leave its worker running, orphaned, with the memory of the fields it built.
+    """
+    return ProcessPoolExecutor(1, mp_context=multiprocessing.get_context('spawn'),
+                               initializer=_worker_start)
+
+
+def _worker_start():
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+    parent = multiprocessing.parent_process()
+    if parent is not None:
+        threading.Thread(target=_exit_with, args=(parent.sentinel,), daemon=True).start()
+
+
+def _exit_with(sentinel):
+    multiprocessing.connection.wait([sentinel])
+    os._exit(1)
 
 
 def field_key(grid, goals, cfg):
