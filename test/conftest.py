@@ -1,8 +1,19 @@
 """Workspace tests: every DDS participant in this run uses one domain of its own."""
 import os
+import signal
 
 # Chosen before any ROS context exists: tests never join domain 0 (a user's graph) and two
 # test runs on one host (different PIDs) are unlikely to share a domain.
 os.environ.setdefault('ROS_DOMAIN_ID', str(os.environ.get('TEST_ROS_DOMAIN_ID',
                                                           1 + os.getpid() % 100)))
 os.environ.setdefault('ROS_AUTOMATIC_DISCOVERY_RANGE', 'LOCALHOST')
+
+
+def _interrupted(signum, frame):
+    raise KeyboardInterrupt(f'signal {signum}')
+
+
+# A run stopped with SIGTERM (a CI timeout, kill) unwinds like Ctrl-C: every test's
+# finally stops the node processes it started, which run in sessions of their own and
+# would otherwise be left running.
+signal.signal(signal.SIGTERM, _interrupted)
