@@ -230,6 +230,8 @@ class Graph:
         self.procs[name] = NodeProcess(package, name, params)
 
     def now(self):
+        if self.probe.error is not None:
+            raise RuntimeError(f'the probe stopped spinning: {self.probe.error!r}')
         last = self.clock.last
         return last.clock.sec + last.clock.nanosec * 1e-9 if last else 0.0
 
@@ -300,7 +302,7 @@ def inject(graph, settle):
                              'messages': len(messages), 'survived': graph.alive(node),
                              'log': _short(seen[0]) if seen else ''})
         # A latched sample of the probe would reach nodes that start later: gone with it.
-        graph.probe.node.destroy_publisher(pub)
+        graph.probe.destroy_publisher(pub)
         working = graph.wait_outputs(nodes, 5.0)
         for row in rows:
             if row['topic'] == topic:

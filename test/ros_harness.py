@@ -59,20 +59,38 @@ class Probe:
         self._executor = SingleThreadedExecutor(context=self.context)
         self._executor.add_node(self.node)
         self._stop = threading.Event()
+        # Entities are made and destroyed only between two spins: destroying a publisher
+        # (its QoS event handlers are in the executor's wait set) while the executor waits
+        # kills the spin thread with InvalidHandle, and the probe then hears nothing.
+        self._spin_lock = threading.Lock()
+        self.error = None
         self._thread = threading.Thread(target=self._spin, daemon=True)
         self._thread.start()
 
     def _spin(self):
-        while not self._stop.is_set() and self.context.ok():
-            self._executor.spin_once(timeout_sec=0.05)
+        try:
+            while not self._stop.is_set() and self.context.ok():
+                with self._spin_lock:
+                    self._executor.spin_once(timeout_sec=0.05)
+        except Exception as exc:      # reported to every wait, not lost
+            with self._cond:
+                self.error = exc
+                self._cond.notify_all()
+            raise
 
     def subscribe(self, topic, msg_type, qos=RELIABLE):
         collector = Collector(self._cond)
-        self.node.create_subscription(msg_type, topic, collector, qos)
+        with self._spin_lock:
+            self.node.create_subscription(msg_type, topic, collector, qos)
         return collector
 
     def publisher(self, topic, msg_type, qos=RELIABLE):
-        return self.node.create_publisher(msg_type, topic, qos)
+        with self._spin_lock:
+            return self.node.create_publisher(msg_type, topic, qos)
+
+    def destroy_publisher(self, publisher):
+        with self._spin_lock:
+            self.node.destroy_publisher(publisher)
 
     def wait_for(self, predicate, timeout, what='condition', logs=()):
         """Block until ``predicate()`` is true; fail the test after ``timeout`` seconds,
@@ -80,6 +98,8 @@ class Probe:
         deadline = time.monotonic() + timeout
         with self._cond:
             while not predicate():
+                if self.error is not None:
+                    raise AssertionError(f'the probe stopped spinning: {self.error!r}')
                 remaining = deadline - time.monotonic()
                 if remaining <= 0:
                     tails = ''.join(f'\n--- {p.name} (exit {p.proc.poll()}):\n'
