@@ -26,7 +26,7 @@ from rosgraph_msgs.msg import Clock
 from sensor_msgs.msg import LaserScan
 from std_msgs.msg import Bool, Float32MultiArray, Int8
 
-from ros_harness import CLOCK, NodeProcess, Probe, WORKSPACE
+from ros_harness import alive, child_pids, CLOCK, NodeProcess, Probe, WORKSPACE
 from teleop_common import contract
 from teleop_sessions.bag import repair_bag
 
@@ -318,6 +318,7 @@ def kill_and_restart(graph, name, timeout=40.0):
     """SIGKILL ``name``, start it again; how long its output stopped and what it said."""
     topic = OUTPUT[name]
     proc = graph.procs[name]
+    children = child_pids(proc.proc.pid)
     killed = time.monotonic()
     proc.proc.send_signal(signal.SIGKILL)
     proc.wait(timeout=10)
@@ -335,7 +336,11 @@ def kill_and_restart(graph, name, timeout=40.0):
         time.sleep(0.05)
     said = graph.log(name).splitlines()
     lines = [_short(line) for line in said if any(w in line for w in RECOVERY_WORDS)]
-    return {'node': name, 'survived': graph.alive(name),
+    # Processes the killed node had started (workers) must not outlive it.
+    while any(alive(pid) for pid in children) and time.monotonic() < killed + 10.0:
+        time.sleep(0.1)
+    return {'node': name, 'survived': graph.alive(name), 'children': len(children),
+            'left_behind': sum(alive(pid) for pid in children),
             'gap': None if resumed is None else resumed - killed,
             'log': (lines or [_short(line) for line in said[:1]] or [''])[0]}
 
@@ -419,12 +424,15 @@ def markdown(results):
               'Each node killed with SIGKILL mid-session and started again with the same '
               'parameters; "output back after" runs from the kill to its first output message '
               '(or its first log line, for the MI and the recorder): what was lost is that '
-              'stretch of its output.', '',
-              '| node | restarted | output back after (s) | what it says |', '|---|---|---:|---|']
+              'stretch of its output. "Left running" counts the processes the killed node had '
+              'started (its field-building worker and multiprocessing\'s resource tracker) still '
+              'alive 10 s after the kill.', '',
+              '| node | restarted | output back after (s) | its processes left running | '
+              'what it says |', '|---|---|---:|---:|---|']
     for r in results['restarts']:
         gap = '-' if r['gap'] is None else f"{r['gap']:.1f}"
         lines.append(f"| {r['node']} | {'yes' if r['survived'] else '**no**'} | {gap} | "
-                     f"{r['log'].replace('|', '/')} |")
+                     f"{r['left_behind']} of {r['children']} | {r['log'].replace('|', '/')} |")
     lines += ['', '## Clock jump backwards', '',
               'The simulator killed and started again: simulated time goes back to zero and the '
               'world to its start.', '',

@@ -30,6 +30,9 @@ def test_every_node_comes_back_after_sigkill(results):
     assert len(restarts) == 7
     for name, row in restarts.items():
         assert row['survived'] and row['gap'] is not None and row['gap'] < 30, row
+        assert row['left_behind'] == 0, row
+    # The nodes that build fields had a worker to lose.
+    assert restarts['intent_filter']['children'] and restarts['expert_planner']['children']
     assert 'continuing the bag' in restarts['session_recorder']['log']
     assert 'resuming' in restarts['control_mixer']['log']
     assert 'resuming' in restarts['sim_operator']['log']
