@@ -1,4 +1,5 @@
-"""Workspace tests: every DDS participant in this run uses one domain of its own."""
+"""Workspace tests: every DDS participant in this run uses one domain of its own, and a
+stopped run still stops the node processes it started."""
 import os
 import signal
 
