@@ -26,7 +26,7 @@ from rosgraph_msgs.msg import Clock
 from sensor_msgs.msg import LaserScan
 from std_msgs.msg import Bool, Float32MultiArray, Int8
 
-from ros_harness import alive, child_pids, CLOCK, NodeProcess, Probe, WORKSPACE
+from ros_harness import child_pids, CLOCK, NodeProcess, Probe, still_alive, WORKSPACE
 from teleop_common import contract
 from teleop_sessions.bag import repair_bag
 
@@ -337,10 +337,9 @@ def kill_and_restart(graph, name, timeout=40.0):
     said = graph.log(name).splitlines()
     lines = [_short(line) for line in said if any(w in line for w in RECOVERY_WORDS)]
     # Processes the killed node had started (workers) must not outlive it.
-    while any(alive(pid) for pid in children) and time.monotonic() < killed + 10.0:
-        time.sleep(0.1)
+    left = still_alive(children, max(0.0, killed + 10.0 - time.monotonic()))
     return {'node': name, 'survived': graph.alive(name), 'children': len(children),
-            'left_behind': sum(alive(pid) for pid in children),
+            'left_behind': len(left),
             'gap': None if resumed is None else resumed - killed,
             'log': (lines or [_short(line) for line in said[:1]] or [''])[0]}
 

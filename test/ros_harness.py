@@ -125,30 +125,35 @@ def executable(package, name):
     return os.path.join(get_package_prefix(package), 'lib', package, name)
 
 
+def _stat(pid):
+    """The fields of /proc/<pid>/stat after the command name (which may hold spaces and
+    parentheses): state, parent pid, ...; None once the process is gone."""
+    try:
+        with open(f'/proc/{pid}/stat', encoding='ascii', errors='replace') as handle:
+            return handle.read().rsplit(')', 1)[1].split()
+    except OSError:
+        return None
+
+
 def child_pids(pid):
-    """The processes whose parent is ``pid`` (from /proc)."""
-    found = []
-    for entry in os.listdir('/proc'):
-        if not entry.isdigit():
-            continue
-        try:
-            with open(f'/proc/{entry}/stat', encoding='ascii', errors='replace') as handle:
-                stat = handle.read()
-        except OSError:
-            continue
-        # The command name (in parentheses) may hold spaces; the parent pid follows it.
-        if int(stat.rsplit(')', 1)[1].split()[1]) == pid:
-            found.append(int(entry))
-    return found
+    """The processes whose parent is ``pid``."""
+    return [int(entry) for entry in os.listdir('/proc') if entry.isdigit() and
+            (_stat(entry) or [None, None])[1] == str(pid)]
 
 
 def alive(pid):
     """True while ``pid`` is a running (not zombie) process."""
-    try:
-        with open(f'/proc/{pid}/stat', encoding='ascii', errors='replace') as handle:
-            return handle.read().rsplit(')', 1)[1].split()[0] != 'Z'
-    except OSError:
-        return False
+    fields = _stat(pid)
+    return fields is not None and fields[0] != 'Z'
+
+
+def still_alive(pids, timeout):
+    """The processes of ``pids`` still alive after waiting up to ``timeout`` s for them
+    all to end."""
+    deadline = time.monotonic() + timeout
+    while any(alive(pid) for pid in pids) and time.monotonic() < deadline:
+        time.sleep(0.1)
+    return [pid for pid in pids if alive(pid)]
 
 
 class NodeProcess:

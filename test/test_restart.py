@@ -1,13 +1,13 @@
 """A node killed and restarted rejoins and recovers its state from transient-local topics."""
 import os
 import signal
-import time
 
 from geometry_msgs.msg import PointStamped, PoseArray, Twist
 from nav_msgs.msg import Path
 from std_msgs.msg import Float32MultiArray, Int32
 
-from ros_harness import alive, child_pids, LATCHED, NodeProcess, Probe, RELIABLE
+from ros_harness import alive, child_pids, LATCHED, NodeProcess, Probe, RELIABLE, \
+    still_alive
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 SCENARIO = os.path.join(HERE, 'scenarios', 'three_goals.yaml')
@@ -96,10 +96,7 @@ def test_a_restarted_intent_filter_announces_its_goals_again():
         intent.proc.send_signal(signal.SIGKILL)
         intent.wait(timeout=10)
         # ...and goes with it, not left running orphaned.
-        deadline = time.monotonic() + 10.0
-        while any(alive(pid) for pid in workers) and time.monotonic() < deadline:
-            time.sleep(0.1)
-        assert not any(alive(pid) for pid in workers), workers
+        assert still_alive(workers, 10.0) == [], workers
         counts = (len(goals), len(beliefs))
         intent = NodeProcess('intent_inference', 'intent_filter', params)
         probe.wait_for(lambda: len(goals) > counts[0] and len(beliefs) > counts[1] + 4, 60,

@@ -2,6 +2,7 @@
 import math
 
 import numpy as np
+import pytest
 from rosbags.typesys import get_typestore, Stores
 
 from teleop_sessions.session_data import odom_stamp_speed, path_end, pose_stamped, \
@@ -23,9 +24,10 @@ def header(rng, k):
                              nanosec=int(rng.integers(0, 10 ** 9))), frame_id='f' * k)
 
 
-def pose(rng):
+def pose(rng, yaw=None):
+    yaw = rng.uniform(-math.pi, math.pi) if yaw is None else yaw
     return Pose(position=Point(x=rng.normal(), y=rng.normal(), z=0.0),
-                orientation=Quaternion(x=0.0, y=0.0, z=rng.normal(), w=1.0))
+                orientation=Quaternion(x=0.0, y=0.0, z=math.sin(yaw / 2), w=math.cos(yaw / 2)))
 
 
 def test_odometry_stamp_and_speed_match_rosbags():
@@ -69,15 +71,14 @@ def test_pose_and_twist_match_rosbags():
     rng = np.random.default_rng(3)
     PoseStamped = TS.types['geometry_msgs/msg/PoseStamped']
     for k in range(17):
-        msg = PoseStamped(header=header(rng, k), pose=pose(rng))
+        heading = rng.uniform(-math.pi, math.pi)
+        msg = PoseStamped(header=header(rng, k), pose=pose(rng, heading))
         raw = bytes(TS.serialize_cdr(msg, 'geometry_msgs/msg/PoseStamped'))
         (stamp, x, y, yaw), frame = pose_stamped(raw)
-        q = msg.pose.orientation
         assert frame == 'f' * k
         assert stamp == msg.header.stamp.sec + msg.header.stamp.nanosec * 1e-9
         assert (x, y) == (msg.pose.position.x, msg.pose.position.y)
-        assert yaw == math.atan2(2.0 * (q.w * q.z + q.x * q.y),
-                                 1.0 - 2.0 * (q.y * q.y + q.z * q.z))
+        assert yaw == pytest.approx(heading, abs=1e-12)
         twist = Twist(linear=Vector3(x=rng.normal(), y=1.0, z=2.0),
                       angular=Vector3(x=3.0, y=4.0, z=rng.normal()))
         assert twist_linear_x(bytes(TS.serialize_cdr(twist, 'geometry_msgs/msg/Twist'))) == \
