@@ -18,6 +18,7 @@ intent_filter:
     beta: -1.0
     near_radius: -1.0
     near_weight: -1.0
+    tie_margin: -1.0
     evidence_period: -1.0
     click_radius: -1.0
     click_restarts: ''

@@ -267,10 +267,11 @@ class IntentEstimator:
         for click in sorted(due):
             self.filter.click(click[1], click[2], click[0])
         self._clicks = [c for c in self._clicks if c[0] + self.click_latency >= t]
-        lengths = self.paths.model.lookup(x, y)
         if self.filter.params.angle_model == 'path':
-            phi = heading_error(self.paths.model.bearings(x, y), yaw)
+            lengths, bearings = self.paths.model.observe(x, y)
+            phi = heading_error(bearings, yaw)
         else:
+            lengths = self.paths.model.lookup(x, y)
             phi = angle_observation(x, y, yaw, self.goals.xy)
         previous = self.last_update
         speed, reversing = None, False

@@ -30,11 +30,15 @@ class FilterParams:
     maximum-entropy cost-to-go model (Dragan & Srinivasa 2012), which favours the goals
     the operator gets closer to; and the proximity term
     ``exp(near_weight * max(0, 1 - L/near_radius))``, which only acts within
-    ``near_radius`` metres of a goal. With ``evidence_period`` > 0 the angle, length,
-    proximity and click terms and the transition are rates: an update ``dt`` seconds after
-    the last weighs ``dt / evidence_period`` periods, so the belief does not depend on the
-    update rate (the progress term needs no such scaling: it sums to ``beta * (L(start) -
-    L(now))`` at any rate). 0 weighs every update as one period, as the original. The
+    ``near_radius`` metres of a goal. The estimate is the most probable goal; with
+    ``tie_margin`` > 0, goals whose belief is within that fraction of the largest are
+    tied, and of those the estimate stays the last one if it is tied, else it is the goal
+    with the shortest path (the way the tied goals share reaches it first). With
+    ``evidence_period`` > 0 the angle, length, proximity and click terms and the
+    transition are rates: an update ``dt`` seconds after the last weighs ``dt /
+    evidence_period`` periods, so the belief does not depend on the update rate (the
+    progress term needs no such scaling: it sums to ``beta * (L(start) - L(now))`` at any
+    rate). 0 weighs every update as one period, as the original. The
     transition is weighed by ``min(1, speed / transition_speed)`` when that is > 0: an
     operator who stands still (distracted, talking) is taken not to change goal meanwhile;
     a change shows when they drive again.
@@ -51,6 +55,7 @@ class FilterParams:
     beta: float = 0.0
     near_radius: float = 0.0
     near_weight: float = 0.0
+    tie_margin: float = 0.0
     evidence_period: float = 0.0
     click_radius: float = 4.0
     click_restarts: bool = False
@@ -81,9 +86,11 @@ class FilterParams:
             if getattr(self, name) <= 0:
                 raise ValueError(f'{name} must be positive, got {getattr(self, name)}')
         for name in ('w_l', 'angle_speed', 'transition_speed', 'beta', 'near_radius',
-                     'near_weight', 'evidence_period'):
+                     'near_weight', 'tie_margin', 'evidence_period'):
             if getattr(self, name) < 0:
                 raise ValueError(f'{name} must be >= 0, got {getattr(self, name)}')
+        if not self.tie_margin < 1:
+            raise ValueError(f'tie_margin must be in [0, 1), got {self.tie_margin}')
         if not 0 <= self.delta < 1:
             raise ValueError(f'delta must be in [0, 1), got {self.delta}')
         if not 0 <= self.click_tb <= self.click_a <= 1:
@@ -111,9 +118,13 @@ PROFILES = {
     # 20 Hz agree, and a click that sets aside what was inferred before it. Chosen on
     # the seeds 1-2 trials (reproduce.py's grid search). No change of goal while the
     # operator stands still (transition_speed): neutral on those trials (79.2 % against
-    # 79.1 % without), and it keeps a distracted operator's goal for the MI (m1).
+    # 79.1 % without), and it keeps a distracted operator's goal for the MI (m1). Goals
+    # within 10 % of the most probable are named as the last estimate, or the nearest
+    # (tie_margin): where routes share a door or a corridor the progress evidence cannot
+    # tell their goals apart, and the estimate used to jump between them (28 changes a
+    # minute on S4A); on the seeds 1-2 trials S3A 83.1 -> 88.2 %, the mean 78.6 -> 79.0 %.
     'progress': FilterParams(w_phi=0.6, w_l=0.0, angle_model='path', angle_speed=0.2,
-                             transition_speed=0.1, beta=10.0, delta=0.02,
+                             transition_speed=0.1, beta=10.0, delta=0.02, tie_margin=0.1,
                              evidence_period=0.25, click_restarts=True),
 }
 
@@ -250,11 +261,12 @@ class GoalFilter:
         self.updates = 0
         self._last_t = None
         self._last_lengths = None
+        self._estimate = -1
 
     @property
     def estimate(self):
-        """Index of the most probable goal, -1 before the first update."""
-        return int(np.argmax(self.belief)) if self.updates else -1
+        """Index of the goal named by the last update (see ``tie_margin``), -1 before it."""
+        return self._estimate
 
     def click(self, x, y, t):
         """Register a click at (x, y) at time t; return the selected goal index or None."""
@@ -318,4 +330,18 @@ class GoalFilter:
         self.updates += 1
         self._last_t = float(t)
         self._last_lengths = path_length
+        self._estimate = self._choose(path_length)
         return self.belief.copy()
+
+    def _choose(self, path_length):
+        """The estimate: the most probable goal, unless others are within ``tie_margin``
+        of it; of those the last estimate if it is one of them, else the nearest."""
+        best = int(np.argmax(self.belief))
+        margin = self.params.tie_margin
+        if margin <= 0:
+            return best
+        tied = self.belief >= (1 - margin) * self.belief[best]
+        if self._estimate >= 0 and tied[self._estimate]:
+            return self._estimate
+        tied = np.flatnonzero(tied)
+        return int(tied[np.argmin(path_length[tied])])

@@ -38,8 +38,8 @@ NODE_NAME = 'intent_filter'
 POSE_QUEUE = 1000
 FROM_PROFILE = -1.0
 _OVERRIDES = ('w_phi', 'w_l', 'l_norm', 'delta', 'angle_speed', 'transition_speed', 'beta',
-              'near_radius', 'near_weight', 'evidence_period', 'click_radius', 'click_window',
-              'click_a', 'click_tb', 'floor')
+              'near_radius', 'near_weight', 'tie_margin', 'evidence_period', 'click_radius',
+              'click_window', 'click_a', 'click_tb', 'floor')
 _PROFILE_NOTE = ' -1 takes the profile\'s value.'
 
 PARAMS = (
@@ -73,6 +73,9 @@ PARAMS = (
           '(m; 0 leaves the proximity term out).' + _PROFILE_NOTE, -1.0, 1000.0),
     Param('near_weight', float, 'Proximity log-evidence per evidence period at the goal '
           '(0 leaves the proximity term out).' + _PROFILE_NOTE, -1.0, 100.0),
+    Param('tie_margin', float, 'Goals whose belief is within this fraction of the largest '
+          'are tied: the estimate stays the last one if it is tied, else names the nearest '
+          '(0: the most probable, the original).' + _PROFILE_NOTE, -1.0, 0.99),
     Param('evidence_period', float, 'Seconds one period of angle, proximity and click '
           'evidence and of transition stands for (0: one update, the original; > 0 makes '
           'the belief independent of the update rate).' + _PROFILE_NOTE, -1.0, 10.0),

@@ -279,3 +279,40 @@ def test_backing_away_is_no_progress_evidence():
             est.pose(6.0 - 0.01 * k, 3.0 - 0.004 * k, math.atan2(-1.0, 4.0), 0.05 * k)
         runs.append(est.last_update.belief)
     assert np.array_equal(runs[0], runs[1])
+
+
+def test_goals_the_evidence_cannot_tell_apart_are_named_steadily():
+    phi = np.zeros(3)
+    for margin in (0.0, 0.1):
+        lengths = np.array([9.0, 5.0, 12.0])
+        f = GoalFilter(np.array([(0.0, 9.0), (5.0, 0.0), (12.0, 0.0)]),
+                       FilterParams(w_l=0.0, beta=1.0, tie_margin=margin))
+        f.update(phi, lengths, 0.0)
+        named = []
+        # B and C gain alike (a shared corridor), with a little noise either way.
+        for k in range(1, 41):
+            noise = 0.01 * (-1) ** k
+            lengths = lengths - np.array([-0.1, 0.1 + noise, 0.1 - noise])
+            f.update(phi, lengths, k * 0.25)
+            named.append(f.estimate)
+        if margin:
+            # Tied: the nearest, B, and it stays named.
+            assert set(named) == {1}
+        else:
+            # The most probable flips with the noise.
+            assert {1, 2} <= set(named)
+            assert sum(a != b for a, b in zip(named, named[1:])) > 10
+        # Real evidence for C names it in either case.
+        for k in range(41, 50):
+            lengths = lengths - np.array([0.0, -0.2, 0.2])
+            f.update(phi, lengths, k * 0.25)
+        assert f.estimate == 2
+        if margin:
+            # Shared progress again: the transition brings B and C level, and C, named
+            # last, stays named rather than the nearer B.
+            for k in range(50, 90):
+                noise = 0.01 * (-1) ** k
+                lengths = lengths - np.array([-0.1, 0.05 + noise, 0.05 - noise])
+                f.update(phi, lengths, k * 0.25)
+                assert f.estimate == 2
+            assert f.belief[1] > 0.9 * f.belief[2]

@@ -86,6 +86,7 @@ class PlanningGrid:
         self.snap = self.index[near_r, near_c]
         self._near = (near_r, near_c)
         self._clearance = None
+        self._stencil = None
         labels, count = ndimage.label(self.free, structure=np.ones((3, 3)))
         sizes = np.bincount(labels.ravel())[1:]
         self.labels = labels
@@ -119,6 +120,36 @@ class PlanningGrid:
         ys = self.origin_y + (np.arange(self.free.shape[0]) + 0.5) * self.resolution
         xs = self.origin_x + (np.arange(self.free.shape[1]) + 0.5) * self.resolution
         return np.meshgrid(xs, ys)
+
+    def stencil(self):
+        """Per free cell, the finite-difference stencil of a field's gradient: the indices
+        of the cell and its left, right, lower and upper neighbours (the cell itself for one
+        off the grid or blocked), and the x and y weights on them (central differences,
+        one-sided beside an obstacle, none where both sides are blocked). Built once."""
+        if self._stencil is None:
+            h, w = self.free.shape
+            rows, cols = np.nonzero(self.free)
+            centre = self.index[rows, cols]
+            cells = [centre]
+            for dr, dc in ((0, -1), (0, 1), (-1, 0), (1, 0)):
+                r, c = rows + dr, cols + dc
+                ok = (r >= 0) & (r < h) & (c >= 0) & (c < w)
+                ok[ok] = self.free[r[ok], c[ok]]
+                cells.append(np.where(ok, self.index[np.clip(r, 0, h - 1),
+                                                     np.clip(c, 0, w - 1)], centre))
+            cells = np.stack(cells, axis=1)
+            weights = []
+            for low, high in ((1, 2), (3, 4)):
+                has_low, has_high = cells[:, low] != centre, cells[:, high] != centre
+                wt = np.zeros(cells.shape)
+                both, up, down = has_low & has_high, has_high & ~has_low, has_low & ~has_high
+                wt[both, high], wt[both, low] = 0.5, -0.5
+                wt[up, high], wt[up, 0] = 1.0, -1.0
+                wt[down, 0], wt[down, low] = 1.0, -1.0
+                weights.append(wt / self.resolution)
+            # np.nonzero goes in row-major order, the order the free cells are numbered in.
+            self._stencil = (cells, weights[0], weights[1])
+        return self._stencil
 
     def clearance(self):
         """Distance (m) from each cell centre to the nearest blocked cell of this grid."""
@@ -213,40 +244,31 @@ class DistanceFields:
         return self._values[self.planning.snap[row, col]].astype(np.float64)
 
     def bearings(self, x, y):
-        """Direction (rad, map frame) of the shortest path to each goal from (x, y): the
-        descent of each goal's field at the nearest free cell (central differences, one-
-        sided beside an obstacle), or the straight line where the field gives none (at a
-        goal, or where it cannot be reached)."""
+        """Direction (rad, map frame) of the shortest path to each goal from (x, y): see
+        :meth:`observe`."""
+        return self.observe(x, y)[1]
+
+    def observe(self, x, y):
+        """Path lengths (as :meth:`lookup`) and directions (rad, map frame) of the shortest
+        paths to every goal from (x, y): the descent of each goal's field at the nearest
+        free cell (the planning grid's stencil), or the straight line where the field gives
+        none (at a goal, or where it cannot be reached). This runs at every filter update:
+        one gather of the cell and its four neighbours."""
         pl = self.planning
-        row, col = pl.snapped_cell(x, y)
-        h, w = pl.shape
-        # The cell and its four neighbours in one gather (this runs at every filter update):
-        # centre, left, right, below, above; ok is False for one off the grid or blocked.
-        cells = ((row, col), (row, col - 1), (row, col + 1), (row - 1, col), (row + 1, col))
-        ok = [0 <= r < h and 0 <= c < w and bool(pl.free[r, c]) for r, c in cells]
-        index = [pl.index[r, c] if good else pl.index[row, col]
-                 for (r, c), good in zip(cells, ok)]
-        values = self._values[index].astype(np.float64)
+        row, col = pl.cell(x, y)
+        k = pl.snap[row, col]
+        cells, wx, wy = pl.stencil()
+        values = self._values[cells[k]].astype(np.float64)
+        lengths = values[0].copy()
         values[values >= self.cfg.unreachable_length] = np.nan
-        centre = values[0]
-        slopes = []
-        for low, high in ((1, 2), (3, 4)):
-            if ok[low] and ok[high]:
-                slopes.append((values[high] - values[low]) / (2 * pl.resolution))
-            elif ok[high]:
-                slopes.append((values[high] - centre) / pl.resolution)
-            elif ok[low]:
-                slopes.append((centre - values[low]) / pl.resolution)
-            else:
-                slopes.append(np.zeros(self.n))
-        gx, gy = slopes
+        gx, gy = wx[k] @ values, wy[k] @ values
         out = np.arctan2(-gy, -gx)
         # A NaN slope (unreachable) compares False too.
         straight = ~(gx * gx + gy * gy > 0.25)
         if straight.any():
             out[straight] = np.arctan2(self.goals[straight, 1] - y,
                                        self.goals[straight, 0] - x)
-        return out
+        return lengths, out
 
     def field(self, i):
         """Goal i's field as a 2-D array over the planning grid (inf where blocked)."""
@@ -273,3 +295,7 @@ class EuclideanPaths:
     def bearings(self, x, y):
         """Direction (rad) of the straight line from (x, y) to each goal."""
         return np.arctan2(self.goals[:, 1] - y, self.goals[:, 0] - x)
+
+    def observe(self, x, y):
+        """Straight-line lengths and directions from (x, y) to every goal."""
+        return self.lookup(x, y), self.bearings(x, y)

@@ -118,3 +118,37 @@ def test_diameter_and_unusable_maps():
     corridor = np.pad(room(2.0, 0.5), 1, constant_values=100)   # 0.5 m wide, walled
     with pytest.raises(MapUnusable, match='after inflating'):
         PlanningGrid(OccupancyMap(corridor, RES, 0.0, 0.0), FieldConfig(robot_radius=0.4))
+
+
+def test_path_directions_lead_round_walls_and_match_the_lengths():
+    data = room()
+    block(data, 4.9, 0.0, 5.1, 7.0)              # wall x in [4.9, 5.1], y in [0, 7]
+    data[50:60, 99] = 100                        # blocked cells at the grid's edge
+    block(data, 8.3, 8.3, 9.7, 9.7)
+    data[85:95, 85:95] = 0                       # a room with no door round (9, 9)
+    grid = OccupancyMap(data, RES, 0.0, 0.0)
+    goals = [(8.0, 2.0), (2.0, 2.0), (9.0, 9.0)]
+    fields = DistanceFields.build(grid, goals, OPEN)
+    rng = np.random.default_rng(2)
+    for x, y in rng.uniform(-0.5, 10.5, (500, 2)):
+        lengths, bearings = fields.observe(x, y)
+        assert np.array_equal(lengths, fields.lookup(x, y))
+        assert np.array_equal(bearings, fields.bearings(x, y))
+    # In the open, the way to a goal in sight is the straight line.
+    _, bearings = fields.observe(1.0, 5.0)
+    assert math.degrees(abs(bearings[1] - math.atan2(-3.0, 1.0))) < 5.0
+    # Beside the wall on the wrong side, the way to (8, 2) goes up round its end, not
+    # through it; hugging the wall (one-sided differences) too.
+    for x in (4.0, 4.85):
+        _, bearings = fields.observe(x, 3.0)
+        assert 60.0 < math.degrees(bearings[0]) < 120.0, x
+    # Against the wall's other face, the way to (2, 2) leads up and off it, to the wall's
+    # end (a one-sided difference across the wall).
+    _, bearings = fields.observe(5.15, 6.5)
+    assert abs(math.degrees(bearings[1] - math.atan2(0.5, -0.15))) < 5.0
+    _, bearings = fields.observe(4.85, 6.5)
+    assert abs(math.degrees(bearings[0] - math.atan2(0.5, 0.15))) < 5.0
+    # No way to the enclosed goal: the straight line.
+    assert fields.unreachable == [2]
+    _, bearings = fields.observe(1.0, 5.0)
+    assert bearings[2] == pytest.approx(math.atan2(4.0, 8.0))

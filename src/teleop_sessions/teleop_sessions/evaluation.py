@@ -210,6 +210,7 @@ def intent_metrics(run, segs):
         'mean_delay': float(np.mean([d['delay'] for d in delays])) if delays else math.nan,
         'unrecognised_segments': int(sum(not d['recognised'] for d in delays)),
         'log_loss': metrics.log_loss(run.times, run.beliefs, segs),
+        'changes_per_min': metrics.changes_per_minute(run.times, run.estimates),
         'segments': [{**d, 'goal': run.names[d['goal']] if 0 <= d['goal'] < len(run.names)
                       else d['goal']} for d in delays],
     }

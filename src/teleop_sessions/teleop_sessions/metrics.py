@@ -1,7 +1,8 @@
 """Evaluation metrics on plain timelines (SPEC section 5). No rclpy, no bag reading.
 
-Intent: accuracy, recognition delay per segment, log-loss. MI: completion time, switches
-by initiator, false switches, reaction times, time in each LOA.
+Intent: accuracy, recognition delay per segment, log-loss, how often the estimate changes.
+MI: completion time, switches by initiator, false switches, reaction times, time in each
+LOA.
 """
 from dataclasses import dataclass
 import math
@@ -83,6 +84,15 @@ def delays(times, estimates, segs, hold=RECOGNITION_HOLD):
                     'recognised': at is not None,
                     'delay': (at - seg.start) if at is not None else seg.end - seg.start})
     return out
+
+
+def changes_per_minute(times, estimates):
+    """How often the estimate changes, per minute of updates (0 for fewer than 2): an
+    estimate that jumps between goals is of little use to whatever follows it."""
+    times = np.asarray(times, dtype=float)
+    if len(times) < 2 or times[-1] <= times[0]:
+        return 0.0
+    return 60.0 * float(np.count_nonzero(np.diff(estimates))) / (times[-1] - times[0])
 
 
 def log_loss(times, beliefs, segs):

@@ -44,7 +44,7 @@ CONTROLLERS = ('threshold', 'fuzzy', 'fuzzy_intent')
 TARGETS = ('fixed', 'intent')
 # The grid searched on the seeds 1-2 trials, per profile: the original's constants, and
 # the progress profile's (angle weight, progress per metre, transition, a weak length term,
-# proximity near a goal).
+# proximity near a goal, how goals the belief cannot tell apart are named).
 SEARCH = {
     'boir': {
         'w_phi': (0.3, 0.6, 1.0),
@@ -60,6 +60,7 @@ SEARCH = {
         'w_l': (0.0, 4.0),
         'near_radius': (3.0,),
         'near_weight': (0.0, 1.0),
+        'tie_margin': (0.0, 0.1),
     },
 }
 
@@ -263,6 +264,7 @@ def intent_table(out_dir, names, best, search, results_dir, workers):
         acc_of = {k: [x['accuracy'] for x in v] for k, v in get.items()}
         delay_of = {k: [x['mean_delay'] for x in v] for k, v in get.items()}
         loss_of = {k: [x['log_loss'] for x in v] for k, v in get.items()}
+        changes_of = {k: [x['changes_per_min'] for x in v] for k, v in get.items()}
         means[scenario] = {k: (np.mean(acc_of[k]), np.mean(delay_of[k])) for k in acc_of}
         thesis_delay = f'{delay[0]:.2f} ± {delay[1]:.2f}' if delay else '-'
         lines.append(
@@ -278,20 +280,24 @@ def intent_table(out_dir, names, best, search, results_dir, workers):
         late = sum(r['live_vs_offline']['clicks_received_late'] > 0 for r in reports
                    if 'live_vs_offline' in r)
         extra.append(f"| {scenario.upper()} | {_ms(loss_of['boir'], 3)} | "
-                     f"{_ms(loss_of['progress'], 3)} | {_ms(acc_of['progress_20hz'])} | "
+                     f"{_ms(loss_of['progress'], 3)} | {_ms(changes_of['boir'])} | "
+                     f"{_ms(changes_of['progress'])} | {_ms(acc_of['progress_20hz'])} | "
                      f"{_ms(delay_of['progress_20hz'], 2)} | "
                      f"{sum(d < 1e-6 for d in live)}/{len(live)} | {late} |")
         plot_rows.append((scenario.upper(), {
             'thesis': acc, **{k: (np.mean(v), np.std(v)) for k, v in acc_of.items()
                               if k != 'progress_20hz'}}))
-    lines += ['', 'Log-loss (mean -log10 P(true goal): lower is better calibrated), the '
-              'default at 20 Hz instead of 4 Hz, and the trials whose live beliefs the '
-              'offline re-run reproduces (largest difference below 1e-6), and those with a '
-              'click the recorder received after the update that should have taken it (the '
-              'live filter counts such a click as late and applies it one update later):',
-              '', '| scenario | boir log-loss | progress log-loss | progress 20 Hz acc. (%) | '
-              'progress 20 Hz delay (s) | live = offline | with a late click |',
-              '|---|---:|---:|---:|---:|---:|---:|']
+    lines += ['', 'Log-loss (mean -log10 P(true goal): lower is better calibrated), how '
+              'often the estimate changes (per minute; the true goal changes at most twice '
+              'a trial), the default at 20 Hz instead of 4 Hz, and the trials whose live '
+              'beliefs the offline re-run reproduces (largest difference below 1e-6), and '
+              'those with a click the recorder received after the update that should have '
+              'taken it (the live filter counts such a click as late and applies it one '
+              'update later):',
+              '', '| scenario | boir log-loss | progress log-loss | boir changes/min | '
+              'progress changes/min | progress 20 Hz acc. (%) | progress 20 Hz delay (s) | '
+              'live = offline | with a late click |',
+              '|---|---:|---:|---:|---:|---:|---:|---:|---:|']
     lines += extra
     lines += ['', 'Against the targets (held-out trials):', ''] + _targets(means, THESIS)
     lines += ['', 'Grid search (mean accuracy on the seeds 1-2 trials), best five:', '']

@@ -4,8 +4,8 @@ import math
 import numpy as np
 import pytest
 
-from teleop_sessions.metrics import accuracy, delays, first_after, log_loss, Segment, segments, \
-    time_in_loa, truth_at
+from teleop_sessions.metrics import accuracy, changes_per_minute, delays, first_after, log_loss, \
+    Segment, segments, time_in_loa, truth_at
 
 
 def timeline(pairs, rate=4.0, end=None):
@@ -49,6 +49,14 @@ def test_flicker_shorter_than_a_second_is_not_recognition():
     # A hold that would end after the segment does not count either.
     late = delays(*timeline([(0.0, 2), (9.5, 1)], end=10.0), segs)
     assert not late[0]['recognised']
+
+
+def test_changes_per_minute():
+    # Three changes (2 -> 1 -> 2 -> 1) over 30 s of updates.
+    times, est = timeline([(0.0, 2), (3.0, 1), (12.0, 2), (13.0, 1)], end=30.0)
+    assert changes_per_minute(times, est) == pytest.approx(6.0)
+    assert changes_per_minute(*timeline([(0.0, 1)], end=30.0)) == 0.0
+    assert changes_per_minute([5.0], [1]) == 0.0
 
 
 def test_log_loss():
