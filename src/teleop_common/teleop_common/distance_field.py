@@ -124,8 +124,10 @@ class PlanningGrid:
     def stencil(self):
         """Per free cell, the finite-difference stencil of a field's gradient: the indices
         of the cell and its left, right, lower and upper neighbours (the cell itself for one
-        off the grid or blocked), and the x and y weights on them (central differences,
-        one-sided beside an obstacle, none where both sides are blocked). Built once."""
+        off the grid or blocked), (free cells, 5), and the x and y weights on them, (free
+        cells, 2, 5), in half inverse cell sizes: central differences, one-sided beside an
+        obstacle, none where both sides are blocked (small integers, so that a large map's
+        stencil stays small). Built once."""
         if self._stencil is None:
             h, w = self.free.shape
             rows, cols = np.nonzero(self.free)
@@ -141,14 +143,14 @@ class PlanningGrid:
             weights = []
             for low, high in ((1, 2), (3, 4)):
                 has_low, has_high = cells[:, low] != centre, cells[:, high] != centre
-                wt = np.zeros(cells.shape)
+                wt = np.zeros(cells.shape, dtype=np.int8)
                 both, up, down = has_low & has_high, has_high & ~has_low, has_low & ~has_high
-                wt[both, high], wt[both, low] = 0.5, -0.5
-                wt[up, high], wt[up, 0] = 1.0, -1.0
-                wt[down, 0], wt[down, low] = 1.0, -1.0
-                weights.append(wt / self.resolution)
+                wt[both, high], wt[both, low] = 1, -1
+                wt[up, high], wt[up, 0] = 2, -2
+                wt[down, 0], wt[down, low] = 2, -2
+                weights.append(wt)
             # np.nonzero goes in row-major order, the order the free cells are numbered in.
-            self._stencil = (cells, weights[0], weights[1])
+            self._stencil = (cells, np.stack(weights, axis=1))
         return self._stencil
 
     def clearance(self):
@@ -205,6 +207,7 @@ class DistanceFields:
         self.cfg = cfg
         self._values = values
         self.snap_offsets = snap_offsets
+        planning.stencil()
         self.unreachable = [i for i, (gx, gy) in enumerate(self.goals)
                             if planning.labels[planning.snapped_cell(gx, gy)]
                             != planning.main_component]
@@ -257,11 +260,11 @@ class DistanceFields:
         pl = self.planning
         row, col = pl.cell(x, y)
         k = pl.snap[row, col]
-        cells, wx, wy = pl.stencil()
+        cells, weights = pl.stencil()
         values = self._values[cells[k]].astype(np.float64)
         lengths = values[0].copy()
         values[values >= self.cfg.unreachable_length] = np.nan
-        gx, gy = wx[k] @ values, wy[k] @ values
+        gx, gy = (weights[k] @ values) * (0.5 / pl.resolution)
         out = np.arctan2(-gy, -gx)
         # A NaN slope (unreachable) compares False too.
         straight = ~(gx * gx + gy * gy > 0.25)
