@@ -32,8 +32,8 @@ class FilterParams:
     ``exp(near_weight * max(0, 1 - L/near_radius))``, which only acts within
     ``near_radius`` metres of a goal. The estimate is the most probable goal; with
     ``tie_margin`` > 0, goals whose belief is within that fraction of the largest are
-    tied, and of those the estimate stays the last one if it is tied, else it is the goal
-    with the shortest path (the way the tied goals share reaches it first). With
+    tied, and the estimate among them changes only when evidence tells them apart (see
+    ``GoalFilter._choose``). With
     ``evidence_period`` > 0 the angle, length, proximity and click terms and the
     transition are rates: an update ``dt`` seconds after the last weighs ``dt /
     evidence_period`` periods, so the belief does not depend on the update rate (the
@@ -119,10 +119,10 @@ PROFILES = {
     # the seeds 1-2 trials (reproduce.py's grid search). No change of goal while the
     # operator stands still (transition_speed): neutral on those trials (79.2 % against
     # 79.1 % without), and it keeps a distracted operator's goal for the MI (m1). Goals
-    # within 10 % of the most probable are named as the last estimate, or the nearest
-    # (tie_margin): where routes share a door or a corridor the progress evidence cannot
-    # tell their goals apart, and the estimate used to jump between them (28 changes a
-    # minute on S4A); on the seeds 1-2 trials S3A 83.1 -> 88.2 %, the mean 78.6 -> 79.0 %.
+    # within 10 % of the most probable are tied (tie_margin): where routes share a door or
+    # a corridor the progress evidence cannot tell their goals apart, and the estimate
+    # used to jump between them (28 changes a minute on S4A, 1.3 now); on the seeds 1-2
+    # trials S3A 83.1 -> 88.2 %, the mean 78.6 -> 79.1 %.
     'progress': FilterParams(w_phi=0.6, w_l=0.0, angle_model='path', angle_speed=0.2,
                              transition_speed=0.1, beta=10.0, delta=0.02, tie_margin=0.1,
                              evidence_period=0.25, click_restarts=True),
@@ -262,6 +262,7 @@ class GoalFilter:
         self._last_t = None
         self._last_lengths = None
         self._estimate = -1
+        self._earned = False
 
     @property
     def estimate(self):
@@ -330,18 +331,30 @@ class GoalFilter:
         self.updates += 1
         self._last_t = float(t)
         self._last_lengths = path_length
-        self._estimate = self._choose(path_length)
+        if not held or self._estimate < 0:
+            # A held belief keeps its estimate too: autonomy moving the robot past goals
+            # must not change the goal it serves.
+            self._estimate = self._choose(path_length)
         return self.belief.copy()
 
     def _choose(self, path_length):
-        """The estimate: the most probable goal, unless others are within ``tie_margin``
-        of it; of those the last estimate if it is one of them, else the nearest."""
+        """The most probable goal, unless others are within ``tie_margin`` of it (tied):
+        then the last estimate if evidence or a click once put it alone ahead and it is
+        still tied, else the first listed if every goal is tied (nothing tells any apart),
+        else the nearest of the tied goals (the way they share reaches it first)."""
         best = int(np.argmax(self.belief))
         margin = self.params.tie_margin
         if margin <= 0:
             return best
         tied = self.belief >= (1 - margin) * self.belief[best]
-        if self._estimate >= 0 and tied[self._estimate]:
+        count = int(tied.sum())
+        if count == 1:
+            self._earned = True
+            return best
+        if self._estimate >= 0 and self._earned and tied[self._estimate]:
             return self._estimate
+        self._earned = False
+        if count == self.n:
+            return best
         tied = np.flatnonzero(tied)
         return int(tied[np.argmin(path_length[tied])])

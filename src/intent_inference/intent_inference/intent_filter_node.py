@@ -74,8 +74,9 @@ PARAMS = (
     Param('near_weight', float, 'Proximity log-evidence per evidence period at the goal '
           '(0 leaves the proximity term out).' + _PROFILE_NOTE, -1.0, 100.0),
     Param('tie_margin', float, 'Goals whose belief is within this fraction of the largest '
-          'are tied: the estimate stays the last one if it is tied, else names the nearest '
-          '(0: the most probable, the original).' + _PROFILE_NOTE, -1.0, 0.99),
+          'are tied: the estimate stays the one evidence or a click put ahead, else names the '
+          'nearest of them, or the first listed when all are tied (0: the most probable, '
+          'the original).' + _PROFILE_NOTE, -1.0, 0.99),
     Param('evidence_period', float, 'Seconds one period of angle, proximity and click '
           'evidence and of transition stands for (0: one update, the original; > 0 makes '
           'the belief independent of the update rate).' + _PROFILE_NOTE, -1.0, 10.0),

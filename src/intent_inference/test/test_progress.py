@@ -316,3 +316,23 @@ def test_goals_the_evidence_cannot_tell_apart_are_named_steadily():
                 f.update(phi, lengths, k * 0.25)
                 assert f.estimate == 2
             assert f.belief[1] > 0.9 * f.belief[2]
+
+
+def test_with_nothing_to_tell_goals_apart_the_first_listed_is_named_and_held():
+    f = GoalFilter(np.array([(8.0, 0.0), (-8.0, 3.0)]),
+                   FilterParams(w_l=0.0, beta=1.0, tie_margin=0.1))
+    # No evidence at all (autonomy drives from the start): the first goal listed, though
+    # the other is nearer, and it stays named while the belief is held.
+    f.update(np.zeros(2), np.array([16.0, 3.0]), 0.0, held=True)
+    assert f.estimate == 0
+    for k, x in enumerate(np.linspace(-8.0, 0.0, 20)):
+        f.update(np.zeros(2), np.array([8.0 - x, 3.0 + abs(x + 8.0)]), k * 0.25, held=True)
+        assert f.estimate == 0
+    three = GoalFilter(np.array([(0.0, 9.0), (5.0, 0.0), (12.0, 0.0)]),
+                       FilterParams(w_l=0.0, beta=1.0, tie_margin=0.1))
+    three.update(np.zeros(3), np.array([9.0, 5.0, 12.0]), 0.0)
+    three.update(np.zeros(3), np.array([9.5, 4.5, 11.5]), 0.25)
+    # A ruled out, B and C tied: the nearer, B; while held, B even once C is nearer.
+    assert three.estimate == 1
+    three.update(np.zeros(3), np.array([9.5, 6.0, 2.0]), 0.5, held=True)
+    assert three.estimate == 1
