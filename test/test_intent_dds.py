@@ -171,9 +171,17 @@ def test_unusable_input_is_logged_and_the_node_keeps_going(graph):
     bad_pose.header.frame_id = 'map'
     bad_pose.header.stamp = topics['clock'].last.clock
     bad_pose.pose.position.x = float('nan')
-    pose_pub.publish(bad_pose)
     probe.wait_for(lambda: 'every cell is unknown' in intent.output(), 10, 'the map rejection')
-    probe.wait_for(lambda: 'input not used: pose_non_finite (1 so far)' in intent.output(), 10,
-                   'the pose rejection')
+    # /pose is best effort: one message can be lost on a loaded machine, so it goes again
+    # until the node says it was not used (fewer than 10 times: only the first is logged).
+    rejected = 'input not used: pose_non_finite (1 so far)'
+    for _ in range(9):
+        pose_pub.publish(bad_pose)
+        deadline = time.monotonic() + 1.0
+        while rejected not in intent.output() and time.monotonic() < deadline:
+            time.sleep(0.05)
+        if rejected in intent.output():
+            break
+    assert rejected in intent.output(), 'the pose rejection was not logged'
     count = len(topics['belief'])
     probe.wait_for(lambda: len(topics['belief']) > count + 4, 10, 'beliefs to keep coming')
