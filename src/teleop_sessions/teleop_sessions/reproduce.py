@@ -333,18 +333,20 @@ def mi_table(out_dir, names, results_dir):
         m['_trial'] = (session.info['profile'], session.info['seed'])
         key = (session.info['scenario'], session.info['mi'], session.info.get('target'))
         cells.setdefault(key, []).append(m)
+    seeds = sorted({m['_trial'][1] for cell in cells.values() for m in cell})
     lines = ['# Mixed-Initiative control: each factor on its own', '',
              'Every controller (threshold, fuzzy, intent-aware fuzzy) with the expert serving '
              'either the operator-assigned goal (fixed: the task\'s first goal, the original '
              'behaviour) or the inferred goal (intent). Each cell: 3 simulated operator '
-             'profiles x 2 seeds (3 and 4; seeds 1 and 2 chose the parameters), closed loop, '
-             'mean ± SD. m1: the operator stops for 20 s; m2: in autonomy the robot crosses '
-             'an area where the laser is noisy and drops 70 % of its beams, with two boxes '
-             'that are not on the map; m3: the operator deliberately changes goal in '
-             'teleoperation. A false switch is a robot-initiated takeover while the operator '
-             'makes deliberate progress toward its true goal; the reaction time runs from the '
-             'start of a degradation to the robot-initiated switch that answers it (within '
-             '30 s); collisions are counted while autonomy drives.', '',
+             f'profiles x {len(seeds)} seeds ({", ".join(map(str, seeds))}; seeds 1 and 2 '
+             'chose the parameters), closed loop, mean ± SD. m1: the operator stops for 20 '
+             's; m2: in autonomy the robot crosses an area where the laser is noisy and '
+             'drops 70 % of its beams, with two boxes that are not on the map; m3: the '
+             'operator deliberately changes goal in teleoperation. A false switch is a '
+             'robot-initiated takeover while the operator makes deliberate progress toward its '
+             'true goal; the reaction time runs from the start of a degradation to the '
+             'robot-initiated switch that answers it (within 30 s); collisions are counted '
+             'while autonomy drives.', '',
              '| scenario | target | controller | completion (s) | robot switches | '
              'operator switches | false switches | reaction (s) | answered | collisions in '
              'autonomy | teleop (s) | autonomy (s) |',
@@ -394,7 +396,7 @@ def main(argv=None):
     parser.add_argument('--results', help='tables folder (default <root>/docs/results)')
     parser.add_argument('--workers', type=int, default=os.cpu_count() or 2)
     parser.add_argument('--seeds', type=int, default=5, help='seeds per profile and row')
-    parser.add_argument('--mi-seeds', type=int, default=2,
+    parser.add_argument('--mi-seeds', type=int, default=4,
                         help='seeds per MI cell (from seed 3: 1 and 2 chose parameters)')
     parser.add_argument('--rtf', type=float, default=6.0)
     parser.add_argument('--domain', type=int, default=120, help='first ROS_DOMAIN_ID used')
