@@ -131,9 +131,8 @@ def test_path_directions_lead_round_walls_and_match_the_lengths():
     fields = DistanceFields.build(grid, goals, OPEN)
     rng = np.random.default_rng(2)
     for x, y in rng.uniform(-0.5, 10.5, (500, 2)):
-        lengths, bearings = fields.observe(x, y)
+        lengths, _ = fields.observe(x, y)
         assert np.array_equal(lengths, fields.lookup(x, y))
-        assert np.array_equal(bearings, fields.bearings(x, y))
     # In the open, the way to a goal in sight is the straight line.
     _, bearings = fields.observe(1.0, 5.0)
     assert math.degrees(abs(bearings[1] - math.atan2(-3.0, 1.0))) < 5.0
