@@ -19,6 +19,7 @@ intent_filter:
     near_radius: -1.0
     near_weight: -1.0
     tie_margin: -1.0
+    tie_break: ''
     evidence_period: -1.0
     click_radius: -1.0
     click_restarts: ''

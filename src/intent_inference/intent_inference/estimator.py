@@ -281,7 +281,7 @@ class IntentEstimator:
             # Backing away from an obstacle is a manoeuvre, not a change of goal.
             reversing = dx * math.cos(yaw) + dy * math.sin(yaw) < 0
         belief = self.filter.update(phi, lengths, t, held=held, speed=speed,
-                                    reversing=reversing)
+                                    reversing=reversing, pose=(x, y, yaw))
         self._last_update_t = t
         self.last_update = Update(t, x, y, yaw, belief, self.filter.estimate, lengths, held)
         return self.last_update

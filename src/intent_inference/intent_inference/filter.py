@@ -11,6 +11,7 @@ import numpy as np
 
 LIKELIHOODS = ('product', 'mixture')
 ANGLE_MODELS = ('straight', 'path')
+TIE_BREAKS = ('nearest', 'original')
 # s: a longer gap between two updates weighs as this long; a pose stream that stalls must
 # not turn one observation into a flood of evidence.
 MAX_GAP = 1.0
@@ -32,8 +33,10 @@ class FilterParams:
     ``exp(near_weight * max(0, 1 - L/near_radius))``, which only acts within
     ``near_radius`` metres of a goal. The estimate is the most probable goal; with
     ``tie_margin`` > 0, goals whose belief is within that fraction of the largest are
-    tied, and the estimate among them changes only when evidence tells them apart (see
-    ``GoalFilter._choose``). With
+    tied, and the estimate among them changes only when evidence tells them apart; until
+    then ``tie_break`` names one: ``nearest`` the nearest by path, ``original`` the one
+    the original code's likelihood ranks first (angle to the goal itself, path length;
+    see ``GoalFilter._choose``). With
     ``evidence_period`` > 0 the angle, length, proximity and click terms and the
     transition are rates: an update ``dt`` seconds after the last weighs ``dt /
     evidence_period`` periods, so the belief does not depend on the update rate (the
@@ -56,6 +59,7 @@ class FilterParams:
     near_radius: float = 0.0
     near_weight: float = 0.0
     tie_margin: float = 0.0
+    tie_break: str = 'nearest'
     evidence_period: float = 0.0
     click_radius: float = 4.0
     click_restarts: bool = False
@@ -66,7 +70,8 @@ class FilterParams:
     rate: float = 4.0
 
     def __post_init__(self):
-        choices = {'likelihood': LIKELIHOODS, 'angle_model': ANGLE_MODELS}
+        choices = {'likelihood': LIKELIHOODS, 'angle_model': ANGLE_MODELS,
+                   'tie_break': TIE_BREAKS}
         for f in fields(self):
             value = getattr(self, f.name)
             if f.name in choices:
@@ -122,10 +127,14 @@ PROFILES = {
     # within 10 % of the most probable are tied (tie_margin): where routes share a door or
     # a corridor the progress evidence cannot tell their goals apart, and the estimate
     # used to jump between them (28 changes a minute on S4A, 1.3 now); on the seeds 1-2
-    # trials S3A 83.1 -> 88.2 %, the mean 78.6 -> 79.1 %.
+    # trials S3A 83.1 -> 88.2 %, the mean 78.6 -> 79.1 %. Tied goals are ranked by the
+    # original's cues (tie_break): 79.1 -> 80.3 % there (S2 49.8 -> 58.1 %), and on
+    # generated maps no table reports (office floors and warehouses, seeds 201-204,
+    # without clicks) 59.0 -> 61.0 % and 64.6 -> 65.3 %.
     'progress': FilterParams(w_phi=0.6, w_l=0.0, angle_model='path', angle_speed=0.2,
                              transition_speed=0.1, beta=10.0, delta=0.02, tie_margin=0.1,
-                             evidence_period=0.25, click_restarts=True),
+                             tie_break='original', evidence_period=0.25,
+                             click_restarts=True),
 }
 
 
@@ -294,10 +303,13 @@ class GoalFilter:
         dt = 1.0 / p.rate if self._last_t is None else min(max(t - self._last_t, 0.0), MAX_GAP)
         return dt / p.evidence_period
 
-    def update(self, phi, path_length, t, held=False, speed=None, reversing=False):
+    def update(self, phi, path_length, t, held=False, speed=None, reversing=False,
+               pose=None):
         """One recursive update; returns the new belief (a copy). ``speed`` (m/s, since the
         last update) weighs the angle term when ``angle_speed`` is set; while
-        ``reversing`` (backing away from something) the motion is no progress evidence."""
+        ``reversing`` (backing away from something) the motion is no progress evidence.
+        ``pose`` (x, y, yaw) is where the robot is: tie_break ``original`` reads the angle
+        to each goal from it (without it, the path lengths alone rank tied goals)."""
         phi = np.asarray(phi, dtype=float)
         path_length = np.asarray(path_length, dtype=float)
         if phi.shape != (self.n,) or path_length.shape != (self.n,):
@@ -334,14 +346,14 @@ class GoalFilter:
         if not held or self._estimate < 0:
             # A held belief keeps its estimate too: autonomy moving the robot past goals
             # must not change the goal it serves.
-            self._estimate = self._choose(path_length)
+            self._estimate = self._choose(path_length, pose)
         return self.belief.copy()
 
-    def _choose(self, path_length):
+    def _choose(self, path_length, pose=None):
         """The most probable goal, unless others are within ``tie_margin`` of it (tied):
         then the last estimate if evidence or a click once put it alone ahead and it is
         still tied, else the first listed if every goal is tied (nothing tells any apart),
-        else the nearest of the tied goals (the way they share reaches it first)."""
+        else the tied goal ``tie_break`` ranks first."""
         best = int(np.argmax(self.belief))
         margin = self.params.tie_margin
         if margin <= 0:
@@ -357,4 +369,20 @@ class GoalFilter:
         if count == self.n:
             return best
         tied = np.flatnonzero(tied)
-        return int(tied[np.argmin(path_length[tied])])
+        return int(tied[np.argmax(self._tie_scores(path_length[tied], tied, pose))])
+
+    def _tie_scores(self, path_length, goals, pose):
+        """Log-scores of tied ``goals``: minus the path length (nearest), or the original
+        code's log-likelihood (its weights and this filter's L_norm): the angle from the
+        heading to the goal itself and the path length. The progress evidence cannot tell
+        such goals apart, so the cues it replaced decide: in a corridor, say, the goal
+        ahead of the operator rather than the door beside them."""
+        if self.params.tie_break == 'nearest':
+            return -path_length
+        original = PROFILES['boir']
+        score = -path_length / self.params.l_norm / original.w_l
+        if pose is not None:
+            x, y, yaw = pose
+            phi = angle_observation(x, y, yaw, self.goals[goals])
+            score -= phi / np.pi / original.w_phi
+        return score

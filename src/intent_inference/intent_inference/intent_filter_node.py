@@ -31,7 +31,7 @@ from visualization_msgs.msg import Marker, MarkerArray
 from teleop_common.distance_field import FieldConfig
 from .estimator import build_paths, CLICK_MAX_SKEW, IntentEstimator, make_params, \
     PATH_MODELS
-from .filter import ANGLE_MODELS, LIKELIHOODS, PROFILES
+from .filter import ANGLE_MODELS, LIKELIHOODS, PROFILES, TIE_BREAKS
 from .goals import GoalSet, GoalSetError, load_goals
 
 NODE_NAME = 'intent_filter'
@@ -75,8 +75,11 @@ PARAMS = (
           '(0 leaves the proximity term out).' + _PROFILE_NOTE, -1.0, 100.0),
     Param('tie_margin', float, 'Goals whose belief is within this fraction of the largest '
           'are tied: the estimate stays the one evidence or a click put ahead, else names the '
-          'nearest of them, or the first listed when all are tied (0: the most probable, '
-          'the original).' + _PROFILE_NOTE, -1.0, 0.99),
+          'one tie_break ranks first, or the first listed when all are tied (0: the most '
+          'probable, the original).' + _PROFILE_NOTE, -1.0, 0.99),
+    Param('tie_break', str, 'Which tied goal is named: nearest (by path) or original (the '
+          'original code\'s angle and length terms rank them); empty takes the profile\'s.',
+          choices=('',) + TIE_BREAKS),
     Param('evidence_period', float, 'Seconds one period of angle, proximity and click '
           'evidence and of transition stands for (0: one update, the original; > 0 makes '
           'the belief independent of the update rate).' + _PROFILE_NOTE, -1.0, 10.0),
@@ -129,7 +132,7 @@ def filter_settings(p):
         if name != 'l_norm' and value < 0:
             raise ParameterError(f"parameter '{name}': {value} is not allowed; expected -1 "
                                  '(the profile\'s value) or a value >= 0')
-    for name in ('likelihood', 'angle_model'):
+    for name in ('likelihood', 'angle_model', 'tie_break'):
         if p[name]:
             overrides[name] = p[name]
     if p['click_restarts']:

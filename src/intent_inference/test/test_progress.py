@@ -336,3 +336,60 @@ def test_with_nothing_to_tell_goals_apart_the_first_listed_is_named_and_held():
     assert three.estimate == 1
     three.update(np.zeros(3), np.array([9.5, 6.0, 2.0]), 0.5, held=True)
     assert three.estimate == 1
+
+
+def test_tied_goals_are_ranked_by_the_original_cues():
+    # A corridor along x: D behind a door beside the robot, F further along, X behind it.
+    goals = np.array([(0.0, 3.0), (8.0, 0.0), (-8.0, 0.0)])
+
+    def named(tie_break, yaws):
+        f = GoalFilter(goals, FilterParams(w_l=0.0, beta=10.0, delta=0.02, tie_margin=0.1,
+                                           tie_break=tie_break))
+        lengths = np.array([5.0, 9.0, 7.0])
+        out = []
+        for k, yaw in enumerate(yaws):
+            # D and F gain alike, X falls behind: D and F stay tied.
+            f.update(np.zeros(3), lengths, k * 0.25, pose=(0.0, 0.0, yaw))
+            out.append(f.estimate)
+            lengths = lengths - np.array([0.1, 0.1, -0.1])
+        assert f.belief[0] == pytest.approx(f.belief[1])
+        assert f.belief[2] < 0.1 * f.belief[0]
+        return out
+
+    east, north = [0.0] * 12, [math.pi / 2] * 12
+    # The original's terms: F is ahead (angle 0), D beside (90 degrees), 4 m nearer; the
+    # angle decides, and the estimate follows the heading while nothing tells them apart.
+    assert named('original', east)[2:] == [1] * 10
+    assert named('original', east + north)[-10:] == [0] * 10
+    # Nearest names D whichever way the robot faces.
+    assert named('nearest', east)[2:] == [0] * 10
+    assert named('nearest', north)[2:] == [0] * 10
+    # Without a pose the lengths alone rank them: D.
+    f = GoalFilter(goals, FilterParams(w_l=0.0, beta=1.0, tie_margin=0.1,
+                                       tie_break='original'))
+    f.update(np.zeros(3), np.array([5.0, 9.0, 7.0]), 0.0)
+    f.update(np.zeros(3), np.array([4.9, 8.9, 7.1]), 0.25)
+    assert f.estimate == 0
+    with pytest.raises(ValueError, match='tie_break'):
+        FilterParams(tie_break='farthest')
+
+
+def test_toward_a_corner_two_goals_share_the_one_ahead_is_named():
+    # A wall ends at (8.1, 6); behind it D, near the wall, and F further on, to the north-
+    # east: both ways go round the wall's end, and the robot drives straight at it.
+    grid = occupancy(16.0, 12.0, walls=[(8.0, 0.0, 8.2, 6.0)])
+    goals = GoalSet(('D', 'F', 'X'), np.array([(9.5, 2.0), (14.0, 10.0), (0.5, 2.0)]))
+    yaw = math.atan2(4.0, 3.1)
+    poses = [(5.0 + 0.02 * k * math.cos(yaw), 2.0 + 0.02 * k * math.sin(yaw), yaw)
+             for k in range(180)]
+    named = {}
+    for tie_break in ('original', 'nearest'):
+        est, fields = running(goals, grid, tie_break=tie_break)
+        updates = drive(est, poses)
+        last = updates[-1]
+        assert last.path_lengths[0] < last.path_lengths[1] - 2.0
+        assert last.belief[0] == pytest.approx(last.belief[1], rel=0.1)
+        assert last.belief[2] < 0.01
+        named[tie_break] = {u.estimate for u in updates[4:]}
+    # The original's angle term: F lies near the heading, D far off it.
+    assert named == {'original': {1}, 'nearest': {0}}

@@ -45,7 +45,7 @@ class Variant:
                 kwargs[key] = value.lower() in ('1', 'true', 'yes')
             elif key == 'click_restarts':
                 overrides.append((key, value.lower() in ('1', 'true', 'yes')))
-            elif key in ('likelihood', 'angle_model'):
+            elif key in ('likelihood', 'angle_model', 'tie_break'):
                 overrides.append((key, value))
             else:
                 overrides.append((key, float(value)))

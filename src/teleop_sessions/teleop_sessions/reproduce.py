@@ -61,6 +61,7 @@ SEARCH = {
         'near_radius': (3.0,),
         'near_weight': (0.0, 1.0),
         'tie_margin': (0.0, 0.1),
+        'tie_break': ('nearest', 'original'),
     },
 }
 
