@@ -68,6 +68,18 @@ def warehouse(seed):
 
 def write_scenarios(folder, seeds):
     """Scenario files for every kind, seed and click setting; returns their paths."""
+    return [path for path, _ in _write_scenarios(folder, seeds)]
+
+
+def validation_trials(folder, seeds):
+    """The sessions to record: every generated map with each operator profile. A map's
+    seed is also its sessions' seed, so that the random legs differ from map to map."""
+    return [{'name': f'{os.path.basename(path)[:-5]}-{p}-s{seed}', 'scenario': path,
+             'profile': p, 'seed': seed, 'mi': 'off', 'loa': 1}
+            for path, seed in _write_scenarios(folder, seeds) for p in PROFILES]
+
+
+def _write_scenarios(folder, seeds):
     os.makedirs(folder, exist_ok=True)
     paths = []
     for kind, seed, clicks in itertools.product(KINDS, seeds, (False, True)):
@@ -79,7 +91,7 @@ def write_scenarios(folder, seeds):
         path = os.path.join(folder, name + '.yaml')
         with open(path, 'w', encoding='utf-8') as handle:
             yaml.safe_dump(spec, handle, sort_keys=False)
-        paths.append(path)
+        paths.append((path, seed))
     return paths
 
 
@@ -127,9 +139,8 @@ def main(argv=None):
     root = os.path.abspath(args.root)
     out = os.path.abspath(args.out or os.path.join(root, 'sessions', 'unseen'))
     results = os.path.abspath(args.results or os.path.join(root, 'docs', 'results'))
-    scenarios = write_scenarios(os.path.join(out, 'scenarios'), args.seeds)
-    trials = [{'name': f'{os.path.basename(s)[:-5]}-{p}-s1', 'scenario': s, 'profile': p,
-               'seed': 1, 'mi': 'off', 'loa': 1} for s in scenarios for p in PROFILES]
+    trials = validation_trials(os.path.join(out, 'scenarios'), args.seeds)
+    scenarios = sorted({t['scenario'] for t in trials})
     todo = [t for t in trials if not os.path.exists(os.path.join(out, t['name'],
                                                                  'metadata.yaml'))]
     print(f'{len(trials)} sessions on {len(scenarios)} generated maps, {len(todo)} to run',

@@ -2,8 +2,8 @@
 import numpy as np
 
 from teleop_common.distance_field import DistanceFields, FieldConfig, PlanningGrid
-from teleop_common.scenario import load_scenario
-from teleop_sessions.unseen import write_scenarios
+from teleop_common.scenario import leg_plan, load_scenario
+from teleop_sessions.unseen import validation_trials, write_scenarios
 
 
 def test_generated_maps_are_usable_and_differ_by_seed(tmp_path):
@@ -22,3 +22,16 @@ def test_generated_maps_are_usable_and_differ_by_seed(tmp_path):
         assert (start < cfg.unreachable_length).all(), path
         worlds.setdefault(scenario.name.split('-')[0], grid.data.tobytes())
     assert len(set(worlds.values())) == 4          # two kinds x two seeds, all different
+
+
+def test_each_map_drives_its_own_random_legs(tmp_path):
+    trials = validation_trials(str(tmp_path), [101, 102, 103])
+    assert len(trials) == 36 and len({t['name'] for t in trials}) == 36
+    plans = {}
+    for t in trials:
+        plan = [leg[0] for leg in leg_plan(load_scenario(t['scenario']), t['seed'])]
+        assert len(plan) == 3 and all(a != b for a, b in zip(plan, plan[1:]))
+        plans.setdefault(t['scenario'], set()).add(tuple(plan))
+    # One plan per map (the profiles drive the same legs), not the same on every map.
+    assert all(len(p) == 1 for p in plans.values())
+    assert len(set.union(*plans.values())) > 3
