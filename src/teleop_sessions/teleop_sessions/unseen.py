@@ -152,7 +152,8 @@ def main(argv=None):
              f'Generated office floors (six rooms off a corridor, one door each, a goal and a '
              f'desk per room) and warehouses (five shelf rows with one gap each, five goals '
              f'in the aisles), seeds {", ".join(map(str, args.seeds))}; three random legs '
-             f'per session, without and with clicks; the three simulated operator profiles; '
+             f'per session (drawn from the map\'s seed), without and with clicks; the three '
+             f'simulated operator profiles; '
              f'the real simulator (`scripts/validate_unseen.sh`). No parameter was chosen on '
              f'these maps. Mean ± SD over the sessions; p: paired Wilcoxon test on the '
              f'per-session accuracy.', ''] + table(paths, args.workers)
