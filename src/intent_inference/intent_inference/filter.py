@@ -4,6 +4,7 @@ Pure numpy, no rclpy: the intent_filter node and the offline evaluator share it.
 follows the specification (SPEC section 4.1): ``phi`` angles in [0, pi], ``L`` path
 lengths in metres, ``Delta`` the transition probability, ``h`` the click term.
 """
+import cmath
 from dataclasses import dataclass, fields, replace
 import math
 
@@ -256,6 +257,7 @@ class GoalFilter:
         if not np.isfinite(goals).all():
             raise ValueError('goal coordinates must be finite')
         self.goals = goals
+        self._complex_goals = goals[:, 0] + 1j * goals[:, 1]
         self.reset()
 
     @property
@@ -354,12 +356,13 @@ class GoalFilter:
         then the last estimate if evidence or a click once put it alone ahead and it is
         still tied, else the first listed if every goal is tied (nothing tells any apart),
         else the tied goal ``tie_break`` ranks first."""
-        best = int(np.argmax(self.belief))
+        belief = self.belief
+        best = int(belief.argmax())
         margin = self.params.tie_margin
         if margin <= 0:
             return best
-        tied = self.belief >= (1 - margin) * self.belief[best]
-        count = int(tied.sum())
+        tied = belief >= (1 - margin) * float(belief[best])
+        count = np.count_nonzero(tied)
         if count == 1:
             self._earned = True
             return best
@@ -368,21 +371,25 @@ class GoalFilter:
         self._earned = False
         if count == self.n:
             return best
-        tied = np.flatnonzero(tied)
-        return int(tied[np.argmax(self._tie_scores(path_length[tied], tied, pose))])
+        tied = tied.nonzero()[0]
+        return int(tied[self._tie_costs(path_length[tied], tied, pose).argmin()])
 
-    def _tie_scores(self, path_length, goals, pose):
-        """Log-scores of tied ``goals``: minus the path length (nearest), or the original
-        code's log-likelihood (its weights and this filter's L_norm): the angle from the
-        heading to the goal itself and the path length. The progress evidence cannot tell
-        such goals apart, so the cues it replaced decide: in a corridor, say, the goal
-        ahead of the operator rather than the door beside them."""
+    def _tie_costs(self, path_length, goals, pose):
+        """Costs of tied ``goals``: the path length (nearest), or minus the original code's
+        log-likelihood (its weights, this filter's L_norm): the angle from the heading to
+        the goal itself and the path length. The progress evidence cannot tell such goals
+        apart, so the cues it replaced decide: in a corridor, say, the goal ahead of the
+        operator rather than the door beside them."""
         if self.params.tie_break == 'nearest':
-            return -path_length
+            return path_length
         original = PROFILES['boir']
-        score = -path_length / self.params.l_norm / original.w_l
+        cost = path_length * (1.0 / (self.params.l_norm * original.w_l))
         if pose is not None:
             x, y, yaw = pose
-            phi = angle_observation(x, y, yaw, self.goals[goals])
-            score -= phi / np.pi / original.w_phi
-        return score
+            # Goals as complex numbers: the angle of (goal - robot) turned by -yaw is the
+            # heading error, in fewer numpy calls than arctan2 and a wrap (the update's
+            # cost budget is tens of microseconds).
+            turned = (self._complex_goals[goals] - complex(x, y)) * cmath.exp(-1j * yaw)
+            phi = np.abs(np.arctan2(turned.imag, turned.real))
+            cost += phi * (1.0 / (math.pi * original.w_phi))
+        return cost
