@@ -4,7 +4,6 @@ Pure numpy, no rclpy: the intent_filter node and the offline evaluator share it.
 follows the specification (SPEC section 4.1): ``phi`` angles in [0, pi], ``L`` path
 lengths in metres, ``Delta`` the transition probability, ``h`` the click term.
 """
-import cmath
 from dataclasses import dataclass, fields, replace
 import math
 
@@ -257,7 +256,6 @@ class GoalFilter:
         if not np.isfinite(goals).all():
             raise ValueError('goal coordinates must be finite')
         self.goals = goals
-        self._complex_goals = goals[:, 0] + 1j * goals[:, 1]
         self.reset()
 
     @property
@@ -385,11 +383,6 @@ class GoalFilter:
         original = PROFILES['boir']
         cost = path_length * (1.0 / (self.params.l_norm * original.w_l))
         if pose is not None:
-            x, y, yaw = pose
-            # Goals as complex numbers: the angle of (goal - robot) turned by -yaw is the
-            # heading error, in fewer numpy calls than arctan2 and a wrap (the update's
-            # cost budget is tens of microseconds).
-            turned = (self._complex_goals[goals] - complex(x, y)) * cmath.exp(-1j * yaw)
-            phi = np.abs(np.arctan2(turned.imag, turned.real))
+            phi = angle_observation(*pose, self.goals[goals])
             cost += phi * (1.0 / (math.pi * original.w_phi))
         return cost

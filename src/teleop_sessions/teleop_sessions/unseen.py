@@ -66,20 +66,17 @@ def warehouse(seed):
             'robot': {'start': {'x': 1.0, 'y': 1.0, 'yaw': 0.0}}, 'goals': goals}
 
 
-def write_scenarios(folder, seeds):
-    """Scenario files for every kind, seed and click setting; returns their paths."""
-    return [path for path, _ in _write_scenarios(folder, seeds)]
-
-
 def validation_trials(folder, seeds):
     """The sessions to record: every generated map with each operator profile. A map's
     seed is also its sessions' seed, so that the random legs differ from map to map."""
     return [{'name': f'{os.path.basename(path)[:-5]}-{p}-s{seed}', 'scenario': path,
              'profile': p, 'seed': seed, 'mi': 'off', 'loa': 1}
-            for path, seed in _write_scenarios(folder, seeds) for p in PROFILES]
+            for path, seed in write_scenarios(folder, seeds) for p in PROFILES]
 
 
-def _write_scenarios(folder, seeds):
+def write_scenarios(folder, seeds):
+    """Scenario files for every kind, seed and click setting; returns (path, map seed)
+    pairs."""
     os.makedirs(folder, exist_ok=True)
     paths = []
     for kind, seed, clicks in itertools.product(KINDS, seeds, (False, True)):

@@ -7,7 +7,7 @@ from teleop_sessions.unseen import validation_trials, write_scenarios
 
 
 def test_generated_maps_are_usable_and_differ_by_seed(tmp_path):
-    paths = write_scenarios(str(tmp_path), [101, 102])
+    paths = [path for path, _ in write_scenarios(str(tmp_path), [101, 102])]
     assert len(paths) == 8
     worlds = {}
     for path in paths:
