@@ -3,9 +3,9 @@
 For N goals (3, 10, 100, 1000 by default) at random free places of the arena:
 - distance-field build time (total and per goal);
 - the filter step alone and the whole estimator update (field lookups, angles, filter),
-  for the original's constants (boir) and the default progress profile (which also reads
-  the path direction of every goal), and the node's /pose callback (message in, belief and
-  goal out; markers off and on);
+  for the original's constants (boir) and the default progress profile (no angle term;
+  it ranks tied goals), and the node's /pose callback (message in, belief and goal out;
+  markers off and on);
 - two baselines in the same run, on the same inflated planning grid with scipy's
   Dijkstra: one search per goal per update, as the original called move_base's planner
   once per goal per update; and the honest one, a single search from the robot's cell per
@@ -202,8 +202,8 @@ def main(argv=None):
               f'{r["single"] * 1e3:.1f} | {r["single"] / r["update_p"]:.0f}x |')
     print()
     print('Robot path: 1 m/s through free space, one update per 2 cm. Update: field lookups + '
-          'angles + filter step (IntentEstimator.pose; progress also reads each goal\'s '
-          'path direction). Node callback (default profile): PoseStamped in, belief (and '
+          'angles + filter step (IntentEstimator.pose; progress also ranks tied goals). '
+          'Node callback (default profile): PoseStamped in, belief (and '
           'goal on change) published; markers are published at marker_rate (2 Hz by '
           'default), their cost is the column beside. Baselines: Dijkstra on the same '
           'graph, no early exit (an A* with early exit would do about half).')

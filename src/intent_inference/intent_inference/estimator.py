@@ -267,7 +267,8 @@ class IntentEstimator:
         for click in sorted(due):
             self.filter.click(click[1], click[2], click[0])
         self._clicks = [c for c in self._clicks if c[0] + self.click_latency >= t]
-        if self.filter.params.angle_model == 'path':
+        params = self.filter.params
+        if params.angle_model == 'path' and params.w_phi > 0:
             lengths, bearings = self.paths.model.observe(x, y)
             phi = heading_error(bearings, yaw)
         else:

@@ -22,8 +22,8 @@ class FilterParams:
     """Every constant of the filter. Defaults are the original code's (profile ``boir``).
 
     The product likelihood multiplies, per goal: the angle term ``exp(-(phi/pi)/w_phi)``
-    (``angle_model`` ``straight``: the angle to the goal, as the original; ``path``: to
-    the first step of the shortest path), weighed by ``min(1, speed / angle_speed)`` when
+    (``w_phi`` 0 leaves it out; ``angle_model`` ``straight``: the angle to the goal, as the
+    original; ``path``: to the first step of the shortest path), weighed by ``min(1, speed / angle_speed)`` when
     ``angle_speed`` > 0, since the heading of a robot that stands still (an operator
     looking around) says little about where it is going; the length term
     ``exp(-(L/L_norm)/w_L)`` (the original's, which favours the nearest goal; ``w_l`` 0
@@ -86,11 +86,11 @@ class FilterParams:
             if isinstance(value, bool) or not isinstance(value, (int, float)) \
                     or not math.isfinite(value):
                 raise ValueError(f'{f.name} must be a finite number, got {value!r}')
-        positive = ('w_phi', 'l_norm', 'click_radius', 'click_window', 'rate')
+        positive = ('l_norm', 'click_radius', 'click_window', 'rate')
         for name in positive:
             if getattr(self, name) <= 0:
                 raise ValueError(f'{name} must be positive, got {getattr(self, name)}')
-        for name in ('w_l', 'angle_speed', 'transition_speed', 'beta', 'near_radius',
+        for name in ('w_phi', 'w_l', 'angle_speed', 'transition_speed', 'beta', 'near_radius',
                      'near_weight', 'tie_margin', 'evidence_period'):
             if getattr(self, name) < 0:
                 raise ValueError(f'{name} must be >= 0, got {getattr(self, name)}')
@@ -103,6 +103,8 @@ class FilterParams:
                              f'{self.click_tb} and {self.click_a}')
         if not 0 <= self.floor < 1e-2:
             raise ValueError(f'floor must be in [0, 0.01), got {self.floor}')
+        if self.likelihood == 'mixture' and not self.w_phi + self.w_l > 0:
+            raise ValueError('the mixture likelihood needs w_phi or w_l above 0')
         if self.likelihood == 'mixture' and (self.beta > 0 or self.near_weight > 0):
             raise ValueError("the progress and proximity terms combine as a product: "
                              "likelihood 'mixture' needs beta 0 and near_weight 0")
@@ -117,22 +119,26 @@ PROFILES = {
     'boir': FilterParams(),
     # The thesis text's weights.
     'thesis': FilterParams(w_phi=0.65, w_l=0.35),
-    # The default: progress toward a goal, not nearness (no length term), the angle to
-    # the path rather than through walls, heading evidence only while moving, a longer
-    # memory (Delta), rates per 0.25 s (the original's update period) so that 4 Hz and
-    # 20 Hz agree, and a click that sets aside what was inferred before it. Chosen on
-    # the seeds 1-2 trials (reproduce.py's grid search). No change of goal while the
-    # operator stands still (transition_speed): neutral on those trials (79.2 % against
-    # 79.1 % without), and it keeps a distracted operator's goal for the MI (m1). Goals
+    # The default: progress toward a goal (beta 2 per metre), no length term (it favours
+    # the nearest goal), no angle term (w_phi 0), Delta 0.05, rates per 0.25 s (the
+    # original's update period) so that 4 Hz and 20 Hz agree, and a click that sets aside
+    # what was inferred before it. Chosen on the seeds 1-2 trials and on generated maps no
+    # table reports (office floors and warehouses, seeds 201-204): mean accuracy 81.3 and
+    # 79.6 % (the previous default, beta 10, Delta 0.02 with the angle term: 80.2 and
+    # 74.0 %), log-loss 0.32 (0.32). The angle term is left out: it is linear in the
+    # heading error, so an operator whose line is 20 degrees off the shortest path's (a
+    # wider berth round a shelf, a cut corner) gives as much evidence against their goal
+    # every second as one heading for another goal, while progress loses only
+    # 1 - cos(20 deg) = 6 % of its evidence; with it (w_phi 0.6) 79.6 and 73.2 %. If set
+    # (w_phi > 0) the angle is to the path, weighed while moving (angle_model,
+    # angle_speed). No change of goal while the operator stands still
+    # (transition_speed): it keeps a distracted operator's goal for the MI (m1). Goals
     # within 10 % of the most probable are tied (tie_margin): where routes share a door or
     # a corridor the progress evidence cannot tell their goals apart, and the estimate
-    # used to jump between them (28 changes a minute on S4A, 1.3 now); on the seeds 1-2
-    # trials S3A 83.1 -> 88.2 %, the mean 78.6 -> 79.1 %. Tied goals are ranked by the
-    # original's cues (tie_break): 79.1 -> 80.3 % there (S2 49.8 -> 58.1 %), and on
-    # generated maps no table reports (office floors and warehouses, seeds 201-204,
-    # without clicks) 59.0 -> 61.0 % and 64.6 -> 65.3 %.
-    'progress': FilterParams(w_phi=0.6, w_l=0.0, angle_model='path', angle_speed=0.2,
-                             transition_speed=0.1, beta=10.0, delta=0.02, tie_margin=0.1,
+    # would jump between them; tied goals are ranked by the original's cues (tie_break:
+    # the angle to the goal itself and the path length).
+    'progress': FilterParams(w_phi=0.0, w_l=0.0, angle_model='path', angle_speed=0.2,
+                             transition_speed=0.1, beta=2.0, delta=0.05, tie_margin=0.1,
                              tie_break='original', evidence_period=0.25,
                              click_restarts=True),
 }
@@ -154,7 +160,8 @@ def likelihood(phi, path_length, params):
     a = np.asarray(phi, dtype=float) / np.pi
     b = np.asarray(path_length, dtype=float) / params.l_norm
     if params.likelihood == 'product':
-        return np.exp(-a / params.w_phi) * (np.exp(-b / params.w_l) if params.w_l else 1.0)
+        return ((np.exp(-a / params.w_phi) if params.w_phi else 1.0)
+                * (np.exp(-b / params.w_l) if params.w_l else 1.0))
     return params.w_phi * np.exp(-a) + params.w_l * np.exp(-b)
 
 
@@ -166,8 +173,10 @@ def log_likelihood(phi, path_length, previous, periods, params, speed=None):
     progress term is ``beta * (previous - path_length)`` (none without a previous reading).
     """
     length = np.asarray(path_length, dtype=float)
-    heading = periods * _moving(speed, params.angle_speed)
-    out = -heading / params.w_phi * np.asarray(phi, dtype=float) / np.pi
+    out = np.zeros(length.shape)
+    if params.w_phi > 0:
+        heading = periods * _moving(speed, params.angle_speed)
+        out -= heading / params.w_phi * np.asarray(phi, dtype=float) / np.pi
     if params.w_l > 0:
         out -= periods / params.w_l * length / params.l_norm
     if params.beta > 0 and previous is not None:

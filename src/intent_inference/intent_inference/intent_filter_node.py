@@ -54,7 +54,8 @@ PARAMS = (
     Param('angle_model', str, 'Angle observation: straight (to the goal, the original) or '
           'path (to the first step of the shortest path); empty takes the profile\'s.',
           choices=('',) + ANGLE_MODELS),
-    Param('w_phi', float, 'Weight of the angle observation.' + _PROFILE_NOTE, -1.0, 100.0),
+    Param('w_phi', float, 'Weight of the angle observation (larger is weaker; 0 leaves it '
+          'out).' + _PROFILE_NOTE, -1.0, 100.0),
     Param('w_l', float, 'Weight of the path-length term (larger is weaker; 0 leaves it out).'
           + _PROFILE_NOTE, -1.0, 100.0),
     Param('l_norm', float, 'Path-length normaliser (m); 0: the map\'s free-space '

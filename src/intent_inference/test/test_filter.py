@@ -138,13 +138,33 @@ def test_mixture_form_and_profiles():
     assert PROFILES['boir'].rate == 4.0
 
 
+def test_w_phi_zero_leaves_the_angle_out():
+    heading_at_a, heading_at_c = [0.0, 1.5, 3.0], [3.0, 1.5, 0.0]
+    for form in ('product', 'mixture'):
+        p = FilterParams(likelihood=form, w_phi=0.0)
+        assert likelihood(heading_at_a, LENGTHS, p) == pytest.approx(
+            likelihood(heading_at_c, LENGTHS, p))
+        with_angle = FilterParams(likelihood=form)
+        assert likelihood(heading_at_a, LENGTHS, with_angle)[0] > \
+            likelihood(heading_at_c, LENGTHS, with_angle)[0]
+    beliefs = []
+    for phi in (heading_at_a, heading_at_c):
+        f = GoalFilter(GOALS, FilterParams(w_phi=0.0, w_l=0.0, beta=1.0))
+        f.update(phi, [5.0, 5.0, 5.0], 0.0)
+        beliefs.append(f.update(phi, [4.0, 5.0, 5.5], 0.25))
+    assert beliefs[0] == pytest.approx(beliefs[1])
+    assert beliefs[0][0] > beliefs[0][1] > beliefs[0][2]
+
+
 def test_bad_parameters_and_inputs_are_refused():
     with pytest.raises(ValueError, match='delta must be in'):
         FilterParams(delta=1.0)
     with pytest.raises(ValueError, match='likelihood must be one of'):
         FilterParams(likelihood='sum')
-    with pytest.raises(ValueError, match='w_phi must be positive'):
-        FilterParams(w_phi=0.0)
+    with pytest.raises(ValueError, match='w_phi must be >= 0'):
+        FilterParams(w_phi=-0.1)
+    with pytest.raises(ValueError, match='needs w_phi or w_l above 0'):
+        FilterParams(likelihood='mixture', w_phi=0.0, w_l=0.0)
     with pytest.raises(ValueError, match='non-empty'):
         GoalFilter(np.zeros((0, 2)))
     f = GoalFilter(GOALS)
