@@ -23,9 +23,10 @@ class FilterParams:
 
     The product likelihood multiplies, per goal: the angle term ``exp(-(phi/pi)/w_phi)``
     (``w_phi`` 0 leaves it out; ``angle_model`` ``straight``: the angle to the goal, as the
-    original; ``path``: to the first step of the shortest path), weighed by ``min(1, speed / angle_speed)`` when
-    ``angle_speed`` > 0, since the heading of a robot that stands still (an operator
-    looking around) says little about where it is going; the length term
+    original; ``path``: to the first step of the shortest path), weighed by
+    ``min(1, speed / angle_speed)`` when ``angle_speed`` > 0, since the heading of a robot
+    that stands still (an operator looking around) says little about where it is going;
+    the length term
     ``exp(-(L/L_norm)/w_L)`` (the original's, which favours the nearest goal; ``w_l`` 0
     leaves it out); the progress term ``exp(beta * (L(x_prev) - L(x_now)))``, the
     maximum-entropy cost-to-go model (Dragan & Srinivasa 2012), which favours the goals
