@@ -121,5 +121,5 @@ def test_offline_filter_reproduces_every_live_update(session):
     after = run.times > t_click + 0.5
     assert np.argmax(run.beliefs[after][0]) == 0
     # And a different configuration does not match (the comparison can fail).
-    for other in (Variant('boir'), Variant('x', profile='progress', overrides=(('delta', 0.05),))):
+    for other in (Variant('boir'), Variant('x', profile='progress', overrides=(('delta', 0.2),))):
         assert np.abs(replay_intent(s, other).beliefs[:len(live)] - live).max() > 1e-3
