@@ -273,7 +273,9 @@ class IntentEstimator:
             phi = heading_error(bearings, yaw)
         else:
             lengths = self.paths.model.lookup(x, y)
-            phi = angle_observation(x, y, yaw, self.goals.xy)
+            # Without an angle term (w_phi 0) no angle enters the belief: none is computed.
+            phi = angle_observation(x, y, yaw, self.goals.xy) if params.w_phi > 0 \
+                else np.zeros(len(lengths))
         previous = self.last_update
         speed, reversing = None, False
         if previous is not None and t > previous.t:
