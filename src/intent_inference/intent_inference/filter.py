@@ -134,12 +134,14 @@ PROFILES = {
     # (w_phi > 0) the angle is to the path, weighed while moving (angle_model,
     # angle_speed). No change of goal while the operator stands still
     # (transition_speed): it keeps a distracted operator's goal for the MI (m1). Goals
-    # within 10 % of the most probable are tied (tie_margin): where routes share a door or
+    # within 20 % of the most probable are tied (tie_margin): where routes share a door or
     # a corridor the progress evidence cannot tell their goals apart, and the estimate
     # would jump between them; tied goals are ranked by the original's cues (tie_break:
-    # the angle to the goal itself and the path length).
+    # the angle to the goal itself and the path length). The margin changes the estimate
+    # only, not the belief: 0.2 gives 82.7 and 80.4 % on the tuning sets (0.1: 81.9 and
+    # 79.6; 0.3: 82.3 and 80.5; 0.4: 81.3 and 79.9, and 21 s delays on S4A).
     'progress': FilterParams(w_phi=0.0, w_l=0.0, angle_model='path', angle_speed=0.2,
-                             transition_speed=0.1, beta=2.0, delta=0.05, tie_margin=0.1,
+                             transition_speed=0.1, beta=2.0, delta=0.05, tie_margin=0.2,
                              tie_break='original', evidence_period=0.25,
                              click_restarts=True),
 }

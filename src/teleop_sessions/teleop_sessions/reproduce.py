@@ -60,7 +60,7 @@ SEARCH = {
         'w_l': (0.0, 4.0),
         'near_radius': (3.0,),
         'near_weight': (0.0, 1.0),
-        'tie_margin': (0.0, 0.1),
+        'tie_margin': (0.0, 0.1, 0.2),
         'tie_break': ('nearest', 'original'),
     },
 }
