@@ -216,14 +216,15 @@ def intent_metrics(run, segs):
     }
 
 
-def align(times, values, recorded_times, recorded_values, max_lag=2.0):
+def align(times, values, recorded_times, recorded_values, max_lag=5.0, match=1e-6):
     """Index into ``times`` (sorted update times, with the offline ``values``) of the
     update each recorded message reports, or -1. The messages carry no stamp and the
-    recorder logs them up to a second or so late on a loaded machine, so a message is
-    matched, in order and never to an update taken already, to the update within
-    ``max_lag`` s before its log time (or half a period after it: the recorder's clock
-    may trail) whose offline value is closest to it. A lost message costs only its own
-    update; one that matches no update within reach costs nothing else."""
+    recorder logs them late on a loaded machine (bursts of ten 2.3 s late have been seen),
+    so a message is matched, in order and never to an update taken already, to an update
+    within ``max_lag`` s before its log time (or half a period after it: the recorder's
+    clock may trail): the earliest whose offline value is within ``match`` of it, else the
+    closest. A lost message costs only its own update; one that matches no update within
+    reach costs nothing else."""
     times = np.asarray(times, dtype=float)
     if len(times) == 0:
         return np.full(len(recorded_times), -1, dtype=int)
@@ -237,7 +238,8 @@ def align(times, values, recorded_times, recorded_values, max_lag=2.0):
             out.append(-1)
             continue
         gap = np.abs(values[lo:hi] - np.asarray(value, dtype=float).ravel()).max(axis=1)
-        j = lo + int(np.argmin(gap))
+        close = np.flatnonzero(gap <= match)
+        j = lo + int(close[0] if len(close) else np.argmin(gap))
         out.append(j)
         last = j
     return np.asarray(out, dtype=int)

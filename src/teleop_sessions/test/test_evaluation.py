@@ -106,11 +106,15 @@ def test_recorded_messages_are_matched_to_the_updates_they_report():
         [0, 1, 3, 4]
     # One logged 0.3 s late (after the next update), then one on time.
     assert list(align(updates, values, [0.0, 0.55, 0.51], [0.1, 0.2, 0.3])) == [0, 1, 2]
+    # A burst logged 2.3 s late (a loaded recorder), values held alike for a while: each
+    # message on its own update, in order.
+    held = [0.1, 0.1, 0.1, 0.2, 0.3]
+    assert list(align(updates, held, [2.3, 2.55, 2.8, 3.05, 3.3], held)) == [0, 1, 2, 3, 4]
     # A recorder whose clock trails a little still finds the right update.
     assert list(align(updates, values, [-0.02, 0.24], [0.1, 0.2])) == [0, 1]
     # Never the same update twice, none out of reach.
     assert list(align(updates, values, [0.26, 0.27], [0.2, 0.2])) == [1, -1]
-    assert list(align(updates, values, [5.0, -0.5], [0.5, 0.1])) == [-1, -1]
+    assert list(align(updates, values, [7.0, -0.5], [0.5, 0.1])) == [-1, -1]
     assert list(align([], [], [0.1], [0.1])) == [-1]
 
 
