@@ -6,8 +6,12 @@ happen at the first pose of each update period (at the pose's stamp).
 
 A click counts from its own stamp and joins the first update stamped more than
 ``click_latency`` after it, so that a click and the poses around it give the same belief
-whichever arrives first (a click later than that is applied at the next update and
-counted as ``click_late``). A click stamped 0, or more than ``CLICK_MAX_SKEW`` away from
+whichever arrives first. A click that arrives after that update (a loaded machine, a slow
+link) re-runs the updates since, from the inputs kept for the last ``CLICK_MAX_SKEW``
+seconds, and is counted as ``click_replayed``: the belief is then what it would have been
+had the click arrived in time (beliefs published meanwhile could not know it); only where
+those inputs are gone (a new map) is it applied at the next update and counted as
+``click_late``. A click stamped 0, or more than ``CLICK_MAX_SKEW`` away from
 the poses' time (a wall-clock tool against simulated time), is clamped to the poses' time
 with a count (``click_stamp_clamped``), never queued for a time that will not come.
 
@@ -17,7 +21,8 @@ the progress term restarts from where the operator takes over. An LOA change tak
 at the updates stamped after the later of its arrival time and the last pose's stamp.
 No rclpy here.
 """
-from collections import Counter
+from collections import Counter, deque
+import copy
 from dataclasses import dataclass
 import math
 
@@ -80,6 +85,18 @@ def build_paths(goals, grid=None, path_model='geodesic', field_cfg=None, l_norm_
     return Paths(fields, l_norm, tuple(fields.unreachable))
 
 
+@dataclass
+class _Step:
+    """What one update did, to re-run it with a click that arrived late: the filter
+    before it, a progress restart, the clicks it applied and its arguments."""
+
+    t: float
+    before: GoalFilter
+    restart: object
+    clicks: list
+    args: dict
+
+
 @dataclass(frozen=True)
 class Update:
     """One filter update: when, from where, and the resulting belief."""
@@ -128,6 +145,9 @@ class IntentEstimator:
         self._loa = [(-math.inf, None)]
         self._held = False
         self.last_update = None
+        self._steps = deque()
+        self._before = None
+        self._restart = None
 
     @property
     def running(self):
@@ -155,6 +175,8 @@ class IntentEstimator:
         self.paths = paths
         if self.filter is not None:
             self.filter.params = self.filter.params.with_overrides(l_norm=paths.l_norm)
+            # Updates before the new map are not re-run with its parameters.
+            self._steps.clear()
         return True
 
     def _stop(self):
@@ -164,6 +186,9 @@ class IntentEstimator:
         self._next_due = None
         self._last_update_t = None
         self.last_update = None
+        self._steps.clear()
+        self._before = None
+        self._restart = None
 
     def reject(self, reason):
         """Count one unusable input (and report it to ``on_reject``)."""
@@ -207,7 +232,13 @@ class IntentEstimator:
         else:
             chosen = select_goal(x, y, self.goals.xy, self.filter.params.click_radius)
             if chosen is not None:
-                self._clicks.append((self._click_time(stamp), x, y))
+                click = (self._click_time(stamp), x, y)
+                if self._late(click[0]) and self._replay(click):
+                    self.adjusted['click_replayed'] += 1
+                    return chosen, None
+                if self._late(click[0]):
+                    self.adjusted['click_late'] += 1
+                self._clicks.append(click)
                 if len(self._clicks) > MAX_PENDING_CLICKS:
                     self._clicks.sort()
                     del self._clicks[0]
@@ -219,15 +250,47 @@ class IntentEstimator:
 
     def _click_time(self, stamp):
         """The time a click counts from: its stamp, or the poses' time if the stamp is 0 or
-        too far from it (another clock), or if its update has already gone by (late)."""
+        too far from it (another clock)."""
         now = self._last_t
         if stamp <= 0 or abs(stamp - now) > CLICK_MAX_SKEW:
             self.adjusted['click_stamp_clamped'] += 1
             return now
-        if self._last_update_t is not None and stamp + self.click_latency < \
-                self._last_update_t:
-            self.adjusted['click_late'] += 1
         return stamp
+
+    def _late(self, t_click):
+        """Whether the update a click stamped ``t_click`` joins has already gone by."""
+        return self._last_update_t is not None and \
+            t_click + self.click_latency < self._last_update_t
+
+    def _replay(self, click):
+        """Re-run the kept updates from the one ``click`` joins, with it; False if that
+        update is no longer kept."""
+        start = next((k for k, step in enumerate(self._steps)
+                      if step.t > click[0] + self.click_latency), None)
+        if start is None:
+            return False
+        steps = list(self._steps)[start:]
+        self.filter = copy.copy(steps[0].before)
+        steps[0].clicks = sorted(steps[0].clicks + [click])
+        for step in steps:
+            step.before = copy.copy(self.filter)
+            belief = self._step(step)
+        last = self.last_update
+        self.last_update = Update(last.t, last.x, last.y, last.yaw, belief,
+                                  self.filter.estimate, last.path_lengths, last.held)
+        if self._restart is not None:
+            # A restart since the last update: it applies after the re-run too.
+            self._before = copy.copy(self.filter)
+            self.filter.restart_progress(self._restart)
+        return True
+
+    def _step(self, step):
+        """Apply one kept update to the filter; returns the belief."""
+        if step.restart is not None:
+            self.filter.restart_progress(step.restart)
+        for t_click, x, y in step.clicks:
+            self.filter.click(x, y, t_click)
+        return self.filter.update(**step.args)
 
     def pose(self, x, y, yaw, t):
         """A pose stamped ``t``; returns an :class:`Update` when one falls due, else None."""
@@ -256,16 +319,16 @@ class IntentEstimator:
             self._start(t)
         held = self._loa_at(t) == LOA.AUTONOMY
         if self._held and not held:
-            self.filter.restart_progress(self.paths.model.lookup(x, y))
+            self._before = self._before or copy.copy(self.filter)
+            self._restart = self.paths.model.lookup(x, y)
+            self.filter.restart_progress(self._restart)
         self._held = held
         if t < self._next_due - 1e-9:
             return None
         self._next_due += self.period
         if self._next_due <= t:
             self._next_due = t + self.period
-        due = [c for c in self._clicks if c[0] + self.click_latency < t]
-        for click in sorted(due):
-            self.filter.click(click[1], click[2], click[0])
+        due = sorted(c for c in self._clicks if c[0] + self.click_latency < t)
         self._clicks = [c for c in self._clicks if c[0] + self.click_latency >= t]
         params = self.filter.params
         if params.angle_model == 'path' and params.w_phi > 0:
@@ -283,8 +346,16 @@ class IntentEstimator:
             speed = math.hypot(dx, dy) / (t - previous.t)
             # Backing away from an obstacle is a manoeuvre, not a change of goal.
             reversing = dx * math.cos(yaw) + dy * math.sin(yaw) < 0
-        belief = self.filter.update(phi, lengths, t, held=held, speed=speed,
-                                    reversing=reversing, pose=(x, y, yaw))
+        before = self._before or copy.copy(self.filter)
+        for t_click, cx, cy in due:
+            self.filter.click(cx, cy, t_click)
+        args = dict(phi=phi, path_length=lengths, t=t, held=held, speed=speed,
+                    reversing=reversing, pose=(x, y, yaw))
+        belief = self.filter.update(**args)
+        self._steps.append(_Step(t, before, self._restart, due, args))
+        while self._steps[0].t < t - CLICK_MAX_SKEW:
+            self._steps.popleft()
+        self._before = self._restart = None
         self._last_update_t = t
         self.last_update = Update(t, x, y, yaw, belief, self.filter.estimate, lengths, held)
         return self.last_update

@@ -118,6 +118,7 @@ PARAMS = (
 
 _ADJUSTED = {
     'click_stamp_clamped': 'stamp 0 or from another clock, counted from now',
+    'click_replayed': 'arrived after its update, the updates since re-run with it',
     'click_late': 'arrived after its update, counted from the next one',
     'click_queue_full': 'too many clicks waiting, the oldest dropped',
 }

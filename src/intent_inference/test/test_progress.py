@@ -231,14 +231,58 @@ def test_the_same_click_before_or_after_its_pose_gives_the_same_belief():
     assert streams[0][-1][1] > 0.5          # the click did count
 
 
+def _session(est, poses, clicks, arrive, loa=()):
+    """Feed ``poses``; click i of ``clicks`` (x, y, stamp) arrives after the pose stamped
+    ``arrive[i]``, LOA change (t, level) at its time. Returns the updates' beliefs."""
+    beliefs = []
+    for x, y, yaw, t in poses:
+        for when, level in loa:
+            if abs(t - when) < 1e-9:
+                est.loa(level, t)
+        update = est.pose(x, y, yaw, t)
+        if update is not None:
+            beliefs.append((t, update.belief))
+        for click, when in zip(clicks, arrive):
+            if abs(t - when) < 1e-9:
+                est.click(*click)
+    return beliefs
+
+
+def test_a_late_click_gives_the_belief_it_would_have_given_in_time():
+    grid = occupancy(12.0, 10.0)
+    goals = GoalSet(('A', 'B'), np.array([(10.0, 2.0), (10.0, 8.0)]))
+    poses = [(1.0 + 0.02 * k, 5.0 - 0.01 * k, -0.2, round(0.05 * k, 2)) for k in range(120)]
+    # Autonomy drives for a while around the click: held updates and a progress restart
+    # among the updates a late click re-runs.
+    loa = ((1.4, 2), (2.1, 1))
+    click = (10.0, 8.0, 1.52)
+    runs = {}
+    for name, arrive in (('in time', 1.5), ('0.7 s late', 2.2), ('none', -1.0)):
+        est, _ = running(goals, grid)
+        runs[name] = _session(est, poses, [click], [arrive], loa)
+        if name == '0.7 s late':
+            assert est.adjusted == {'click_replayed': 1}
+    in_time, late, none = (dict(runs[k]) for k in ('in time', '0.7 s late', 'none'))
+    # The updates published before the late click arrived could not know it; from its
+    # arrival on the beliefs are the same, to the bit.
+    after = [t for t in in_time if t > 2.2]
+    assert after and all(np.array_equal(in_time[t], late[t]) for t in after)
+    assert not np.array_equal(late[1.75], in_time[1.75])
+    # The click counted: without it the operator's heading toward A wins.
+    assert in_time[after[0]][1] > 0.5 > none[after[0]][1]
+
+
 def test_late_and_future_clicks_are_counted_not_queued_forever():
     grid = occupancy(12.0, 10.0)
     goals = GoalSet(('A', 'B'), np.array([(10.0, 2.0), (10.0, 8.0)]))
-    est, _ = running(goals, grid)
+    est, fields = running(goals, grid)
     for k in range(21):
         est.pose(1.0, 5.0, 0.0, 0.05 * k)
-    est.click(10.0, 8.0, 0.3)                          # well behind the poses: late
-    assert est.adjusted['click_late'] == 1
+    # A new map for the same goals: the updates before it are not re-run, so a click that
+    # arrives late joins the next update instead.
+    est.set_paths(Paths(fields, 25.0), goals)
+    est.click(10.0, 8.0, 0.3)
+    assert est.adjusted['click_late'] == 1 and 'click_replayed' not in est.adjusted
     est.click(10.0, 8.0, 1.7e9)                        # a wall-clock stamp
     assert est.adjusted['click_stamp_clamped'] == 1
     for k in range(21, 40):

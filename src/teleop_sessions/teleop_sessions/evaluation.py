@@ -152,16 +152,17 @@ def span_segments(segs, span, truth_xy):
 
 
 def late_clicks(events, click_latency):
-    """How many clicks the recorder received after a pose stamped more than
-    ``click_latency`` after them: the live filter most likely got them late too (and
-    logged so), and applied them one update later than the offline re-run does."""
-    last, late = None, 0
-    for kind, _, payload in events:
+    """The clicks the recorder received after a pose stamped more than ``click_latency``
+    after them, as (stamp, receive time): the live filter most likely got them late too,
+    and its beliefs published in between could not know them (it re-runs its updates from
+    the click's stamp when the click arrives)."""
+    last, late = None, []
+    for kind, t, payload in events:
         if kind == 'pose':
             last = payload[0][0]
         elif kind == 'click' and last is not None and payload[2] > 0 and \
                 payload[2] + click_latency < last <= payload[2] + CLICK_MAX_SKEW:
-            late += 1
+            late.append((payload[2], t))
     return late
 
 
@@ -466,14 +467,22 @@ def evaluate(session, variants=DEFAULT_VARIANTS, mi_controller=None, mi_variants
         runs['live'] = live
         report['intent']['live'] = {'config': 'as published by the live node',
                                     **intent_metrics(live, segs)}
-        diff = np.abs(live.beliefs - reference.beliefs[matched]) \
-            if len(live.times) else np.zeros(1)
+        diff = np.abs(live.beliefs - reference.beliefs[matched]).max(axis=1) \
+            if len(live.times) else np.zeros(0)
+        late = late_clicks(session.events, IntentEstimator().click_latency)
+        # Updates published after a click's stamp and before it arrived (the recorder's
+        # receive time, plus the most a pose may trail it) could not know it.
+        blind = np.zeros(len(diff), dtype=bool)
+        for stamp, received in late:
+            blind |= (live.times > stamp) & (live.times <= received + CLICK_MAX_SKEW)
         report['live_vs_offline'] = {
             'variant': compared, 'live_updates': len(session.live_beliefs),
             'matched_updates': int(len(matched)),
-            'clicks_received_late': late_clicks(session.events, IntentEstimator().click_latency),
+            'clicks_received_late': len(late),
             'offline_updates': int(len(reference.times)),
-            'max_abs_difference': float(diff.max()) if diff.size else 0.0}
+            'max_abs_difference': float(diff.max()) if diff.size else 0.0,
+            'max_abs_difference_once_clicks_arrived':
+                float(diff[~blind].max()) if (~blind).any() else 0.0}
     report['mi'] = mi_metrics(session, cache=cache) if session.loa else {}
     controller = mi_controller or session.info.get('mi')
     if controller and controller != 'off' and session.loa:

@@ -276,29 +276,31 @@ def intent_table(out_dir, names, best, search, results_dir, workers):
             f"{_ms(acc_of['euclidean'])} | {_ms(delay_of['euclidean'], 2)} | "
             f"{_wilcoxon(acc_of['boir'], acc_of['progress'])} | "
             f"{_wilcoxon(acc_of['boir'], acc_of[best.name])} |")
-        live = [r['live_vs_offline']['max_abs_difference'] for r in reports
-                if 'live_vs_offline' in r]
-        late = sum(r['live_vs_offline']['clicks_received_late'] > 0 for r in reports
-                   if 'live_vs_offline' in r)
+        checked = [r['live_vs_offline'] for r in reports if 'live_vs_offline' in r]
+        live = [c['max_abs_difference'] for c in checked]
+        arrived = [c['max_abs_difference_once_clicks_arrived'] for c in checked]
+        late = sum(c['clicks_received_late'] > 0 for c in checked)
         extra.append(f"| {scenario.upper()} | {_ms(loss_of['boir'], 3)} | "
                      f"{_ms(loss_of['progress'], 3)} | {_ms(changes_of['boir'])} | "
                      f"{_ms(changes_of['progress'])} | {_ms(acc_of['progress_20hz'])} | "
                      f"{_ms(delay_of['progress_20hz'], 2)} | "
-                     f"{sum(d < 1e-6 for d in live)}/{len(live)} | {late} |")
+                     f"{sum(d < 1e-6 for d in live)}/{len(live)} | {late} | "
+                     f"{sum(d < 1e-6 for d in arrived)}/{len(arrived)} |")
         plot_rows.append((scenario.upper(), {
             'thesis': acc, **{k: (np.mean(v), np.std(v)) for k, v in acc_of.items()
                               if k != 'progress_20hz'}}))
     lines += ['', 'Log-loss (mean -log10 P(true goal): lower is better calibrated), how '
               'often the estimate changes (per minute; the true goal changes at most twice '
               'a trial), the default at 20 Hz instead of 4 Hz, and the trials whose live '
-              'beliefs the offline re-run reproduces (largest difference below 1e-6), and '
+              'beliefs the offline re-run reproduces (largest difference below 1e-6), '
               'those with a click the recorder received after the update that should have '
-              'taken it (the live filter counts such a click as late and applies it one '
-              'update later):',
+              'taken it, and the trials reproduced once every click had arrived (the live '
+              'filter re-runs its updates from a late click\'s stamp when it arrives; the '
+              'beliefs it published before that could not know the click):',
               '', '| scenario | boir log-loss | progress log-loss | boir changes/min | '
               'progress changes/min | progress 20 Hz acc. (%) | progress 20 Hz delay (s) | '
-              'live = offline | with a late click |',
-              '|---|---:|---:|---:|---:|---:|---:|---:|---:|']
+              'live = offline | with a late click | live = offline once clicks arrived |',
+              '|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|']
     lines += extra
     lines += ['', 'Against the targets (held-out trials):', ''] + _targets(means, THESIS)
     lines += ['', 'Grid search (mean accuracy on the seeds 1-2 trials), best five:', '']

@@ -6,8 +6,8 @@ import os
 import numpy as np
 import pytest
 
-from teleop_sessions.evaluation import align, in_time_order, mi_metrics, parse_mi_variant, \
-    Variant
+from teleop_sessions.evaluation import align, in_time_order, late_clicks, mi_metrics, \
+    parse_mi_variant, Variant
 from teleop_sessions.session_data import Session
 from teleop_common.scenario import load_scenario
 
@@ -73,9 +73,11 @@ def test_late_clicks_move_before_the_pose_that_must_see_them():
     ordered = in_time_order(events, 0.2)
     assert ordered.index(click) == 4 and ordered[5] == pose(1.25)
     assert sorted(map(str, ordered)) == sorted(map(str, events))
-    # A click that arrived in time stays where it is.
+    # It is reported late: its stamp and when the recorder got it.
+    assert late_clicks(events, 0.2) == [(1.0, 1.31)]
+    # A click that arrived in time stays where it is, and is not late.
     early = [pose(0.95), click, pose(1.0), pose(1.25)]
-    assert in_time_order(early, 0.2) == early
+    assert in_time_order(early, 0.2) == early and late_clicks(early, 0.2) == []
     # A stamp the filter clamps (0, or another clock) stays where the click arrived.
     for stamp in (0.0, 1.7e9, 1e-3):
         odd = ('click', 1.31, (4.0, 3.0, stamp, 'map'))
