@@ -167,10 +167,13 @@ def late_clicks(events, click_latency):
 
 
 def in_time_order(events, click_latency):
-    """The bag's events with each click moved before the pose that must see it, as the
-    live filter receives a click in time (a bag records messages in the recorder's arrival
-    order, which can put a click after that pose). Clicks whose stamps the filter clamps
-    (0, another clock) stay where they arrived."""
+    """The bag's events with each click moved just before the pose that must see it: the
+    first stamped more than ``click_latency`` after the click, where the live filter
+    applies it whenever it arrives (a bag records messages in the recorder's arrival
+    order, which can put a click after that pose, or, while the recorder's poses lag,
+    before poses stamped earlier than the click). Clicks whose stamps the filter clamps
+    (0, another clock: more than ``CLICK_MAX_SKEW`` from both the recorder's clock and
+    the pose before them) stay where they arrived."""
     clicks = [k for k, e in enumerate(events) if e[0] == 'click']
     if not clicks:
         return list(events)
@@ -178,11 +181,12 @@ def in_time_order(events, click_latency):
     stamps = np.array([events[k][2][0][0] for k in where])
     moved = {}
     for k in clicks:
-        stamp = events[k][2][2]
+        received, stamp = events[k][1], events[k][2][2]
         before = int(np.searchsorted(where, k)) - 1
-        if stamp > 0 and before >= 0 and abs(stamp - stamps[before]) <= CLICK_MAX_SKEW:
+        if stamp > 0 and before >= 0 and min(abs(stamp - stamps[before]),
+                                             abs(stamp - received)) <= CLICK_MAX_SKEW:
             first = int(np.searchsorted(stamps, stamp + click_latency, side='right'))
-            if first < len(where) and where[first] < k:
+            if first < len(where):
                 moved[k] = where[first] - 0.5
     if not moved:
         return list(events)

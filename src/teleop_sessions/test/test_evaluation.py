@@ -75,9 +75,19 @@ def test_late_clicks_move_before_the_pose_that_must_see_them():
     assert sorted(map(str, ordered)) == sorted(map(str, events))
     # It is reported late: its stamp and when the recorder got it.
     assert late_clicks(events, 0.2) == [(1.0, 1.31)]
-    # A click that arrived in time stays where it is, and is not late.
+    # A click that arrived in time is not late; it too sits just before that pose.
     early = [pose(0.95), click, pose(1.0), pose(1.25)]
-    assert in_time_order(early, 0.2) == early and late_clicks(early, 0.2) == []
+    assert in_time_order(early, 0.2) == [pose(0.95), pose(1.0), click, pose(1.25)]
+    assert late_clicks(early, 0.2) == []
+    # A recorder whose poses lag 1.3 s: the click, received at once, comes before poses
+    # stamped earlier; it moves after them, to the pose that must see it.
+    lagging = [('pose', 2.4 + 0.05 * k, ((1.1 + 0.05 * k, 0.0, 0.0, 0.0), 'map'))
+               for k in range(36)]
+    ahead = ('click', 2.51, (4.0, 3.0, 2.5, 'map'))
+    lagging.insert(3, ahead)
+    ordered = in_time_order(lagging, 0.2)
+    assert ordered[ordered.index(ahead) + 1][2][0][0] == pytest.approx(2.75)
+    assert ordered[ordered.index(ahead) - 1][2][0][0] == pytest.approx(2.7)
     # A stamp the filter clamps (0, or another clock) stays where the click arrived.
     for stamp in (0.0, 1.7e9, 1e-3):
         odd = ('click', 1.31, (4.0, 3.0, stamp, 'map'))
