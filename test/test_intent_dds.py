@@ -141,6 +141,25 @@ def test_click_in_another_frame_is_rejected(graph):
     assert estimate(topics) != 'C'
 
 
+def test_a_click_that_arrives_late_re_runs_the_updates_from_its_stamp(graph):
+    probe, topics, pubs, intent = graph
+    # The clicks so far arrived in time: nothing re-run.
+    assert 'click_replayed' not in intent.output() and estimate(topics) != 'C'
+    # A click stamped 0.6 s before now (a slow link): its update has gone by.
+    t_click = now(topics) - 0.6
+    click = PointStamped()
+    click.header.frame_id = 'map'
+    click.header.stamp.sec = int(t_click)
+    click.header.stamp.nanosec = int(round((t_click - int(t_click)) * 1e9)) % 1_000_000_000
+    click.point.x, click.point.y = -4.0, 0.3
+    pubs['click'].publish(click)
+    probe.wait_for(lambda: 'click_replayed, 1 so far' in intent.output(), 10,
+                   'the re-run of the late click')
+    probe.wait_for(lambda: flip_time(topics, 'C', t_click) is not None, 10,
+                   'C named after the late click')
+    assert 'click_late' not in intent.output()
+
+
 def test_new_goal_set_replaces_the_old_and_resets(graph):
     probe, topics, pubs, _ = graph
     msg = PoseArray()
