@@ -146,7 +146,6 @@ class IntentEstimator:
         self._held = False
         self.last_update = None
         self._steps = deque()
-        self._before = None
         self._restart = None
 
     @property
@@ -187,7 +186,6 @@ class IntentEstimator:
         self._last_update_t = None
         self.last_update = None
         self._steps.clear()
-        self._before = None
         self._restart = None
 
     def reject(self, reason):
@@ -233,10 +231,11 @@ class IntentEstimator:
             chosen = select_goal(x, y, self.goals.xy, self.filter.params.click_radius)
             if chosen is not None:
                 click = (self._click_time(stamp), x, y)
-                if self._late(click[0]) and self._replay(click):
+                late = self._late(click[0])
+                if late and self._replay(click):
                     self.adjusted['click_replayed'] += 1
                     return chosen, None
-                if self._late(click[0]):
+                if late:
                     self.adjusted['click_late'] += 1
                 self._clicks.append(click)
                 if len(self._clicks) > MAX_PENDING_CLICKS:
@@ -270,7 +269,7 @@ class IntentEstimator:
         if start is None:
             return False
         steps = list(self._steps)[start:]
-        self.filter = copy.copy(steps[0].before)
+        self.filter = steps[0].before
         steps[0].clicks = sorted(steps[0].clicks + [click])
         for step in steps:
             step.before = copy.copy(self.filter)
@@ -278,10 +277,6 @@ class IntentEstimator:
         last = self.last_update
         self.last_update = Update(last.t, last.x, last.y, last.yaw, belief,
                                   self.filter.estimate, last.path_lengths, last.held)
-        if self._restart is not None:
-            # A restart since the last update: it applies after the re-run too.
-            self._before = copy.copy(self.filter)
-            self.filter.restart_progress(self._restart)
         return True
 
     def _step(self, step):
@@ -319,9 +314,8 @@ class IntentEstimator:
             self._start(t)
         held = self._loa_at(t) == LOA.AUTONOMY
         if self._held and not held:
-            self._before = self._before or copy.copy(self.filter)
+            # Applied at the next update, which is the first to read it.
             self._restart = self.paths.model.lookup(x, y)
-            self.filter.restart_progress(self._restart)
         self._held = held
         if t < self._next_due - 1e-9:
             return None
@@ -346,16 +340,14 @@ class IntentEstimator:
             speed = math.hypot(dx, dy) / (t - previous.t)
             # Backing away from an obstacle is a manoeuvre, not a change of goal.
             reversing = dx * math.cos(yaw) + dy * math.sin(yaw) < 0
-        before = self._before or copy.copy(self.filter)
-        for t_click, cx, cy in due:
-            self.filter.click(cx, cy, t_click)
-        args = dict(phi=phi, path_length=lengths, t=t, held=held, speed=speed,
-                    reversing=reversing, pose=(x, y, yaw))
-        belief = self.filter.update(**args)
-        self._steps.append(_Step(t, before, self._restart, due, args))
+        step = _Step(t, copy.copy(self.filter), self._restart, due,
+                     dict(phi=phi, path_length=lengths, t=t, held=held, speed=speed,
+                          reversing=reversing, pose=(x, y, yaw)))
+        belief = self._step(step)
+        self._steps.append(step)
         while self._steps[0].t < t - CLICK_MAX_SKEW:
             self._steps.popleft()
-        self._before = self._restart = None
+        self._restart = None
         self._last_update_t = t
         self.last_update = Update(t, x, y, yaw, belief, self.filter.estimate, lengths, held)
         return self.last_update
