@@ -46,4 +46,5 @@ def test_the_graph_survives_a_clock_jump_and_the_bag_stays_readable(results):
     assert 'clock went back' in rows['mi_controller']['log']
     assert 'clock went back' in rows['session_recorder']['log']
     assert results['bag_readable'] and results['bag_messages'] > 1000
-    assert set(results['exit_codes'].values()) == {0}
+    # Named, so that a node that hangs on SIGINT shows in the failure.
+    assert {name: code for name, code in results['exit_codes'].items() if code != 0} == {}
