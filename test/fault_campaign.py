@@ -260,8 +260,9 @@ class Graph:
         for name in reversed(list(self.procs)):
             try:
                 codes[name] = self.procs[name].stop()
-            except AssertionError:
-                codes[name] = 'hung'
+            except AssertionError as exc:
+                # What it printed last says where it hung.
+                codes[name] = f'hung: {str(exc)[-1500:]}'
         self.probe.close()
         return codes
 
