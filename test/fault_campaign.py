@@ -28,6 +28,7 @@ from std_msgs.msg import Bool, Float32MultiArray, Int8
 
 from ros_harness import child_pids, CLOCK, NodeProcess, Probe, still_alive, WORKSPACE
 from teleop_common import contract
+from teleop_common.node_runner import TEARDOWN_TIMEOUT
 from teleop_sessions.bag import repair_bag
 
 SCENARIO = os.path.join(WORKSPACE, 'test', 'scenarios', 'patrol.yaml')
@@ -256,6 +257,8 @@ class Graph:
         return False
 
     def close(self):
+        """SIGINT every node; returns the exit codes and the nodes whose DDS teardown was
+        cut short (run_node's watchdog)."""
         codes = {}
         for name in reversed(list(self.procs)):
             try:
@@ -264,7 +267,8 @@ class Graph:
                 # What it printed last says where it hung.
                 codes[name] = f'hung: {str(exc)[-1500:]}'
         self.probe.close()
-        return codes
+        cut = [name for name in self.procs if 'did not finish within' in self.log(name)]
+        return codes, cut
 
 
 def _new_warnings(text, since):
@@ -381,7 +385,7 @@ def run(tmp, full=False):
                                if name != 'husky_sim']
         results['clock_jump'] = clock_jump(graph)
     finally:
-        results['exit_codes'] = graph.close()
+        results['exit_codes'], results['teardown_cut_short'] = graph.close()
     path = os.path.join(tmp, 'faults')
     results['repaired'] = repair_bag(path)
     with Reader(path) as reader:
@@ -442,8 +446,9 @@ def markdown(results):
                      f"{'yes' if r.get('working') else '**no**'} | "
                      f"{r['log'].replace('|', '/') or 'no warning'} |")
     lines += ['', f"Exit codes at the end (SIGINT): {results['exit_codes']}; messages "
-              f"recovered from the recorder's open split by the repair: {results['repaired']}.",
-              '']
+              f"recovered from the recorder's open split by the repair: {results['repaired']}; "
+              f"teardowns cut short after {TEARDOWN_TIMEOUT:g} s (the middleware hung): "
+              f"{', '.join(results['teardown_cut_short']) or 'none'}.", '']
     return '\n'.join(lines)
 
 

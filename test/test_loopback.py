@@ -49,7 +49,7 @@ def test_no_packet_leaves_loopback_while_the_whole_graph_runs(tmp_path):
         after = sent_packets()
         assert len(beliefs) > 20    # DDS was busy meanwhile
     finally:
-        codes = graph.close()
+        codes, _ = graph.close()
     assert set(codes.values()) == {0}
     # Two packets of slack for the kernel's own neighbour discovery; leaked DDS discovery
     # alone would be several packets a second.

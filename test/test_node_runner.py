@@ -1,11 +1,15 @@
 """run_node's signal handling, in a process of its own: a SIGINT or SIGTERM that arrives
-while a callback runs lets the callback finish, then the node shuts down with code 0."""
+while a callback runs lets the callback finish, then the node shuts down with code 0; a
+teardown that hangs ends after TEARDOWN_TIMEOUT, saying so."""
 import subprocess
 import sys
 import textwrap
+import time
+
+from teleop_common.node_runner import TEARDOWN_TIMEOUT
 
 NODE = textwrap.dedent('''
-    import os, signal, sys
+    import os, signal, sys, time
     from rclpy.node import Node
     from teleop_common.node_runner import run_node
 
@@ -26,13 +30,18 @@ NODE = textwrap.dedent('''
         def on_shutdown(self):
             print('shutdown after', self.steps, 'steps', flush=True)
 
+        def destroy_node(self):
+            if {hang}:
+                time.sleep(120)     # as a middleware that never returns
+            super().destroy_node()
+
     sys.exit(run_node(Busy, 'busy'))
 ''')
 
 
-def run(sig='SIGINT', bad_start=False):
+def run(sig='SIGINT', bad_start=False, hang=False):
     proc = subprocess.run(
-        [sys.executable, '-c', NODE.format(sig=sig, bad_start=bad_start)],
+        [sys.executable, '-c', NODE.format(sig=sig, bad_start=bad_start, hang=hang)],
         capture_output=True, text=True, timeout=60)
     return proc.returncode, proc.stdout + proc.stderr
 
@@ -50,3 +59,17 @@ def test_a_start_up_error_gives_code_1_and_names_it():
     assert code == 1, out
     assert 'bad parameter at start' in out
     assert 'shutdown after' not in out
+
+
+def test_a_teardown_that_hangs_ends_the_process_and_names_the_step():
+    started = time.monotonic()
+    code, out = run(hang=True)
+    took = time.monotonic() - started
+    # The node's own shutdown ran; the process did not wait out the 120 s sleep.
+    assert code == 0, out
+    assert 'shutdown after 4 steps' in out, out
+    assert 'destroying the node did not finish within' in out, out
+    assert TEARDOWN_TIMEOUT <= took < 60, took
+    # Without a hang the watchdog says nothing.
+    code, out = run()
+    assert code == 0 and 'did not finish' not in out, out

@@ -6,8 +6,12 @@ its way out (the control mixer's final zero command) before it is destroyed and 
 shut down. The handler does not raise: a KeyboardInterrupt raised in the middle of a
 message conversion comes out of pybind11 as a RuntimeError and would kill the node.
 A start-up error (bad parameter, bad file) is logged as fatal and gives exit code 1.
+Once ``on_shutdown`` has run (a bag closed, a last command sent), the DDS teardown gets
+``TEARDOWN_TIMEOUT`` seconds: the process then exits with its code, saying which step hung.
 """
+import os
 import signal
+import sys
 import threading
 
 import rclpy
@@ -17,6 +21,9 @@ from rclpy.signals import SignalHandlerOptions
 # The executor's wait returns at least this often (s), so that the interpreter gets to run
 # the Python signal handler even when no timer or message would wake it.
 _WAKE_PERIOD = 0.1
+# s: destroying the node and shutting rclpy down can block in the middleware (Fast DDS can,
+# after a peer was killed); a user's Ctrl-C must still end the process.
+TEARDOWN_TIMEOUT = 5.0
 
 
 def run_node(factory, name, args=None, spin=None):
@@ -51,6 +58,24 @@ def run_node(factory, name, args=None, spin=None):
             shutdown = getattr(node, 'on_shutdown', None)
             if shutdown is not None and node.context.ok():
                 shutdown()
+        step = ['destroying the node']
+        # An exception on its way out (a crash) must not end as exit code 0.
+        failed = code if sys.exc_info()[0] is None else 1
+        watchdog = threading.Timer(TEARDOWN_TIMEOUT, _give_up, (name, step, failed))
+        watchdog.daemon = True
+        watchdog.start()
+        if node is not None:
             node.destroy_node()
+        step[0] = 'shutting down rclpy'
         rclpy.try_shutdown()
+        watchdog.cancel()
     return code
+
+
+def _give_up(name, step, code):
+    """The teardown hangs: say where, and end the process with its exit code."""
+    sys.stdout.flush()
+    sys.stderr.write(f'[WARN] [{name}]: {step[0]} did not finish within {TEARDOWN_TIMEOUT:g} '
+                     f's; exiting without it\n')
+    sys.stderr.flush()
+    os._exit(code)
