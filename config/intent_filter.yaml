@@ -15,6 +15,8 @@ intent_filter:
     delta: -1.0
     angle_speed: -1.0
     transition_speed: -1.0
+    turn_scale: -1.0
+    turn_deadband: -1.0
     beta: -1.0
     near_radius: -1.0
     near_weight: -1.0

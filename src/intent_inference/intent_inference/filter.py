@@ -45,7 +45,11 @@ class FilterParams:
     rate). 0 weighs every update as one period, as the original. The
     transition is weighed by ``min(1, speed / transition_speed)`` when that is > 0: an
     operator who stands still (distracted, talking) is taken not to change goal meanwhile;
-    a change shows when they drive again.
+    a change shows when they drive again. With ``turn_scale`` > 0 a turn of the robot is a
+    moment a change of goal is likely: ``exp(-turned / turn_scale)`` of the belief stays
+    and the rest is spread evenly, ``turned`` the radians turned beyond a play of
+    ``turn_deadband`` (see ``GoalFilter._turned``), standing still too (an operator who
+    changes their mind often turns on the spot first).
     """
 
     w_phi: float = 0.6
@@ -56,6 +60,8 @@ class FilterParams:
     angle_model: str = 'straight'
     angle_speed: float = 0.0
     transition_speed: float = 0.0
+    turn_scale: float = 0.0
+    turn_deadband: float = 0.1
     beta: float = 0.0
     near_radius: float = 0.0
     near_weight: float = 0.0
@@ -91,7 +97,8 @@ class FilterParams:
         for name in positive:
             if getattr(self, name) <= 0:
                 raise ValueError(f'{name} must be positive, got {getattr(self, name)}')
-        for name in ('w_phi', 'w_l', 'angle_speed', 'transition_speed', 'beta', 'near_radius',
+        for name in ('w_phi', 'w_l', 'angle_speed', 'transition_speed', 'turn_scale',
+                     'turn_deadband', 'beta', 'near_radius',
                      'near_weight', 'tie_margin', 'evidence_period'):
             if getattr(self, name) < 0:
                 raise ValueError(f'{name} must be >= 0, got {getattr(self, name)}')
@@ -139,9 +146,14 @@ PROFILES = {
     # would jump between them; tied goals are ranked by the original's cues (tie_break:
     # the angle to the goal itself and the path length). The margin changes the estimate
     # only, not the belief: 0.2 gives 82.7 and 80.4 % on the tuning sets (0.1: 81.9 and
-    # 79.6; 0.3: 82.3 and 80.5; 0.4: 81.3 and 79.9, and 21 s delays on S4A).
+    # 79.6; 0.3: 82.3 and 80.5; 0.4: 81.3 and 79.9, and 21 s delays on S4A). A turn of
+    # the robot spreads the belief (turn_scale 0.6 rad beyond a play of 0.5 rad): an
+    # operator who changes goal turns first; on the tuning trials as recorded again
+    # 82.9 % against 81.9 % without (S2 and S3A +3 points), on the development maps 70.8
+    # against 70.8 %, log-loss 0.290 against 0.278 (0.424 against 0.406).
     'progress': FilterParams(w_phi=0.0, w_l=0.0, angle_model='path', angle_speed=0.2,
-                             transition_speed=0.1, beta=2.0, delta=0.05, tie_margin=0.2,
+                             transition_speed=0.1, turn_scale=0.6, turn_deadband=0.5,
+                             beta=2.0, delta=0.05, tie_margin=0.2,
                              tie_break='original', evidence_period=0.25,
                              click_restarts=True),
 }
@@ -220,8 +232,12 @@ def predict(belief, delta, periods=1.0):
         return belief.copy()
     if periods == 1.0:
         return (1 - delta) * belief + delta / (n - 1) * (belief.sum() - belief)
-    keep = max(0.0, 1.0 - n * delta / (n - 1)) ** periods
-    return keep * belief + (1.0 - keep) * belief.sum() / n
+    return mix(belief, max(0.0, 1.0 - n * delta / (n - 1)) ** periods)
+
+
+def mix(belief, keep):
+    """``keep`` of the belief stays, the rest is spread evenly over the goals."""
+    return keep * belief + (1.0 - keep) * belief.sum() / len(belief)
 
 
 def select_goal(x, y, goals, radius):
@@ -284,6 +300,7 @@ class GoalFilter:
         self._last_lengths = None
         self._estimate = -1
         self._earned = False
+        self._turn_ref = None
 
     @property
     def estimate(self):
@@ -339,6 +356,9 @@ class GoalFilter:
         else:
             moving = _moving(speed, p.transition_speed)
             prior = predict(self.belief, p.delta, periods * moving)
+            turned = self._turned(pose)
+            if p.turn_scale > 0 and turned > 0:
+                prior = mix(prior, math.exp(-turned / p.turn_scale))
             if p.likelihood == 'product':
                 previous = None if reversing else self._last_lengths
                 log_lik = log_likelihood(phi, path_length, previous, periods, p, speed)
@@ -359,7 +379,26 @@ class GoalFilter:
             # A held belief keeps its estimate too: autonomy moving the robot past goals
             # must not change the goal it serves.
             self._estimate = self._choose(path_length, pose)
+        if held or pose is None:
+            self._turn_ref = None
         return self.belief.copy()
+
+    def _turned(self, pose):
+        """Radians turned since the last update, past a play of ``turn_deadband``: the
+        reference heading follows the heading only once they differ by more than that,
+        so jitter smaller than it counts for nothing, at any update rate."""
+        if pose is None:
+            return 0.0
+        yaw = float(pose[2])
+        if self._turn_ref is None:
+            self._turn_ref = yaw
+            return 0.0
+        error = (yaw - self._turn_ref + math.pi) % (2 * math.pi) - math.pi
+        excess = abs(error) - self.params.turn_deadband
+        if excess <= 0:
+            return 0.0
+        self._turn_ref += math.copysign(excess, error)
+        return excess
 
     def _choose(self, path_length, pose=None):
         """The most probable goal, unless others are within ``tie_margin`` of it (tied):

@@ -37,9 +37,10 @@ from .goals import GoalSet, GoalSetError, load_goals
 NODE_NAME = 'intent_filter'
 POSE_QUEUE = 1000
 FROM_PROFILE = -1.0
-_OVERRIDES = ('w_phi', 'w_l', 'l_norm', 'delta', 'angle_speed', 'transition_speed', 'beta',
-              'near_radius', 'near_weight', 'tie_margin', 'evidence_period', 'click_radius',
-              'click_window', 'click_a', 'click_tb', 'floor')
+_OVERRIDES = ('w_phi', 'w_l', 'l_norm', 'delta', 'angle_speed', 'transition_speed',
+              'turn_scale', 'turn_deadband', 'beta', 'near_radius', 'near_weight', 'tie_margin',
+              'evidence_period', 'click_radius', 'click_window', 'click_a', 'click_tb',
+              'floor')
 _PROFILE_NOTE = ' -1 takes the profile\'s value.'
 
 PARAMS = (
@@ -68,6 +69,11 @@ PARAMS = (
     Param('transition_speed', float, 'The transition (Delta) acts fully from this speed '
           '(m/s) and less below it: an operator standing still is taken not to change goal; '
           '0 applies it always (the original).' + _PROFILE_NOTE, -1.0, 10.0),
+    Param('turn_scale', float, 'A turn of the robot spreads the belief: e^-1 of it stays '
+          'per this many radians turned (an operator who changes goal turns; 0: turns say '
+          'nothing).' + _PROFILE_NOTE, -1.0, 100.0),
+    Param('turn_deadband', float, 'Heading changes smaller than this (rad) count as no turn '
+          '(pose jitter, small course corrections).' + _PROFILE_NOTE, -1.0, 3.14),
     Param('beta', float, 'Progress evidence per metre of path-length progress (1/m; '
           '0 leaves the progress term out).' + _PROFILE_NOTE, -1.0, 100.0),
     Param('near_radius', float, 'Proximity evidence acts within this path length of a goal '

@@ -438,3 +438,55 @@ def test_toward_a_corner_two_goals_share_the_one_ahead_is_named():
         named[tie_break] = {u.estimate for u in updates[4:]}
     # The original's angle term: F lies near the heading, D far off it.
     assert named == {'original': {1}, 'nearest': {0}}
+
+
+def _turning(params, yaws, dt, held=()):
+    """A filter that first learns goal 0 (1.5 m of progress), then stands still at the
+    same place while the heading goes through ``yaws`` every ``dt`` s; the beliefs."""
+    f = GoalFilter([(10.0, 0.0), (0.0, 10.0), (-10.0, 0.0)], params)
+    phi = np.zeros(3)
+    for k in range(7):
+        f.update(phi, [10.0 - 0.25 * k, 14.0, 20.0], 0.25 * k, speed=1.0, pose=(0, 0, 0.0))
+    learnt = f.belief.copy()
+    out = []
+    for k, yaw in enumerate(yaws):
+        out.append(f.update(phi, [8.5, 14.0, 20.0], 1.5 + dt * (k + 1), speed=0.0,
+                            held=k in held, pose=(0.0, 0.0, yaw)))
+    return learnt, np.array(out)
+
+
+def test_a_turn_spreads_the_belief_and_jitter_does_not():
+    params = PROFILES['progress'].with_overrides(turn_scale=1.0, turn_deadband=0.1)
+    quarter = np.linspace(0.0, math.pi / 2, 11)[1:]
+    learnt, beliefs = _turning(params, quarter, 0.25)
+    assert learnt[0] > 0.8
+    # Standing still the transition is off: what spreads the belief is the turn, e^-1
+    # per radian beyond the first 0.1 rad.
+    keep = math.exp(-(math.pi / 2 - 0.1))
+    assert beliefs[-1] == pytest.approx(keep * learnt + (1 - keep) / 3)
+    assert np.all(np.diff(beliefs[:, 0]) <= 1e-12)
+    # Heading jitter within the deadband counts for nothing.
+    _, jitter = _turning(params, 0.05 * np.sin(np.arange(40)), 0.25)
+    assert np.allclose(jitter, learnt)
+    # Without turn_scale a turn changes nothing either.
+    _, off = _turning(params.with_overrides(turn_scale=0.0), quarter, 0.25)
+    assert np.allclose(off, learnt)
+
+
+def test_a_turn_spreads_the_belief_alike_at_4_and_20_hz():
+    params = PROFILES['progress'].with_overrides(turn_scale=1.0)
+    _, slow = _turning(params, np.linspace(0.0, 2.0, 9)[1:], 0.25)
+    _, fast = _turning(params, np.linspace(0.0, 2.0, 41)[1:], 0.05)
+    assert slow[-1] == pytest.approx(fast[-1], abs=1e-12)
+    assert slow[-1][0] < 0.5
+
+
+def test_a_turn_while_autonomy_drives_does_not_count():
+    params = PROFILES['progress'].with_overrides(turn_scale=1.0)
+    quarter = np.linspace(0.0, math.pi / 2, 11)[1:]
+    learnt, beliefs = _turning(params, quarter, 0.25, held=range(10))
+    assert np.allclose(beliefs, learnt)
+    # Taking over facing the new way: only turning from there on counts.
+    _, after = _turning(params, np.concatenate([quarter, [math.pi / 2] * 3]), 0.25,
+                        held=range(10))
+    assert np.allclose(after[-1], learnt)

@@ -43,9 +43,9 @@ MI_SCENARIOS = {
 CONTROLLERS = ('threshold', 'fuzzy', 'fuzzy_intent')
 TARGETS = ('fixed', 'intent')
 # The grid searched on the seeds 1-2 trials, per profile: the original's constants, and
-# the progress profile's (angle weight, 0 for none; progress per metre, transition, a
-# weak length term, proximity near a goal, how goals the belief cannot tell apart are
-# named).
+# the progress profile's (angle weight, 0 for none; progress per metre; a turn's spreading
+# of the belief, 0 for none; transition; a weak length term; proximity near a goal; how
+# goals the belief cannot tell apart are named).
 SEARCH = {
     'boir': {
         'w_phi': (0.3, 0.6, 1.0),
@@ -55,7 +55,8 @@ SEARCH = {
     },
     'progress': {
         'w_phi': (0.0, 0.6, 1.2),
-        'beta': (1.0, 2.0, 3.0, 10.0),
+        'beta': (1.0, 2.0, 3.0),
+        'turn_scale': (0.0, 0.6),
         'delta': (0.02, 0.05, 0.1),
         'w_l': (0.0, 4.0),
         'near_radius': (3.0,),
