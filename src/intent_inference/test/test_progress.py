@@ -490,3 +490,26 @@ def test_a_turn_while_autonomy_drives_does_not_count():
     _, after = _turning(params, np.concatenate([quarter, [math.pi / 2] * 3]), 0.25,
                         held=range(10))
     assert np.allclose(after[-1], learnt)
+
+
+def test_a_change_of_goal_with_a_turn_on_the_spot_is_recognised_sooner():
+    grid = occupancy(20.0, 12.0)
+    goals = GoalSet(('A', 'B'), np.array([(8.0, 0.5), (18.0, 6.0)]))
+    delays = {}
+    for scale in (PROFILES['progress'].turn_scale, 0.0):
+        est, fields = running(goals, grid, turn_scale=scale)
+        # 5 m toward B, a turn on the spot to face A (a right angle), then on to A.
+        to_b = descend(fields, 1, 2.0, 6.0)[:250]
+        updates = drive(est, to_b)
+        assert updates[-1].estimate == 1
+        x, y, yaw = to_b[-1]
+        t = updates[-1].t + 0.05
+        heading_a = fields.bearings(x, y)[0]
+        turn = (heading_a - yaw + math.pi) % (2 * math.pi) - math.pi
+        for k in range(1, 21):
+            est.pose(x, y, yaw + turn * k / 20, t)
+            t += 0.05
+        changed = t
+        after = drive(est, descend(fields, 0, x, y), t0=t)
+        delays[scale] = next(u.t for u in after if u.estimate == 0) - changed
+    assert delays[PROFILES['progress'].turn_scale] < 0.7 * delays[0.0]
