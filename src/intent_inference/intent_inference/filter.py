@@ -9,6 +9,8 @@ import math
 
 import numpy as np
 
+from teleop_common.grid_paths import wrap
+
 LIKELIHOODS = ('product', 'mixture')
 ANGLE_MODELS = ('straight', 'path')
 TIE_BREAKS = ('nearest', 'original')
@@ -356,8 +358,8 @@ class GoalFilter:
         else:
             moving = _moving(speed, p.transition_speed)
             prior = predict(self.belief, p.delta, periods * moving)
-            turned = self._turned(pose)
-            if p.turn_scale > 0 and turned > 0:
+            turned = self._turned(pose) if p.turn_scale > 0 else 0.0
+            if turned > 0:
                 prior = mix(prior, math.exp(-turned / p.turn_scale))
             if p.likelihood == 'product':
                 previous = None if reversing else self._last_lengths
@@ -393,7 +395,7 @@ class GoalFilter:
         if self._turn_ref is None:
             self._turn_ref = yaw
             return 0.0
-        error = (yaw - self._turn_ref + math.pi) % (2 * math.pi) - math.pi
+        error = wrap(yaw - self._turn_ref)
         excess = abs(error) - self.params.turn_deadband
         if excess <= 0:
             return 0.0

@@ -5,6 +5,7 @@ import numpy as np
 import pytest
 
 from teleop_common.distance_field import DistanceFields, FieldConfig
+from teleop_common.grid_paths import wrap
 from intent_inference.estimator import build_paths, IntentEstimator, make_params, Paths
 from intent_inference.filter import FilterParams, GoalFilter, log_likelihood, PROFILES
 from intent_inference.goals import GoalSet
@@ -505,7 +506,7 @@ def test_a_change_of_goal_with_a_turn_on_the_spot_is_recognised_sooner():
         x, y, yaw = to_b[-1]
         t = updates[-1].t + 0.05
         heading_a = fields.bearings(x, y)[0]
-        turn = (heading_a - yaw + math.pi) % (2 * math.pi) - math.pi
+        turn = wrap(heading_a - yaw)
         for k in range(1, 21):
             est.pose(x, y, yaw + turn * k / 20, t)
             t += 0.05
