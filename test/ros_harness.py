@@ -63,6 +63,9 @@ class Probe:
         # (its QoS event handlers are in the executor's wait set) while the executor waits
         # kills the spin thread with InvalidHandle, and the probe then hears nothing.
         self._spin_lock = threading.Lock()
+        # Threads waiting for that lock: the spin loop lets them in first. A Lock is not
+        # fair, and a loop that takes it again at once starves a waiter for a minute.
+        self._queued = 0
         self.error = None
         self._thread = threading.Thread(target=self._spin, daemon=True)
         self._thread.start()
@@ -72,25 +75,37 @@ class Probe:
             while not self._stop.is_set() and self.context.ok():
                 with self._spin_lock:
                     self._executor.spin_once(timeout_sec=0.05)
+                with self._cond:
+                    self._cond.wait_for(lambda: not self._queued)
         except Exception as exc:      # reported to every wait, not lost
             with self._cond:
                 self.error = exc
                 self._cond.notify_all()
             raise
 
+    def _between_spins(self, change):
+        """Run ``change()`` while the executor does not wait; returns its result."""
+        with self._cond:
+            self._queued += 1
+        try:
+            with self._spin_lock:
+                return change()
+        finally:
+            with self._cond:
+                self._queued -= 1
+                self._cond.notify_all()
+
     def subscribe(self, topic, msg_type, qos=RELIABLE):
         collector = Collector(self._cond)
-        with self._spin_lock:
-            self.node.create_subscription(msg_type, topic, collector, qos)
+        self._between_spins(
+            lambda: self.node.create_subscription(msg_type, topic, collector, qos))
         return collector
 
     def publisher(self, topic, msg_type, qos=RELIABLE):
-        with self._spin_lock:
-            return self.node.create_publisher(msg_type, topic, qos)
+        return self._between_spins(lambda: self.node.create_publisher(msg_type, topic, qos))
 
     def destroy_publisher(self, publisher):
-        with self._spin_lock:
-            self.node.destroy_publisher(publisher)
+        self._between_spins(lambda: self.node.destroy_publisher(publisher))
 
     def wait_for(self, predicate, timeout, what='condition', logs=()):
         """Block until ``predicate()`` is true; fail the test after ``timeout`` seconds,

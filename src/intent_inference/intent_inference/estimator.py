@@ -35,7 +35,11 @@ from .filter import angle_observation, FilterParams, GoalFilter, heading_error, 
     select_goal
 
 PATH_MODELS = ('geodesic', 'euclidean')
-CLICK_MAX_SKEW = 1.0         # s: a click stamped further than this from the poses' time
+# s: a click stamped further than this from the poses' time is from another clock; one
+# stamped closer is kept to its stamp, the updates re-run if it arrives late. A loaded
+# machine delivered a click 1.14 s after its stamp, so this is well beyond that (and far
+# below any difference between a wall clock and simulated time).
+CLICK_MAX_SKEW = 5.0
 MAX_PENDING_CLICKS = 100     # clicks waiting for their update; the oldest goes beyond
 # A pose this much older than the last one means the clock was reset (a new simulation,
 # a replay started again): the filter restarts instead of discarding everything.

@@ -257,18 +257,22 @@ def test_a_late_click_gives_the_belief_it_would_have_given_in_time():
     # among the updates a late click re-runs.
     loa = ((1.4, 2), (2.1, 1))
     click = (10.0, 8.0, 1.52)
+    lateness = {'0.7 s late': 2.2, '3 s late': 4.5}
     runs = {}
-    for name, arrive in (('in time', 1.5), ('0.7 s late', 2.2), ('none', -1.0)):
+    for name, arrive in (('in time', 1.5), ('none', -1.0), *lateness.items()):
         est, _ = running(goals, grid)
         runs[name] = _session(est, poses, [click], [arrive], loa)
-        if name == '0.7 s late':
+        if name in lateness:
+            # Well within the window of inputs kept: the stamp is kept, not clamped.
             assert est.adjusted == {'click_replayed': 1}
-    in_time, late, none = (dict(runs[k]) for k in ('in time', '0.7 s late', 'none'))
-    # The updates published before the late click arrived could not know it; from its
-    # arrival on the beliefs are the same, to the bit.
-    after = [t for t in in_time if t > 2.2]
-    assert after and all(np.array_equal(in_time[t], late[t]) for t in after)
-    assert not np.array_equal(late[1.75], in_time[1.75])
+    in_time, none = dict(runs['in time']), dict(runs['none'])
+    for name, arrive in lateness.items():
+        late = dict(runs[name])
+        # The updates published before the late click arrived could not know it; from
+        # its arrival on the beliefs are the same, to the bit.
+        after = [t for t in in_time if t > arrive]
+        assert after and all(np.array_equal(in_time[t], late[t]) for t in after)
+        assert not np.array_equal(late[1.75], in_time[1.75])
     # The click counted: without it the operator's heading toward A wins.
     assert in_time[after[0]][1] > 0.5 > none[after[0]][1]
 
