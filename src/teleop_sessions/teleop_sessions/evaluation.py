@@ -63,6 +63,10 @@ class Variant:
         return ', '.join(parts)
 
 
+# s: the most the live filter may receive a message after the recorder does (both match
+# the same publisher; on a loaded machine they are scheduled apart).
+ARRIVAL_SPREAD = 1.0
+
 # What the evaluator re-runs by default: the node's default profile first, then the
 # original's constants, the thesis text's, and the straight-line baseline.
 DEFAULT_VARIANTS = (
@@ -475,10 +479,10 @@ def evaluate(session, variants=DEFAULT_VARIANTS, mi_controller=None, mi_variants
             if len(live.times) else np.zeros(0)
         late = late_clicks(session.events, IntentEstimator().click_latency)
         # Updates published after a click's stamp and before it arrived (the recorder's
-        # receive time, plus the most a pose may trail it) could not know it.
+        # receive time, plus the most the live filter may get it later) could not know it.
         blind = np.zeros(len(diff), dtype=bool)
         for stamp, received in late:
-            blind |= (live.times > stamp) & (live.times <= received + CLICK_MAX_SKEW)
+            blind |= (live.times > stamp) & (live.times <= received + ARRIVAL_SPREAD)
         report['live_vs_offline'] = {
             'variant': compared, 'live_updates': len(session.live_beliefs),
             'matched_updates': int(len(matched)),

@@ -89,10 +89,14 @@ def test_late_clicks_move_before_the_pose_that_must_see_them():
     assert ordered[ordered.index(ahead) + 1][2][0][0] == pytest.approx(2.75)
     assert ordered[ordered.index(ahead) - 1][2][0][0] == pytest.approx(2.7)
     # A stamp the filter clamps (0, or another clock) stays where the click arrived.
-    for stamp in (0.0, 1.7e9, 1e-3):
+    for stamp in (0.0, 1.7e9, 7.0):
         odd = ('click', 1.31, (4.0, 3.0, stamp, 'map'))
         stream = [pose(1.25), pose(1.3), odd, pose(1.35)]
         assert in_time_order(stream, 0.2) == stream
+    # One 1.26 s late (a loaded machine) keeps its stamp: it goes before the pose that must
+    # see it, as the live filter re-runs its updates from there.
+    slow = ('click', 1.31, (4.0, 3.0, 0.04, 'map'))
+    assert in_time_order([pose(1.25), pose(1.3), slow, pose(1.35)], 0.2)[0] == slow
 
 
 def test_variant_rate_and_click_restarts():
