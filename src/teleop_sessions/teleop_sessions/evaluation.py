@@ -156,17 +156,22 @@ def span_segments(segs, span, truth_xy):
 
 
 def late_clicks(events, click_latency):
-    """The clicks the recorder received after a pose stamped more than ``click_latency``
-    after them, as (stamp, receive time): the live filter most likely got them late too,
-    and its beliefs published in between could not know them (it re-runs its updates from
-    the click's stamp when the click arrives)."""
+    """The clicks that reached the recorder after the update that must take them (the
+    first stamped more than ``click_latency`` after the click): a pose stamped after that
+    came first, or the recorder's clock was past it when the click came (its poses may lag
+    then). As (stamp, receive time): the live filter most likely got them late too, and
+    its beliefs published in between could not know them (it re-runs its updates from the
+    click's stamp when the click arrives). Clicks whose stamps the filter clamps are left
+    out."""
     last, late = None, []
     for kind, t, payload in events:
         if kind == 'pose':
             last = payload[0][0]
-        elif kind == 'click' and last is not None and payload[2] > 0 and \
-                payload[2] + click_latency < last <= payload[2] + CLICK_MAX_SKEW:
-            late.append((payload[2], t))
+        elif kind == 'click' and last is not None and payload[2] > 0:
+            stamp = payload[2]
+            if stamp + click_latency < max(last, t) and \
+                    min(abs(stamp - last), abs(stamp - t)) <= CLICK_MAX_SKEW:
+                late.append((stamp, t))
     return late
 
 

@@ -76,9 +76,15 @@ def test_late_clicks_move_before_the_pose_that_must_see_them():
     # It is reported late: its stamp and when the recorder got it.
     assert late_clicks(events, 0.2) == [(1.0, 1.31)]
     # A click that arrived in time is not late; it too sits just before that pose.
+    click = ('click', 0.96, (4.0, 3.0, 1.0, 'map'))
     early = [pose(0.95), click, pose(1.0), pose(1.25)]
     assert in_time_order(early, 0.2) == [pose(0.95), pose(1.0), click, pose(1.25)]
     assert late_clicks(early, 0.2) == []
+    # A recorder that stalled: the click reaches it with poses stamped before the click,
+    # but at 1.5 s, after the update it must join (1.25 s) went by live.
+    stalled = [pose(0.95), ('pose', 1.5, ((1.0, 0.0, 0.0, 0.0), 'map')),
+               ('click', 1.5, (4.0, 3.0, 1.0, 'map')), pose(1.25)]
+    assert late_clicks(stalled, 0.2) == [(1.0, 1.5)]
     # A recorder whose poses lag 1.3 s: the click, received at once, comes before poses
     # stamped earlier; it moves after them, to the pose that must see it.
     lagging = [('pose', 2.4 + 0.05 * k, ((1.1 + 0.05 * k, 0.0, 0.0, 0.0), 'map'))
