@@ -167,12 +167,17 @@ def late_clicks(events, click_latency):
     for kind, t, payload in events:
         if kind == 'pose':
             last = payload[0][0]
-        elif kind == 'click' and last is not None and payload[2] > 0:
-            stamp = payload[2]
-            if stamp + click_latency < max(last, t) and \
-                    min(abs(stamp - last), abs(stamp - t)) <= CLICK_MAX_SKEW:
-                late.append((stamp, t))
+        elif kind == 'click' and last is not None and _stamp_kept(payload[2], last, t):
+            if payload[2] + click_latency < max(last, t):
+                late.append((payload[2], t))
     return late
+
+
+def _stamp_kept(stamp, pose_stamp, received):
+    """Whether the filter counts a click from its own ``stamp``: not 0, and within
+    ``CLICK_MAX_SKEW`` of the pose before it or of the recorder's clock when it came (a
+    stamp from another clock is clamped)."""
+    return stamp > 0 and min(abs(stamp - pose_stamp), abs(stamp - received)) <= CLICK_MAX_SKEW
 
 
 def in_time_order(events, click_latency):
@@ -192,8 +197,7 @@ def in_time_order(events, click_latency):
     for k in clicks:
         received, stamp = events[k][1], events[k][2][2]
         before = int(np.searchsorted(where, k)) - 1
-        if stamp > 0 and before >= 0 and min(abs(stamp - stamps[before]),
-                                             abs(stamp - received)) <= CLICK_MAX_SKEW:
+        if before >= 0 and _stamp_kept(stamp, stamps[before], received):
             first = int(np.searchsorted(stamps, stamp + click_latency, side='right'))
             if first < len(where):
                 moved[k] = where[first] - 0.5
