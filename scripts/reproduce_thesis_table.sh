@@ -2,7 +2,7 @@
 # Reproduce the thesis' experiment table: every SPEC section 5 trial (intent scenarios for 3
 # operator profiles x 5 seeds, MI scenarios for the three controllers), in parallel across
 # the cores with separate ROS_DOMAIN_IDs, then the offline evaluation; writes
-# docs/results/intent_table.md and docs/results/mi_table.md with their plots. Sessions go
+# docs/results/intent_table.md, intent_ablation.md and mi_table.md with their plots. Sessions go
 # to sessions/thesis/ (recorded trials are reused; --force records them again).
 # Usage: scripts/reproduce_thesis_table.sh [--workers N] [--seeds N] [--mi-seeds N]
 #        [--rtf X] [--only TEXT] [--force]

@@ -123,3 +123,42 @@ def test_offline_filter_reproduces_every_live_update(session):
     # And a different configuration does not match (the comparison can fail).
     for other in (Variant('boir'), Variant('x', profile='progress', overrides=(('delta', 0.2),))):
         assert np.abs(replay_intent(s, other).beliefs[:len(live)] - live).max() > 1e-3
+
+
+def test_ablation_script_tabulates_the_recorded_session_as_the_evaluator_scores_it(
+        session, tmp_path):
+    path, _ = session
+    out = subprocess.run([os.path.join(SCRIPTS, 'evaluate.sh'), path, '--out',
+                          str(tmp_path / 'eval'), '--no-plots'], capture_output=True,
+                         text=True, timeout=300)
+    assert out.returncode == 0, out.stderr[-2000:]
+    with open(tmp_path / 'eval' / 'e2e' / 'evaluation.json', encoding='utf-8') as handle:
+        intent = json.load(handle)['intent']
+    # The same bag as a held-out trial (seed 3) and as a tuning trial (seed 1).
+    trials = tmp_path / 'trials'
+    trials.mkdir()
+    for name in ('s1b-expert-s3', 's1b-expert-s1'):
+        os.symlink(path, trials / name)
+    config = tmp_path / 'ablation.yaml'
+    config.write_text('variants:\n  - {label: the default, variant: "profile=progress"}\n'
+                      '  - {label: the original, variant: "profile=boir"}\n')
+    table = tmp_path / 'ablation.md'
+    run = subprocess.run([os.path.join(SCRIPTS, 'intent_ablation.sh'), '--sessions',
+                          str(trials), '--config', str(config), '--out', str(table),
+                          '--workers', '1'], capture_output=True, text=True, timeout=300)
+    assert run.returncode == 0, run.stderr[-2000:]
+    rows = {line.split(' | ')[0]: line.split(' | ')[1:]
+            for line in table.read_text().splitlines() if line.startswith('| ')}
+    default, original = rows['| **the default**'], rows['| the original']
+    for row, name in ((default, 'progress'), (original, 'boir')):
+        m = intent[name]
+        # tuning, held-out, S1B, delay, log-loss
+        assert row[:5] == [f"{m['accuracy']:.1f}"] * 3 + [f"{m['mean_delay']:.2f}",
+                                                          f"{m['log_loss']:.3f}"], (name, row)
+    assert default[4] != original[4]
+    # A file naming an unknown constant is refused before any re-run, naming it.
+    config.write_text('variants:\n  - {label: x, variant: "profile=progress,betta=2"}\n')
+    bad = subprocess.run([os.path.join(SCRIPTS, 'intent_ablation.sh'), '--sessions',
+                          str(trials), '--config', str(config)], capture_output=True,
+                         text=True, timeout=300)
+    assert bad.returncode == 2 and 'betta' in bad.stderr and 'variants[0]' in bad.stderr

@@ -130,29 +130,13 @@ PROFILES = {
     # The thesis text's weights.
     'thesis': FilterParams(w_phi=0.65, w_l=0.35),
     # The default: progress toward a goal (beta 2 per metre), no length term (it favours
-    # the nearest goal), no angle term (w_phi 0), Delta 0.05, rates per 0.25 s (the
-    # original's update period) so that 4 Hz and 20 Hz agree, and a click that sets aside
-    # what was inferred before it. Chosen on the seeds 1-2 trials and on generated maps no
-    # table reports (office floors and warehouses, seeds 201-204): mean accuracy 81.3 and
-    # 79.6 % (the previous default, beta 10, Delta 0.02 with the angle term: 80.2 and
-    # 74.0 %), log-loss 0.32 (0.32). The angle term is left out: it is linear in the
-    # heading error, so an operator whose line is 20 degrees off the shortest path's (a
-    # wider berth round a shelf, a cut corner) gives as much evidence against their goal
-    # every second as one heading for another goal, while progress loses only
-    # 1 - cos(20 deg) = 6 % of its evidence; with it (w_phi 0.6) 79.6 and 73.2 %. If set
-    # (w_phi > 0) the angle is to the path, weighed while moving (angle_model,
-    # angle_speed). No change of goal while the operator stands still
-    # (transition_speed): it keeps a distracted operator's goal for the MI (m1). Goals
-    # within 20 % of the most probable are tied (tie_margin): where routes share a door or
-    # a corridor the progress evidence cannot tell their goals apart, and the estimate
-    # would jump between them; tied goals are ranked by the original's cues (tie_break:
-    # the angle to the goal itself and the path length). The margin changes the estimate
-    # only, not the belief: 0.2 gives 82.7 and 80.4 % on the tuning sets (0.1: 81.9 and
-    # 79.6; 0.3: 82.3 and 80.5; 0.4: 81.3 and 79.9, and 21 s delays on S4A). A turn of
-    # the robot spreads the belief (turn_scale 0.6 rad beyond a play of 0.5 rad): an
-    # operator who changes goal turns first; on the tuning trials as recorded again
-    # 82.9 % against 81.9 % without (S2 and S3A +3 points), on the development maps 70.8
-    # against 70.8 %, log-loss 0.290 against 0.278 (0.424 against 0.406).
+    # the nearest goal), no angle term (linear in the heading error, it counts a wider
+    # berth round an obstacle as evidence against the goal), Delta 0.05 with rates per
+    # 0.25 s (the original's update period) so that 4 Hz and 20 Hz agree, no change of
+    # goal while standing still, a turn spreading the belief, near-ties named steadily,
+    # and a click that sets aside what was inferred before it. Chosen on the seeds 1-2
+    # trials and on generated maps no table reports; each choice against its alternatives:
+    # docs/results/intent_ablation.md.
     'progress': FilterParams(w_phi=0.0, w_l=0.0, angle_model='path', angle_speed=0.2,
                              transition_speed=0.1, turn_scale=0.6, turn_deadband=0.5,
                              beta=2.0, delta=0.05, tie_margin=0.2,

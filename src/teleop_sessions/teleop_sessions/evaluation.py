@@ -9,7 +9,7 @@ import numpy as np
 
 from teleop_common.distance_field import FieldConfig
 from intent_inference.estimator import build_paths, CLICK_MAX_SKEW, IntentEstimator, \
-    make_params
+    make_params, PATH_MODELS
 from intent_inference.goals import GoalSet
 from mi_control.mi_core import build_controller, MISampler, TaskClassifier
 from teleop_common.contract import LOA
@@ -52,6 +52,16 @@ class Variant:
         if not name:
             raise ValueError(f'variant {text!r}: expected name:key=value,...')
         return cls(name, overrides=tuple(overrides), **kwargs)
+
+    def params(self):
+        """The filter constants this variant runs with; ``ValueError`` for an unknown
+        profile, constant or path model, or a bad value."""
+        if self.path_model not in PATH_MODELS:
+            raise ValueError(f'path_model must be one of {PATH_MODELS}, got '
+                             f'{self.path_model!r}')
+        if self.rate is not None and not self.rate > 0:
+            raise ValueError(f'rate must be positive, got {self.rate}')
+        return make_params(self.profile, **dict(self.overrides))
 
     def describe(self):
         parts = [f'profile {self.profile}', f'{self.path_model} paths']
@@ -110,7 +120,7 @@ def replay_intent(session, variant, rate=None, cache=None, span=None):
         raise ValueError(f'{session.path}: no /intent/goals in the bag (was the intent '
                          'filter running?)')
     span = span or goal_set_spans(session)[-1]
-    params = make_params(variant.profile, **dict(variant.overrides))
+    params = variant.params()
     est = IntentEstimator(params, rate or variant.rate)
     pending = list(session.goal_sets)
     current = None
@@ -459,6 +469,22 @@ def parse_mi_variant(text):
     return name, kwargs
 
 
+def _last_set_segments(session, segs, spans):
+    """The true-goal segments the intent metrics are of: the last goal set's."""
+    if len(spans) > 1:
+        return span_segments(segs, spans[-1], _truth_xy(session, spans))
+    return segs
+
+
+def intent_scores(session, variants):
+    """The intent metrics of each variant re-run on ``session``, as :func:`evaluate`
+    reports them (of the last goal set), without the live comparison."""
+    segs = metrics.segments(session.truth, session.end) if session.truth else []
+    segs = _last_set_segments(session, segs, goal_set_spans(session))
+    cache = {}
+    return [intent_metrics(replay_intent(session, v, cache=cache), segs) for v in variants]
+
+
 def evaluate(session, variants=DEFAULT_VARIANTS, mi_controller=None, mi_variants=()):
     """The full report of one session as a JSON-ready dict."""
     segs = metrics.segments(session.truth, session.end) if session.truth else []
@@ -472,9 +498,9 @@ def evaluate(session, variants=DEFAULT_VARIANTS, mi_controller=None, mi_variants
     runs, cache = {}, {}
     if session.goal_sets:
         spans = goal_set_spans(session)
-        if len(spans) > 1:      # the metrics below are of the last goal set
+        if len(spans) > 1:
             report['intent_by_goal_set'] = _by_goal_set(session, variants, spans, segs, cache)
-            segs = span_segments(segs, spans[-1], _truth_xy(session, spans))
+        segs = _last_set_segments(session, segs, spans)
         for variant in variants:
             runs[variant.name] = replay_intent(session, variant, cache=cache)
             report['intent'][variant.name] = {'config': variant.describe(),

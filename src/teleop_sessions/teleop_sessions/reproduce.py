@@ -5,7 +5,8 @@ Runs every trial of SPEC section 5 through scripts/run_session.sh - the intent s
 in parallel over the machine's cores, each worker on its own ROS_DOMAIN_ID, then evaluates
 the bags offline: the original parameters (boir), the best configuration found by a grid
 search on seeds 1-2, and a Euclidean-distance baseline, with paired Wilcoxon tests. Writes
-docs/results/intent_table.md, docs/results/mi_table.md and their plots.
+docs/results/intent_table.md, the ablation of the default (intent_ablation.md),
+docs/results/mi_table.md and their plots.
 """
 import argparse
 from concurrent.futures import ProcessPoolExecutor, ThreadPoolExecutor
@@ -19,8 +20,8 @@ import time
 import numpy as np
 from scipy import stats
 
-from .evaluation import evaluate, intent_metrics, mi_metrics, replay_intent, Variant
-from . import metrics
+from . import ablation
+from .evaluation import evaluate, intent_scores, mi_metrics, Variant
 from .plots import bars
 from .session_data import load_session
 
@@ -146,11 +147,7 @@ def _session_paths(out_dir, names):
 def _accuracies(args):
     """Accuracy of each variant on one session (a worker loads and plans it once)."""
     path, variants = args
-    session = load_session(path)
-    segs = metrics.segments(session.truth, session.end)
-    cache = {}
-    return [intent_metrics(replay_intent(session, v, cache=cache), segs)['accuracy']
-            for v in variants]
+    return [m['accuracy'] for m in intent_scores(load_session(path), variants)]
 
 
 def search_variants():
@@ -431,10 +428,17 @@ def main(argv=None):
                        best.robot_radius, best.l_norm_auto)
         print(f'best: {best.describe()} ({score:.2f} %)', flush=True)
         intent_table(out_dir, intent_names, best, (top, per_profile), results, args.workers)
+        entries = ablation.load_entries(os.path.join(root, 'config', 'intent_ablation.yaml'))
+        print(f'ablation: {len(entries)} variants ...', flush=True)
+        scores = ablation.score_trials(_session_paths(out_dir, intent_names), entries,
+                                       args.workers)
+        with open(os.path.join(results, 'intent_ablation.md'), 'w',
+                  encoding='utf-8') as handle:
+            handle.write('\n'.join(ablation.table(scores, entries)))
     mi_table(out_dir, [t['name'] for t in every if t['mi'] != 'off'], results)
     with open(os.path.join(results, 'trials.json'), 'w', encoding='utf-8') as handle:
         json.dump({'trials': len(every), 'failed': failed}, handle, indent=1)
-    print(f'wrote {results}/intent_table.md and mi_table.md'
+    print(f'wrote {results}/intent_table.md, intent_ablation.md and mi_table.md'
           + (f'; {len(failed)} trials failed: {failed}' if failed else ''), flush=True)
     return 1 if failed else 0
 

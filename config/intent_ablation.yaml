@@ -1,0 +1,42 @@
+# The intent ablation (docs/results/intent_ablation.md, python -m teleop_sessions.ablation):
+# each entry re-runs the recorded intent trials offline with one design choice of the
+# default profile changed. `variant` is the evaluator's variant text, key=value pairs
+# (profile, path_model, rate, or any filter constant; see README "Evaluation"). The first
+# entry is the reference every other row is tested against.
+variants:
+  - label: the default (profile progress)
+    variant: profile=progress
+  - label: the original code (profile boir)
+    variant: profile=boir
+  - label: the thesis text's weights (profile thesis)
+    variant: profile=thesis
+  - label: with boir's angle term (w_phi 0.6, to the path, while moving)
+    variant: profile=progress,w_phi=0.6
+  - label: with a weaker angle term (w_phi 2.4)
+    variant: profile=progress,w_phi=2.4
+  - label: with a length term (w_l 4)
+    variant: profile=progress,w_l=4
+  - label: with a proximity term (weight 1 within 3 m)
+    variant: profile=progress,near_weight=1,near_radius=3
+  - label: no turn term (turn_scale 0)
+    variant: profile=progress,turn_scale=0
+  - label: no tie rule (tie_margin 0)
+    variant: profile=progress,tie_margin=0
+  - label: tied goals named by path length (tie_break nearest)
+    variant: profile=progress,tie_break=nearest
+  - label: less progress evidence (beta 1 per metre)
+    variant: profile=progress,beta=1
+  - label: more progress evidence (beta 3 per metre)
+    variant: profile=progress,beta=3
+  - label: fewer changes of goal (delta 0.02)
+    variant: profile=progress,delta=0.02
+  - label: more changes of goal (delta 0.1)
+    variant: profile=progress,delta=0.1
+  - label: changes of goal while standing still (transition_speed 0)
+    variant: profile=progress,transition_speed=0
+  - label: a click keeps what was inferred before it (click_restarts false)
+    variant: profile=progress,click_restarts=false
+  - label: straight-line distances (path_model euclidean)
+    variant: profile=progress,path_model=euclidean
+  - label: 20 Hz instead of 4 Hz
+    variant: profile=progress,rate=20
