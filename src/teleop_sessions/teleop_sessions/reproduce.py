@@ -420,7 +420,9 @@ def main(argv=None):
     intent_names = [t['name'] for t in every if t['mi'] == 'off']
     tuning = _session_paths(out_dir, [t['name'] for t in every
                                       if t['mi'] == 'off' and t['seed'] <= 2])
+    written = ['mi_table.md']
     if tuning:
+        written[:0] = ['intent_table.md', 'intent_ablation.md']
         print(f'grid search over {len(search_variants())} configurations on {len(tuning)} '
               'trials ...', flush=True)
         best, score, top, per_profile = grid_search(tuning, args.workers)
@@ -438,7 +440,7 @@ def main(argv=None):
     mi_table(out_dir, [t['name'] for t in every if t['mi'] != 'off'], results)
     with open(os.path.join(results, 'trials.json'), 'w', encoding='utf-8') as handle:
         json.dump({'trials': len(every), 'failed': failed}, handle, indent=1)
-    print(f'wrote {results}/intent_table.md, intent_ablation.md and mi_table.md'
+    print(f'wrote {", ".join(written)} in {results}'
           + (f'; {len(failed)} trials failed: {failed}' if failed else ''), flush=True)
     return 1 if failed else 0
 
