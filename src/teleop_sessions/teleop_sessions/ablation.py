@@ -13,10 +13,10 @@ import re
 import sys
 
 import numpy as np
-from scipy import stats
 import yaml
 
 from .evaluation import intent_scores, Variant
+from .metrics import wilcoxon_text
 from .session_data import load_session
 
 TUNING_SEEDS = (1, 2)
@@ -89,13 +89,6 @@ def score_trials(paths, entries, workers=1):
         return dict(pool.map(_scores, jobs))
 
 
-def _p(a, b):
-    a, b = np.asarray(a, dtype=float), np.asarray(b, dtype=float)
-    if len(a) < 2 or np.allclose(a, b):
-        return '-'
-    return f'{stats.wilcoxon(a, b).pvalue:.2g}'
-
-
 def table(scores, entries, tuning_seeds=TUNING_SEEDS):
     """The ablation as Markdown lines, from :func:`score_trials`' result."""
     if not scores:
@@ -123,7 +116,7 @@ def table(scores, entries, tuning_seeds=TUNING_SEEDS):
         cells = [mean(held, k)]
         cells += [mean([r for r in held if r[0] == s], k) for s in scenarios]
         cells += [mean(held, k, 2, 2), mean(held, k, 1, 3)]
-        cells.append(_p([r[0][0] for _, r in held], [r[k][0] for _, r in held])
+        cells.append(wilcoxon_text([r[0][0] for _, r in held], [r[k][0] for _, r in held])
                      if k else 'reference')
         label = f'**{entry.label}**' if k == 0 else entry.label
         lines.append(f'| {label} | {mean(split["tuning"], k)} | ' + ' | '.join(cells) + ' |')

@@ -8,6 +8,7 @@ from dataclasses import dataclass
 import math
 
 import numpy as np
+from scipy import stats
 
 RECOGNITION_HOLD = 1.0    # s the estimate must stay right to count as recognition
 
@@ -121,3 +122,12 @@ def first_after(events, t, window):
     """The first event time in [t, t + window], or None."""
     later = [e for e in events if t <= e <= t + window]
     return min(later) if later else None
+
+
+def wilcoxon_text(a, b):
+    """The paired Wilcoxon signed-rank p of ``a`` against ``b`` as text, '-' with fewer
+    than two pairs or none that differ."""
+    a, b = np.asarray(a, dtype=float), np.asarray(b, dtype=float)
+    if len(a) < 2 or np.allclose(a, b):
+        return '-'
+    return f'{stats.wilcoxon(a, b).pvalue:.3g}'

@@ -18,10 +18,10 @@ import sys
 import time
 
 import numpy as np
-from scipy import stats
 
 from . import ablation
 from .evaluation import evaluate, intent_scores, mi_metrics, Variant
+from .metrics import wilcoxon_text
 from .plots import bars
 from .session_data import load_session
 
@@ -187,13 +187,6 @@ def _ms(values, digits=1):
     return f'{np.mean(values):.{digits}f} ± {sd:.{digits}f}'
 
 
-def _wilcoxon(a, b):
-    a, b = np.asarray(a, dtype=float), np.asarray(b, dtype=float)
-    if len(a) < 2 or np.allclose(a, b):
-        return '-'
-    return f'{stats.wilcoxon(a, b).pvalue:.3g}'
-
-
 def _evaluated(args):
     path, variants = args
     session = load_session(path)
@@ -272,8 +265,8 @@ def intent_table(out_dir, names, best, search, results_dir, workers):
             f"{_ms(acc_of['progress'])} | {_ms(delay_of['progress'], 2)} | "
             f"{_ms(acc_of[best.name])} | {_ms(delay_of[best.name], 2)} | "
             f"{_ms(acc_of['euclidean'])} | {_ms(delay_of['euclidean'], 2)} | "
-            f"{_wilcoxon(acc_of['boir'], acc_of['progress'])} | "
-            f"{_wilcoxon(acc_of['boir'], acc_of[best.name])} |")
+            f"{wilcoxon_text(acc_of['boir'], acc_of['progress'])} | "
+            f"{wilcoxon_text(acc_of['boir'], acc_of[best.name])} |")
         checked = [r['live_vs_offline'] for r in reports if 'live_vs_offline' in r]
         live = [c['max_abs_difference'] for c in checked]
         arrived = [c['max_abs_difference_once_clicks_arrived'] for c in checked]
@@ -378,7 +371,7 @@ def mi_table(out_dir, names, results_dir):
             if a and all(v is not None for v in a + b):
                 tests.append(f'- {scenario}, target {target}, {key.replace("_", " ")}: fuzzy '
                              f'{np.mean(a):.2f}, fuzzy_intent {np.mean(b):.2f} (paired '
-                             f'Wilcoxon p {_wilcoxon(a, b)}, {len(a)} pairs)')
+                             f'Wilcoxon p {wilcoxon_text(a, b)}, {len(a)} pairs)')
         if row:
             plot_rows.append((scenario.split('_')[0], row))
     lines += ['', 'The intent-aware rule (fuzzy against fuzzy_intent, same target, same '

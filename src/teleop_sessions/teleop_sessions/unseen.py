@@ -17,7 +17,8 @@ import numpy as np
 import yaml
 
 from .evaluation import evaluate, Variant
-from .reproduce import _ms, _progress, _wilcoxon, PROFILES, run_all
+from .metrics import wilcoxon_text
+from .reproduce import _ms, _progress, PROFILES, run_all
 from .session_data import load_session
 
 KINDS = ('office', 'warehouse')
@@ -118,7 +119,7 @@ def table(paths, workers):
             f'{_ms(acc["boir"])} | {_ms([x["mean_delay"] for x in get["boir"]], 2)} | '
             f'{_ms(acc["euclidean"])} | {_ms([x["log_loss"] for x in get["progress"]], 3)} | '
             f'{_ms([x["log_loss"] for x in get["boir"]], 3)} | '
-            f'{_wilcoxon(acc["boir"], acc["progress"])} |')
+            f'{wilcoxon_text(acc["boir"], acc["progress"])} |')
     return lines
 
 
