@@ -15,6 +15,10 @@
 #   --seed N            seed of the operator and the simulator (default 1)
 #   --mi C              threshold | fuzzy | fuzzy_intent | off (default fuzzy_intent)
 #   --intent P          intent filter profile: progress | boir | thesis (default progress)
+#   --params FILE       a ROS 2 parameter file (<node>: ros__parameters: ...) over the nodes'
+#                       config/<node>.yaml defaults, e.g. your own operator's speed and
+#                       noise, or filter constants; repeatable, later files win; the options
+#                       above win over it; checked first, kept in the session's params/
 #   --target T          intent | fixed: what the expert serves (default: intent with
 #                       fuzzy_intent or off, fixed otherwise)
 #   --fixed-goal NAME   goal served with --target fixed (default: the first leg's goal)
@@ -36,6 +40,7 @@ root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 scenario=s1b profile=novice seed=1 mi=fuzzy_intent intent=progress target='' fixed_goal=''
 loa=1 rtf=''
 camera=true keyboard=0 console=0 port=8080 duration=0 name='' out=$root/sessions timeout=1800 evaluate=1
+params=()
 while [ $# -gt 0 ]; do
   case $1 in
     --scenario) scenario=$2; shift 2 ;;
@@ -43,6 +48,7 @@ while [ $# -gt 0 ]; do
     --seed) seed=$2; shift 2 ;;
     --mi) mi=$2; shift 2 ;;
     --intent) intent=$2; shift 2 ;;
+    --params) params+=("$2"); shift 2 ;;
     --target) target=$2; shift 2 ;;
     --fixed-goal) fixed_goal=$2; shift 2 ;;
     --loa) loa=$2; shift 2 ;;
@@ -56,7 +62,7 @@ while [ $# -gt 0 ]; do
     --out) out=$2; shift 2 ;;
     --timeout) timeout=$2; shift 2 ;;
     --no-eval) evaluate=0; shift ;;
-    -h|--help) sed -n '2,35p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
+    -h|--help) sed -n '2,37p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
     *) echo "run_session.sh: unknown option $1 (see --help)" >&2; exit 2 ;;
   esac
 done
@@ -94,9 +100,18 @@ if [ -z "$target" ]; then
   case $mi in fuzzy_intent|off) target=intent ;; *) target=fixed ;; esac
 fi
 
+for k in "${!params[@]}"; do
+  file=${params[$k]}
+  [ -f "$file" ] || { echo "run_session.sh: no parameter file $file" >&2; exit 2; }
+  params[$k]=$(cd "$(dirname "$file")" && pwd)/$(basename "$file")
+done
+
 "$root/scripts/setup.sh" >/dev/null
 # shellcheck disable=SC1091
 source "$root/scripts/env.sh"
+if [ ${#params[@]} -gt 0 ]; then
+  python -m teleop_sessions.session_tool params check "${params[@]}" || exit 2
+fi
 cd "$root"
 name=${name:-$scenario_name-$( [ $human = 1 ] && echo human || echo "$profile")-$mi-s$seed}
 mkdir -p "$out"
@@ -114,6 +129,12 @@ assigned=$(python -m teleop_sessions.session_tool prepare "$scenario" "$seed" "$
   intent_profile="$intent" target="$target" fixed_goal="$fixed_goal" initial_loa="$loa" real_time_factor="$rtf" \
   camera="$camera")
 fixed_goal=${fixed_goal:-$assigned}
+# The nodes read the session's copies, so that the session folder says what ran.
+extra_params=()
+if [ ${#params[@]} -gt 0 ]; then
+  while read -r copy; do extra_params+=(--params-file "$copy"); done \
+    < <(python -m teleop_sessions.session_tool params add "$session" "${params[@]}")
+fi
 
 # shellcheck disable=SC1091
 source "$root/scripts/lib/graph.sh"
@@ -179,7 +200,7 @@ if [ $console = 1 ]; then
 elif [ $keyboard = 1 ]; then
   echo "[session] keyboard operator: drive in this terminal, q ends the session"
   "$root/install/teleop_operator/lib/teleop_operator/keyboard_teleop" --ros-args \
-    --params-file "$root/config/keyboard_teleop.yaml" "${sim_time[@]}" \
+    --params-file "$root/config/keyboard_teleop.yaml" "${extra_params[@]}" "${sim_time[@]}" \
     -p "scenario:=$scenario" || status=$?
 else
   operator=$(pid_of sim_operator)

@@ -1,14 +1,17 @@
 # Shared by run_graph.sh and run_session.sh (sourced): start nodes as background processes
-# with their logs, and stop them all cleanly. Needs $root, $log_dir and $quiet set.
+# with their logs, and stop them all cleanly. Needs $root, $log_dir and $quiet set; the
+# parameter files in $extra_params (--params-file FILE ...), if set, go to every node.
 pids=() names=()
+[ -n "${extra_params+set}" ] || extra_params=()
 
 # start_node NAME PACKAGE EXECUTABLE [ros args...]: the installed executable with its
-# config/<executable>.yaml, output to $log_dir/NAME.log (and the terminal unless $quiet).
+# config/<executable>.yaml, then $extra_params, then the arguments given (ROS takes the
+# last value of a parameter), output to $log_dir/NAME.log (and the terminal unless $quiet).
 start_node() {
   local name=$1 package=$2 executable=$3
   shift 3
   local cmd=("$root/install/$package/lib/$package/$executable" --ros-args
-             --params-file "$root/config/$executable.yaml" "$@")
+             --params-file "$root/config/$executable.yaml" "${extra_params[@]}" "$@")
   : > "$log_dir/$name.log"
   if [ "$quiet" = 1 ]; then
     "${cmd[@]}" >> "$log_dir/$name.log" 2>&1 &

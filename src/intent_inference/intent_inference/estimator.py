@@ -31,6 +31,7 @@ import numpy as np
 from teleop_common.contract import LOA
 from teleop_common.distance_field import EuclideanPaths, FieldConfig, PlanningGrid
 from teleop_common.field_cache import cached_fields
+from teleop_common.param_spec import ParameterError
 from .filter import angle_observation, FilterParams, GoalFilter, heading_error, PROFILES, \
     select_goal
 
@@ -44,6 +45,13 @@ MAX_PENDING_CLICKS = 100     # clicks waiting for their update; the oldest goes 
 # A pose this much older than the last one means the clock was reset (a new simulation,
 # a replay started again): the filter restarts instead of discarding everything.
 TIME_JUMP = 1.0
+# The intent_filter node's parameters that replace a profile's constant unless -1
+# (FROM_PROFILE); likelihood, angle_model, tie_break and click_restarts do unless empty.
+FILTER_CONSTANTS = ('w_phi', 'w_l', 'l_norm', 'delta', 'angle_speed', 'transition_speed',
+                    'turn_scale', 'turn_deadband', 'beta', 'near_radius', 'near_weight',
+                    'tie_margin', 'evidence_period', 'click_radius', 'click_window', 'click_a',
+                    'click_tb', 'floor')
+FROM_PROFILE = -1.0
 
 
 def make_params(profile='boir', **overrides):
@@ -63,6 +71,40 @@ class Paths:
     model: object
     l_norm: float
     unreachable: tuple = ()
+
+
+def filter_overrides(p):
+    """({constant: value}, l_norm_auto): what the intent_filter node's parameter values
+    ``p`` (a dict) change in their profile; raises ParameterError for a negative value."""
+    overrides = {name: p[name] for name in FILTER_CONSTANTS
+                 if p.get(name, FROM_PROFILE) != FROM_PROFILE}
+    l_norm_auto = overrides.get('l_norm') == 0.0
+    if l_norm_auto:
+        del overrides['l_norm']
+    for name, value in overrides.items():
+        if name != 'l_norm' and value < 0:
+            raise ParameterError(f"parameter '{name}': {value} is not allowed; expected -1 "
+                                 '(the profile\'s value) or a value >= 0')
+    for name in ('likelihood', 'angle_model', 'tie_break'):
+        if p.get(name):
+            overrides[name] = p[name]
+    if p.get('click_restarts'):
+        overrides['click_restarts'] = p['click_restarts'] == 'true'
+    return overrides, l_norm_auto
+
+
+def filter_settings(p):
+    """(FilterParams, update rate, l_norm_auto) from the node's parameter values."""
+    overrides, l_norm_auto = filter_overrides(p)
+    try:
+        params = make_params(p['profile'], **overrides)
+    except ValueError as exc:
+        raise ParameterError(f'filter parameters: {exc}') from None
+    rate = params.rate if p['update_rate'] == FROM_PROFILE else p['update_rate']
+    if not rate > 0:
+        raise ParameterError(f"parameter 'update_rate': {rate} is not allowed; expected -1 "
+                             'or a rate in (0, 50]')
+    return params, rate, l_norm_auto
 
 
 def build_paths(goals, grid=None, path_model='geodesic', field_cfg=None, l_norm_auto=False,

@@ -19,7 +19,7 @@ from rcl_interfaces.msg import SetParametersResult
 from teleop_common.contract import LOA, topic_qos
 from teleop_common.field_cache import builder_pool
 from teleop_common.node_runner import run_node
-from teleop_common.param_spec import Param, ParameterError
+from teleop_common.param_spec import Param
 from teleop_common.paths import resolve_config_path
 from teleop_common.ros_convert import from_stamp, msg_to_occupancy, quaternion_to_yaw, \
     to_stamp, typed_array, yaw_to_quaternion
@@ -29,18 +29,13 @@ from std_msgs.msg import ColorRGBA, Float32MultiArray, Int32, Int8, MultiArrayDi
 from visualization_msgs.msg import Marker, MarkerArray
 
 from teleop_common.distance_field import FieldConfig
-from .estimator import build_paths, CLICK_MAX_SKEW, IntentEstimator, make_params, \
+from .estimator import build_paths, CLICK_MAX_SKEW, filter_settings, IntentEstimator, \
     PATH_MODELS
 from .filter import ANGLE_MODELS, LIKELIHOODS, PROFILES, TIE_BREAKS
 from .goals import GoalSet, GoalSetError, load_goals
 
 NODE_NAME = 'intent_filter'
 POSE_QUEUE = 1000
-FROM_PROFILE = -1.0
-_OVERRIDES = ('w_phi', 'w_l', 'l_norm', 'delta', 'angle_speed', 'transition_speed',
-              'turn_scale', 'turn_deadband', 'beta', 'near_radius', 'near_weight', 'tie_margin',
-              'evidence_period', 'click_radius', 'click_window', 'click_a', 'click_tb',
-              'floor')
 _PROFILE_NOTE = ' -1 takes the profile\'s value.'
 
 PARAMS = (
@@ -128,32 +123,6 @@ _ADJUSTED = {
     'click_late': 'arrived after its update, counted from the next one',
     'click_queue_full': 'too many clicks waiting, the oldest dropped',
 }
-
-
-def filter_settings(p):
-    """(FilterParams, update rate, l_norm_auto) from the node's parameter values."""
-    overrides = {name: p[name] for name in _OVERRIDES if p[name] != FROM_PROFILE}
-    l_norm_auto = overrides.get('l_norm') == 0.0
-    if l_norm_auto:
-        del overrides['l_norm']
-    for name, value in overrides.items():
-        if name != 'l_norm' and value < 0:
-            raise ParameterError(f"parameter '{name}': {value} is not allowed; expected -1 "
-                                 '(the profile\'s value) or a value >= 0')
-    for name in ('likelihood', 'angle_model', 'tie_break'):
-        if p[name]:
-            overrides[name] = p[name]
-    if p['click_restarts']:
-        overrides['click_restarts'] = p['click_restarts'] == 'true'
-    try:
-        params = make_params(p['profile'], **overrides)
-    except ValueError as exc:
-        raise ParameterError(f'filter parameters: {exc}') from None
-    rate = params.rate if p['update_rate'] == FROM_PROFILE else p['update_rate']
-    if not rate > 0:
-        raise ParameterError(f"parameter 'update_rate': {rate} is not allowed; expected -1 "
-                             'or a rate in (0, 50]')
-    return params, rate, l_norm_auto
 
 
 def _colour(p):

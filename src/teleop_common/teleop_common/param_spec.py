@@ -112,3 +112,56 @@ def defaults_for(node_name, specs, path=None):
     if missing:
         raise ParameterError(f'{path}: no default for parameter(s) {missing}')
     return {p.name: p.check(values[p.name]) for p in specs}
+
+
+def file_values(path, node_name):
+    """What a ROS parameter file sets for ``node_name`` (its ``<node>``, ``/<node>`` and
+    ``/**`` sections, later ones winning, as ROS applies them), flattened; {} if none."""
+    raw = read_yaml(path, 'parameter file', ParameterError) or {}
+    out = {}
+    for key, section in (raw.items() if isinstance(raw, dict) else ()):
+        if key in (node_name, '/' + node_name, '/**') and isinstance(section, dict) \
+                and isinstance(section.get('ros__parameters'), dict):
+            _flatten('', section['ros__parameters'], out)
+    return out
+
+
+def check_overrides(path, specs_by_node):
+    """The parameters a user's ROS parameter file sets, checked against the nodes' tables.
+
+    ``specs_by_node`` maps each node name to its :class:`Param` records. Sections are
+    ``<node>:`` (or ``/<node>:``) and ``/**:`` (every node that declares the name), each
+    with ``ros__parameters``. Returns {node: {name: value}}. Raises :class:`ParameterError`
+    naming the file, the section and the parameter for a section that names no node, a
+    parameter the node does not declare, or a value outside its range (ROS itself would
+    silently ignore the first two).
+    """
+    raw = read_yaml(path, 'parameter file', ParameterError)
+    if not isinstance(raw, dict) or not raw:
+        raise ParameterError(f'{path}: expected <node>: ros__parameters: {{...}} sections')
+    out = {}
+    for key, section in raw.items():
+        node = str(key).lstrip('/') if key != '/**' else '/**'
+        if node != '/**' and node not in specs_by_node:
+            raise ParameterError(f'{path}: section {key!r} names no node of the session '
+                                 f'(nodes: {", ".join(sorted(specs_by_node))}, or /**)')
+        if not isinstance(section, dict) or set(section) != {'ros__parameters'} \
+                or not isinstance(section['ros__parameters'], dict):
+            raise ParameterError(f'{path}: section {key!r}: expected ros__parameters: {{...}}')
+        values = _flatten('', section['ros__parameters'], {})
+        targets = list(specs_by_node) if node == '/**' else [node]
+        for name, value in values.items():
+            declared = [n for n in targets
+                        if name == 'use_sim_time' or any(p.name == name
+                                                         for p in specs_by_node[n])]
+            if not declared:
+                raise ParameterError(f'{path}: {key}: no parameter {name!r}'
+                                     + ('' if node == '/**' else f' in {node}'))
+            for n in declared:
+                spec = next((p for p in specs_by_node[n] if p.name == name),
+                            Param('use_sim_time', bool, 'Simulated time.'))
+                try:
+                    out.setdefault(n, {})[name] = spec.check(value)
+                except ParameterError as exc:
+                    raise ParameterError(f'{path}: {key}: {exc}') from None
+    return out

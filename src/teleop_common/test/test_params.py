@@ -1,7 +1,8 @@
 """Parameter specifications: YAML defaults checked against declarations and ranges."""
 import pytest
 
-from teleop_common.param_spec import defaults_for, Param, ParameterError
+from teleop_common.param_spec import check_overrides, defaults_for, file_values, Param, \
+    ParameterError
 
 
 def test_yaml_with_unknown_or_missing_parameter_is_refused(tmp_path):
@@ -30,3 +31,39 @@ def test_check_converts_and_refuses():
         Param('mode', str, 'm', choices=('a', 'b')).check('c')
     with pytest.raises(ParameterError, match='expected int'):
         Param('n', int, 'n', 0, 5).check(2.5)
+
+
+SPECS = {'op': (Param('speed', float, 's', 0.0, 2.0), Param('seed', int, 'n', 0, 99),
+                Param('expert.noise', float, 'e', 0.0, 1.0)),
+         'filter': (Param('beta', float, 'b', -1.0, 100.0), Param('seed', int, 'n', 0, 5))}
+
+
+def test_user_parameter_file_is_checked_against_each_node(tmp_path):
+    path = tmp_path / 'mine.yaml'
+    path.write_text('/op:\n  ros__parameters:\n    speed: 1\n    expert: {noise: 0.5}\n'
+                    '/**:\n  ros__parameters:\n    seed: 4\n    use_sim_time: true\n')
+    assert check_overrides(str(path), SPECS) == {
+        'op': {'speed': 1.0, 'expert.noise': 0.5, 'seed': 4, 'use_sim_time': True},
+        'filter': {'seed': 4, 'use_sim_time': True}}
+    # What ROS applies to one node: its own section and /**, in file order.
+    assert file_values(str(path), 'filter') == {'seed': 4, 'use_sim_time': True}
+    assert file_values(str(path), 'other') == {'seed': 4, 'use_sim_time': True}
+
+
+@pytest.mark.parametrize('text, message', [
+    ('opp:\n  ros__parameters:\n    speed: 1.0\n', "section 'opp' names no node"),
+    ('op:\n  ros__parameters:\n    sped: 1.0\n', "no parameter 'sped' in op"),
+    ('op:\n  ros__parameters:\n    expert: {nois: 1.0}\n', "no parameter 'expert.nois'"),
+    ('/**:\n  ros__parameters:\n    sped: 1.0\n', "/\\*\\*: no parameter 'sped'"),
+    ('op:\n  ros__parameters:\n    speed: 3.0\n', r"op: parameter 'speed': 3.0 is not allowed"),
+    ('/**:\n  ros__parameters:\n    seed: 9\n',
+     r"parameter 'seed': 9 is not allowed; expected \[0, 5\]"),
+    ('op:\n  speed: 1.0\n', "section 'op': expected ros__parameters"),
+    ('- op\n', 'expected <node>: ros__parameters'),
+    ('op: [\n', 'not valid YAML'),
+])
+def test_bad_user_parameter_file_is_refused_naming_what_is_wrong(tmp_path, text, message):
+    path = tmp_path / 'mine.yaml'
+    path.write_text(text)
+    with pytest.raises(ParameterError, match=message):
+        check_overrides(str(path), SPECS)

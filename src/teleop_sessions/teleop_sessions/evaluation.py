@@ -4,15 +4,19 @@ metrics. Deterministic: the same bag and options give the same report. No rclpy 
 """
 from dataclasses import dataclass
 import math
+import os
 
 import numpy as np
 
 from teleop_common.distance_field import FieldConfig
-from intent_inference.estimator import build_paths, CLICK_MAX_SKEW, IntentEstimator, \
+from intent_inference.estimator import build_paths, CLICK_MAX_SKEW, filter_overrides, \
+    FROM_PROFILE, IntentEstimator, \
     make_params, PATH_MODELS
 from intent_inference.goals import GoalSet
 from mi_control.mi_core import build_controller, MISampler, TaskClassifier
 from teleop_common.contract import LOA
+from teleop_common.param_spec import file_values
+from teleop_common.paths import installed_config_dir
 
 from . import metrics
 
@@ -565,17 +569,46 @@ def _by_goal_set(session, variants, spans, segs, cache):
     return out
 
 
-def _live_reference(session, variants, runs, cache):
-    """The offline run of the live node's configuration (session.yaml's intent_profile;
-    the first variant when the session does not say) and its name."""
+def live_variant(session):
+    """The configuration the live filter ran, as a :class:`Variant` (None when session.yaml
+    does not say): its intent_profile, with what the session's parameter files
+    (``params_files``, run_session.sh --params) set for the intent_filter over its
+    config/intent_filter.yaml. The map settings (planning_resolution, unknown_blocked) are
+    not part of a variant: a session that changed them compares as different."""
     profile = session.info.get('intent_profile')
+    if profile is None:
+        return None
+    files = session.info.get('params_files') or []
+    values = {}
+    for path in files:
+        values.update(file_values(os.path.join(session.path, path), 'intent_filter'))
+    if not values:
+        return Variant(profile, profile=profile)
+    base = installed_config_dir()
+    p = {**(file_values(os.path.join(base, 'intent_filter.yaml'), 'intent_filter')
+            if base else {}), **values, 'profile': profile}
+    overrides, l_norm_auto = filter_overrides(p)
+    rate = p.get('update_rate', FROM_PROFILE)
+    return Variant('live', profile=profile, path_model=p.get('path_model', 'geodesic'),
+                   overrides=tuple(sorted(overrides.items())), l_norm_auto=l_norm_auto,
+                   rate=None if rate == FROM_PROFILE else float(rate))
+
+
+def _same_run(a, b):
+    """Whether two variants re-run the filter identically."""
+    pa, pb = a.params(), b.params()
+    return (pa == pb and a.path_model == b.path_model and a.robot_radius == b.robot_radius
+            and a.l_norm_auto == b.l_norm_auto and (a.rate or pa.rate) == (b.rate or pb.rate))
+
+
+def _live_reference(session, variants, runs, cache):
+    """The offline run of the live node's configuration (:func:`live_variant`; the first
+    variant when the session does not say) and its name."""
+    live = live_variant(session)
     for variant in variants:
-        if profile is None or (variant.profile == profile and not variant.overrides
-                               and variant.path_model == 'geodesic' and not variant.rate
-                               and not variant.l_norm_auto):
+        if live is None or _same_run(variant, live):
             return runs[variant.name], variant.name
-    variant = Variant(profile, profile=profile)
-    return replay_intent(session, variant, cache=cache), variant.name
+    return replay_intent(session, live, cache=cache), live.name
 
 
 def _plain(value):

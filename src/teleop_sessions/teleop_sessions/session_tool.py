@@ -1,10 +1,12 @@
 """Small helpers for scripts/run_session.sh (python -m teleop_sessions.session_tool ...)."""
+import importlib
 import os
 import shutil
 import sys
 
 import yaml
 
+from teleop_common.param_spec import check_overrides, ParameterError
 from teleop_common.scenario import load_scenario, ScenarioError
 
 from teleop_common.scenario import leg_plan
@@ -41,6 +43,46 @@ def copy_scenario(source, directory):
         data['world']['map'] = 'map.yaml'
     with open(os.path.join(directory, 'scenario.yaml'), 'w', encoding='utf-8') as handle:
         yaml.safe_dump(data, handle, sort_keys=False)
+
+
+# The modules of the nodes a session can start (each has NODE_NAME and PARAMS).
+GRAPH_NODES = ('sim_bridge.husky_sim_node', 'intent_inference.intent_filter_node',
+               'mi_control.expert_planner_node', 'mi_control.navigator_node',
+               'mi_control.mi_controller_node', 'mi_control.control_mixer_node',
+               'teleop_operator.sim_operator_node', 'teleop_operator.keyboard_teleop_node',
+               'teleop_operator.console_node', 'teleop_sessions.session_recorder_node')
+
+
+def graph_specs():
+    """{node name: its Param records} of every node a session can start."""
+    modules = [importlib.import_module(name) for name in GRAPH_NODES]
+    return {m.NODE_NAME: m.PARAMS for m in modules}
+
+
+def check_params(paths):
+    """Check users' parameter files against the nodes' parameter tables (raises
+    ParameterError naming the file and the parameter)."""
+    specs = graph_specs()
+    for path in paths:
+        check_overrides(path, specs)
+
+
+def add_params(directory, paths):
+    """Copy parameter files into the session folder (params/NN-name) and list them in its
+    session.yaml as params_files; returns the copies' paths, in order."""
+    os.makedirs(os.path.join(directory, 'params'), exist_ok=True)
+    copies = []
+    for k, path in enumerate(paths, 1):
+        relative = os.path.join('params', f'{k:02d}-{os.path.basename(path)}')
+        shutil.copy(path, os.path.join(directory, relative))
+        copies.append(relative)
+    info_path = os.path.join(directory, 'session.yaml')
+    with open(info_path, encoding='utf-8') as handle:
+        info = yaml.safe_load(handle) or {}
+    info['params_files'] = copies
+    with open(info_path, 'w', encoding='utf-8') as handle:
+        yaml.safe_dump(info, handle, sort_keys=False)
+    return [os.path.join(directory, c) for c in copies]
 
 
 def resume(timeout=20.0):
@@ -98,10 +140,17 @@ def main(argv=None):
             print(goal)
         elif argv == ['resume']:
             resume()
+        elif argv[:2] == ['params', 'check'] and len(argv) > 2:
+            check_params(argv[2:])
+        elif argv[:2] == ['params', 'add'] and len(argv) > 3:
+            print('\n'.join(add_params(argv[2], argv[3:])))
         else:
-            print('usage: session_tool prepare SCENARIO SEED DIR [k=v ...] | resume',
-                  file=sys.stderr)
+            print('usage: session_tool prepare SCENARIO SEED DIR [k=v ...] | resume | '
+                  'params check FILE... | params add DIR FILE...', file=sys.stderr)
             return 2
+    except ParameterError as exc:
+        print(exc, file=sys.stderr)
+        return 2
     except (ScenarioError, OSError, KeyError) as exc:
         print(exc, file=sys.stderr)
         return 1

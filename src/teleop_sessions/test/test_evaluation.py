@@ -6,8 +6,8 @@ import os
 import numpy as np
 import pytest
 
-from teleop_sessions.evaluation import align, in_time_order, late_clicks, mi_metrics, \
-    parse_mi_variant, Variant
+from teleop_sessions.evaluation import align, in_time_order, late_clicks, live_variant, \
+    mi_metrics, parse_mi_variant, Variant
 from teleop_sessions.session_data import Session
 from teleop_common.scenario import load_scenario
 
@@ -165,3 +165,28 @@ def test_a_goal_set_changed_at_run_time_is_evaluated_per_goal_set():
     assert second['intent']['euclidean']['accuracy'] > 0.95
     assert report['intent']['euclidean']['accuracy'] == second['intent']['euclidean'][
         'accuracy']
+
+
+def test_live_variant_takes_the_filter_settings_of_the_sessions_parameter_files(tmp_path):
+    (tmp_path / 'params').mkdir()
+    (tmp_path / 'params' / '01-op.yaml').write_text(
+        'sim_operator:\n  ros__parameters:\n    novice: {speed: 0.2}\n')
+    (tmp_path / 'params' / '02-f.yaml').write_text(
+        'intent_filter:\n  ros__parameters:\n    beta: 3.0\n    delta: -1.0\n'
+        '    l_norm: 0.0\n    update_rate: 20.0\n    tie_break: nearest\n'
+        '    path_model: euclidean\n    profile: boir\n')
+    info = {'intent_profile': 'progress'}
+    plain = live_variant(Session(str(tmp_path), info, None))
+    assert plain == Variant('progress', profile='progress')
+    # Another node's settings leave the filter as its profile.
+    info['params_files'] = ['params/01-op.yaml']
+    assert live_variant(Session(str(tmp_path), info, None)) == plain
+    # The filter's: each constant that is not -1, the rate, the path model; the profile
+    # stays session.yaml's (run_session.sh's --intent wins over a file).
+    info['params_files'] = ['params/01-op.yaml', 'params/02-f.yaml']
+    live = live_variant(Session(str(tmp_path), info, None))
+    assert (live.profile, live.path_model, live.rate, live.l_norm_auto) == \
+        ('progress', 'euclidean', 20.0, True)
+    assert dict(live.overrides) == {'beta': 3.0, 'tie_break': 'nearest'}
+    assert live.params().beta == 3.0 and live.params().delta == plain.params().delta
+    assert live_variant(Session(str(tmp_path), {}, None)) is None

@@ -1,0 +1,84 @@
+"""run_session.sh --params: a user's ROS parameter file over the nodes' defaults - here a
+slower novice operator and a stronger progress term - checked before anything runs, kept
+with the session, and replayed by the evaluator as the live filter ran."""
+import json
+import os
+import subprocess
+
+import numpy as np
+import pytest
+
+from ros_harness import WORKSPACE
+
+SCRIPTS = os.path.join(WORKSPACE, 'scripts')
+SCENARIO = os.path.join(WORKSPACE, 'test', 'scenarios', 'change_with_click.yaml')
+MINE = '''# A slower novice than the shipped one (0.38 m/s), a stronger progress term (beta 2).
+sim_operator:
+  ros__parameters:
+    novice:
+      speed: 0.25
+intent_filter:
+  ros__parameters:
+    beta: 3.0
+'''
+
+
+def run_session(out, params, name='mine'):
+    return subprocess.run([os.path.join(SCRIPTS, 'run_session.sh'), '--scenario', SCENARIO,
+                           '--profile', 'novice', '--seed', '2', '--mi', 'off', '--rtf', '5',
+                           '--camera', 'off', '--out', str(out), '--name', name,
+                           '--params', str(params)],
+                          capture_output=True, text=True, timeout=600)
+
+
+@pytest.fixture(scope='module')
+def session(tmp_path_factory):
+    out = tmp_path_factory.mktemp('sessions')
+    params = out / 'mine.yaml'
+    params.write_text(MINE)
+    run = run_session(out, params)
+    assert run.returncode == 0, run.stdout[-3000:] + run.stderr[-3000:]
+    return out, os.path.join(str(out), 'mine')
+
+
+def test_the_file_is_kept_with_the_session_and_the_operator_drives_as_it_says(session):
+    from teleop_sessions.session_data import load_session
+    _, path = session
+    s = load_session(path)
+    assert s.info['params_files'] == ['params/01-mine.yaml']
+    with open(os.path.join(path, 'params', '01-mine.yaml'), encoding='utf-8') as handle:
+        assert handle.read() == MINE
+    forward = s.odom_speed[:, 1]
+    # Driving at its own 0.25 m/s, not the shipped novice's 0.38.
+    assert 0.2 < np.percentile(forward, 95) < 0.28
+
+
+def test_the_evaluator_replays_the_filter_with_the_files_constants(session):
+    from teleop_sessions.evaluation import replay_intent, Variant
+    from teleop_sessions.session_data import load_session
+    _, path = session
+    with open(os.path.join(path, 'evaluation.json'), encoding='utf-8') as handle:
+        match = json.load(handle)['live_vs_offline']
+    assert match['variant'] == 'live'
+    assert match['matched_updates'] > 60 and match['max_abs_difference'] < 1e-6
+    # The profile's own beta does not reproduce the live beliefs: the file's did count.
+    s = load_session(path)
+    live = np.array([b for _, b in s.live_beliefs])
+    run = replay_intent(s, Variant('progress', profile='progress'))
+    assert np.abs(run.beliefs[:len(live)] - live).max() > 1e-3
+
+
+def test_a_bad_file_is_refused_before_anything_runs(session, tmp_path):
+    out, path = session
+    bad = tmp_path / 'bad.yaml'
+    bad.write_text('sim_operator:\n  ros__parameters:\n    novice: {sped: 0.2}\n')
+    run = run_session(out, bad)
+    assert run.returncode == 2
+    assert "no parameter 'novice.sped' in sim_operator" in run.stderr
+    # The session of the same name is still there.
+    assert os.path.exists(os.path.join(path, 'evaluation.json'))
+    bad.write_text('sim_opertor:\n  ros__parameters:\n    seed: 2\n')
+    run = run_session(out, bad)
+    assert run.returncode == 2 and "section 'sim_opertor' names no node" in run.stderr
+    run = run_session(out, tmp_path / 'missing.yaml')
+    assert run.returncode == 2 and 'no parameter file' in run.stderr
