@@ -2,8 +2,11 @@
 # Intent recognition on generated maps no parameter was chosen on (office floors and
 # warehouses from seeds): records sessions with the simulated operator through
 # run_session.sh, re-runs the filter profiles offline, writes docs/results/unseen_maps.md.
-# Sessions go to sessions/unseen/ (recorded ones are reused). About 15 min on 2 cores.
-# Usage: scripts/validate_unseen.sh [--seeds N ...] [--workers N] [--rtf X]
+# Sessions go to sessions/unseen/ (recorded ones are reused). About 30 min on 2 cores.
+# With --operators FILE (config/unseen_operators.yaml): the thesis scenarios driven by
+# operators that are not the shipped profiles, docs/results/unseen_operators.md, sessions
+# in sessions/unseen_operators/.
+# Usage: scripts/validate_unseen.sh [--seeds N ...] [--operators FILE] [--workers N] [--rtf X]
 set -euo pipefail
 root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 "$root/scripts/setup.sh" >/dev/null

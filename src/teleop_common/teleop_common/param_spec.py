@@ -126,15 +126,34 @@ def file_values(path, node_name):
     return out
 
 
-def check_overrides(path, specs_by_node):
-    """The parameters a user's ROS parameter file sets, checked against the nodes' tables.
+def node_defaults(config_dir=None):
+    """{node: {parameter: default}} from every node's ``config/<node>.yaml`` (the installed
+    config/ unless ``config_dir``); every declared parameter has its default there."""
+    base = config_dir or installed_config_dir()
+    if base is None:
+        raise ParameterError('no installed config directory (is the workspace built and '
+                             'sourced?)')
+    out = {}
+    for name in sorted(os.listdir(base)):
+        node = name[:-5]
+        if name.endswith('.yaml'):
+            raw = read_yaml(os.path.join(base, name), 'parameter file', ParameterError)
+            if isinstance(raw, dict) and list(raw) == [node] and isinstance(raw[node], dict) \
+                    and isinstance(raw[node].get('ros__parameters'), dict):
+                out[node] = _flatten('', raw[node]['ros__parameters'], {})
+    return out
 
-    ``specs_by_node`` maps each node name to its :class:`Param` records. Sections are
-    ``<node>:`` (or ``/<node>:``) and ``/**:`` (every node that declares the name), each
-    with ``ros__parameters``. Returns {node: {name: value}}. Raises :class:`ParameterError`
-    naming the file, the section and the parameter for a section that names no node, a
-    parameter the node does not declare, or a value outside its range (ROS itself would
-    silently ignore the first two).
+
+def check_overrides(path, defaults_by_node):
+    """The parameters a user's ROS parameter file sets, checked against the nodes'.
+
+    ``defaults_by_node`` is :func:`node_defaults`. Sections are ``<node>:`` (or
+    ``/<node>:``) and ``/**:`` (every node that has the name), each with
+    ``ros__parameters``. Returns {node: {name: value}}. Raises :class:`ParameterError`
+    naming the file, the section and the parameter for a section that names no node or a
+    parameter the node does not have (ROS would silently ignore both), or a value of
+    another type than its default; the node itself refuses a value out of its range when
+    it starts.
     """
     raw = read_yaml(path, 'parameter file', ParameterError)
     if not isinstance(raw, dict) or not raw:
@@ -142,26 +161,24 @@ def check_overrides(path, specs_by_node):
     out = {}
     for key, section in raw.items():
         node = str(key).lstrip('/') if key != '/**' else '/**'
-        if node != '/**' and node not in specs_by_node:
+        if node != '/**' and node not in defaults_by_node:
             raise ParameterError(f'{path}: section {key!r} names no node of the session '
-                                 f'(nodes: {", ".join(sorted(specs_by_node))}, or /**)')
+                                 f'(nodes: {", ".join(sorted(defaults_by_node))}, or /**)')
         if not isinstance(section, dict) or set(section) != {'ros__parameters'} \
                 or not isinstance(section['ros__parameters'], dict):
             raise ParameterError(f'{path}: section {key!r}: expected ros__parameters: {{...}}')
-        values = _flatten('', section['ros__parameters'], {})
-        targets = list(specs_by_node) if node == '/**' else [node]
-        for name, value in values.items():
-            declared = [n for n in targets
-                        if name == 'use_sim_time' or any(p.name == name
-                                                         for p in specs_by_node[n])]
+        targets = list(defaults_by_node) if node == '/**' else [node]
+        for name, value in _flatten('', section['ros__parameters'], {}).items():
+            fallback = False if name == 'use_sim_time' else None
+            declared = {n: defaults_by_node[n].get(name, fallback) for n in targets}
+            declared = {n: d for n, d in declared.items() if d is not None}
             if not declared:
                 raise ParameterError(f'{path}: {key}: no parameter {name!r}'
                                      + ('' if node == '/**' else f' in {node}'))
-            for n in declared:
-                spec = next((p for p in specs_by_node[n] if p.name == name),
-                            Param('use_sim_time', bool, 'Simulated time.'))
+            for n, default in declared.items():
+                kind = list if isinstance(default, list) else type(default)
                 try:
-                    out.setdefault(n, {})[name] = spec.check(value)
+                    out.setdefault(n, {})[name] = Param(name, kind, '').check(value)
                 except ParameterError as exc:
                     raise ParameterError(f'{path}: {key}: {exc}') from None
     return out

@@ -1,8 +1,12 @@
 """Parameter specifications: YAML defaults checked against declarations and ranges."""
+import os
+
 import pytest
 
-from teleop_common.param_spec import check_overrides, defaults_for, file_values, Param, \
-    ParameterError
+from teleop_common.param_spec import check_overrides, defaults_for, file_values, \
+    node_defaults, Param, ParameterError
+
+CONFIG = os.path.join(os.path.dirname(__file__), '..', '..', '..', 'config')
 
 
 def test_yaml_with_unknown_or_missing_parameter_is_refused(tmp_path):
@@ -33,15 +37,18 @@ def test_check_converts_and_refuses():
         Param('n', int, 'n', 0, 5).check(2.5)
 
 
-SPECS = {'op': (Param('speed', float, 's', 0.0, 2.0), Param('seed', int, 'n', 0, 99),
-                Param('expert.noise', float, 'e', 0.0, 1.0)),
-         'filter': (Param('beta', float, 'b', -1.0, 100.0), Param('seed', int, 'n', 0, 5))}
+SPECS = {'op': {'speed': 0.4, 'seed': 1, 'expert.noise': 0.1},
+         'filter': {'beta': -1.0, 'seed': 1, 'mode': 'a'}}
 
 
 def test_user_parameter_file_is_checked_against_each_node(tmp_path):
     path = tmp_path / 'mine.yaml'
     path.write_text('/op:\n  ros__parameters:\n    speed: 1\n    expert: {noise: 0.5}\n'
                     '/**:\n  ros__parameters:\n    seed: 4\n    use_sim_time: true\n')
+    # The shipped defaults: one section per node, the robot description is none.
+    shipped = node_defaults(CONFIG)
+    assert {'sim_operator', 'intent_filter', 'husky_sim'} <= set(shipped)
+    assert 'robot' not in shipped and shipped['sim_operator']['novice.speed'] == 0.38
     assert check_overrides(str(path), SPECS) == {
         'op': {'speed': 1.0, 'expert.noise': 0.5, 'seed': 4, 'use_sim_time': True},
         'filter': {'seed': 4, 'use_sim_time': True}}
@@ -55,9 +62,9 @@ def test_user_parameter_file_is_checked_against_each_node(tmp_path):
     ('op:\n  ros__parameters:\n    sped: 1.0\n', "no parameter 'sped' in op"),
     ('op:\n  ros__parameters:\n    expert: {nois: 1.0}\n', "no parameter 'expert.nois'"),
     ('/**:\n  ros__parameters:\n    sped: 1.0\n', "/\\*\\*: no parameter 'sped'"),
-    ('op:\n  ros__parameters:\n    speed: 3.0\n', r"op: parameter 'speed': 3.0 is not allowed"),
-    ('/**:\n  ros__parameters:\n    seed: 9\n',
-     r"parameter 'seed': 9 is not allowed; expected \[0, 5\]"),
+    ('op:\n  ros__parameters:\n    speed: fast\n', r"op: parameter 'speed': expected float"),
+    ('/**:\n  ros__parameters:\n    seed: 1.5\n', r"/\*\*: parameter 'seed': expected int"),
+    ('filter:\n  ros__parameters:\n    mode: 2\n', r"parameter 'mode': expected str"),
     ('op:\n  speed: 1.0\n', "section 'op': expected ros__parameters"),
     ('- op\n', 'expected <node>: ros__parameters'),
     ('op: [\n', 'not valid YAML'),

@@ -92,6 +92,8 @@ def run_trial(root, out_dir, trial, domain, rtf):
             trial['name'], '--out', out_dir, '--no-eval', '--timeout', '900']
     if trial.get('target'):
         args += ['--target', trial['target']]
+    if trial.get('params'):
+        args += ['--params', trial['params']]
     env = {**os.environ, 'ROS_DOMAIN_ID': str(domain)}
     log = os.path.join(out_dir, trial['name'] + '.run.log')
     with open(log, 'w', encoding='utf-8') as handle:

@@ -1,12 +1,11 @@
 """Small helpers for scripts/run_session.sh (python -m teleop_sessions.session_tool ...)."""
-import importlib
 import os
 import shutil
 import sys
 
 import yaml
 
-from teleop_common.param_spec import check_overrides, ParameterError
+from teleop_common.param_spec import check_overrides, node_defaults, ParameterError
 from teleop_common.scenario import load_scenario, ScenarioError
 
 from teleop_common.scenario import leg_plan
@@ -45,26 +44,12 @@ def copy_scenario(source, directory):
         yaml.safe_dump(data, handle, sort_keys=False)
 
 
-# The modules of the nodes a session can start (each has NODE_NAME and PARAMS).
-GRAPH_NODES = ('sim_bridge.husky_sim_node', 'intent_inference.intent_filter_node',
-               'mi_control.expert_planner_node', 'mi_control.navigator_node',
-               'mi_control.mi_controller_node', 'mi_control.control_mixer_node',
-               'teleop_operator.sim_operator_node', 'teleop_operator.keyboard_teleop_node',
-               'teleop_operator.console_node', 'teleop_sessions.session_recorder_node')
-
-
-def graph_specs():
-    """{node name: its Param records} of every node a session can start."""
-    modules = [importlib.import_module(name) for name in GRAPH_NODES]
-    return {m.NODE_NAME: m.PARAMS for m in modules}
-
-
 def check_params(paths):
-    """Check users' parameter files against the nodes' parameter tables (raises
-    ParameterError naming the file and the parameter)."""
-    specs = graph_specs()
+    """Check users' parameter files against the nodes' parameters (raises ParameterError
+    naming the file and the parameter)."""
+    defaults = node_defaults()
     for path in paths:
-        check_overrides(path, specs)
+        check_overrides(path, defaults)
 
 
 def add_params(directory, paths):

@@ -1,4 +1,4 @@
-"""Intent inference on maps it was never tuned on (scripts/validate_unseen.sh).
+"""Intent inference on maps and operators it was never tuned on (scripts/validate_unseen.sh).
 
 Generates office floors (rooms on both sides of a corridor, one door each, a goal and a
 desk in every room) and warehouses (rows of shelves with a gap, goals in the aisles) from
@@ -6,6 +6,11 @@ a seed, writes them as scenario files into the output folder (they are not shipp
 no parameter was chosen on them), records sessions on them with the simulated operator
 through run_session.sh (the real simulator, MI off, the default intent profile live),
 and re-runs the filter profiles offline. Writes docs/results/unseen_maps.md.
+
+With ``--operators FILE`` it records the thesis scenarios instead, driven by simulated
+operators that are not the shipped profiles (each a shipped profile with some of its
+fields changed, given to run_session.sh as a --params file), and writes
+docs/results/unseen_operators.md.
 """
 import argparse
 from concurrent.futures import ProcessPoolExecutor
@@ -18,7 +23,7 @@ import yaml
 
 from .evaluation import evaluate, Variant
 from .metrics import wilcoxon_text
-from .reproduce import _ms, _progress, PROFILES, run_all
+from .reproduce import _ms, _progress, PROFILES, run_all, THESIS
 from .session_data import load_session
 
 KINDS = ('office', 'warehouse')
@@ -93,28 +98,74 @@ def write_scenarios(folder, seeds):
     return paths
 
 
+def load_operators(path):
+    """{name: (base profile, {field: value})} from an operators file (see
+    config/unseen_operators.yaml); ValueError naming the entry for a bad one."""
+    with open(path, encoding='utf-8') as handle:
+        raw = yaml.safe_load(handle)
+    if not isinstance(raw, dict) or not raw:
+        raise ValueError(f'{path}: expected name: {{base: PROFILE, changes: {{...}}}} entries')
+    out = {}
+    for name, entry in raw.items():
+        if not isinstance(entry, dict) or entry.get('base') not in PROFILES \
+                or not isinstance(entry.get('changes'), dict) or not entry['changes'] \
+                or not str(name).isidentifier():
+            raise ValueError(f'{path}: operator {name!r}: expected a name (letters, digits, '
+                             f'_) with base (one of {", ".join(PROFILES)}) and changes '
+                             '(field: value)')
+        out[str(name)] = (entry['base'], dict(entry['changes']))
+    return out
+
+
+def operator_trials(folder, operators, seeds):
+    """The thesis scenarios with each operator and seed; each operator's changes written
+    as a parameter file for run_session.sh --params."""
+    os.makedirs(folder, exist_ok=True)
+    out = []
+    for name, (base, changes) in operators.items():
+        params = os.path.join(folder, name + '.yaml')
+        with open(params, 'w', encoding='utf-8') as handle:
+            yaml.safe_dump({'sim_operator': {'ros__parameters': {base: changes}}}, handle,
+                           sort_keys=False)
+        out += [{'name': f'{scenario}-{name}-s{seed}', 'scenario': scenario, 'profile': base,
+                 'seed': seed, 'mi': 'off', 'loa': 1, 'params': params, 'operator': name}
+                for scenario in THESIS for seed in seeds]
+    return out
+
+
 def _report(path):
     session = load_session(path)
     report, _, _ = evaluate(session, VARIANTS)
     return session.info['scenario'], report
 
 
-def table(paths, workers):
-    """Mean ± SD per map kind and click setting, and Wilcoxon p against boir."""
+def map_row(scenario, _):
+    """Row key of a generated map's session: (map kind, whether it clicks)."""
+    kind = ''.join(c for c in scenario.split('-')[0] if c.isalpha())
+    return kind, 'yes' if scenario.endswith('-clicks') else 'no'
+
+
+def operator_row(scenario, path):
+    """Row key of an unseen operator's session: (operator, scenario)."""
+    return os.path.basename(path).split('-')[1], scenario.upper()
+
+
+def table(paths, workers, row=map_row, heads=('maps', 'clicks')):
+    """Mean ± SD per row (``row(scenario, path)`` gives its two key columns, headed
+    ``heads``), and Wilcoxon p against boir."""
     rows = {}
     with ProcessPoolExecutor(workers) as pool:
-        for scenario, report in _progress(pool.map(_report, paths), len(paths),
-                                          'sessions evaluated'):
-            kind = ''.join(c for c in scenario.split('-')[0] if c.isalpha())
-            rows.setdefault((kind, scenario.endswith('-clicks')), []).append(report)
-    lines = ['| maps | clicks | trials | progress acc. (%) | progress delay (s) | '
+        for path, (scenario, report) in zip(paths, _progress(pool.map(_report, paths),
+                                                             len(paths), 'sessions evaluated')):
+            rows.setdefault(row(scenario, path), []).append(report)
+    lines = [f'| {heads[0]} | {heads[1]} | trials | progress acc. (%) | progress delay (s) | '
              'boir acc. (%) | boir delay (s) | euclid. acc. (%) | progress log-loss | '
              'boir log-loss | p progress vs boir |', '|---|---|---:|' + '---:|' * 8]
-    for (kind, clicks), reports in sorted(rows.items()):
+    for (first, second), reports in sorted(rows.items()):
         get = {v.name: [r['intent'][v.name] for r in reports] for v in VARIANTS}
         acc = {k: [x['accuracy'] for x in v] for k, v in get.items()}
         lines.append(
-            f'| {kind} | {"yes" if clicks else "no"} | {len(reports)} | '
+            f'| {first} | {second} | {len(reports)} | '
             f'{_ms(acc["progress"])} | {_ms([x["mean_delay"] for x in get["progress"]], 2)} | '
             f'{_ms(acc["boir"])} | {_ms([x["mean_delay"] for x in get["boir"]], 2)} | '
             f'{_ms(acc["euclidean"])} | {_ms([x["log_loss"] for x in get["progress"]], 3)} | '
@@ -126,41 +177,71 @@ def table(paths, workers):
 def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument('--root', default=os.environ.get('SHARED_CONTROL_ROOT', '.'))
-    parser.add_argument('--out', help='session folder (default <root>/sessions/unseen)')
+    parser.add_argument('--out', help='session folder (default <root>/sessions/unseen, '
+                        'with --operators <root>/sessions/unseen_operators)')
     parser.add_argument('--results', help='report folder (default <root>/docs/results)')
-    parser.add_argument('--seeds', type=int, nargs='+', default=[101, 102, 103],
-                        help='map seeds (each gives an office and a warehouse)')
+    parser.add_argument('--seeds', type=int, nargs='+',
+                        help='map seeds, each gives an office and a warehouse (default 101 '
+                        '102 103); with --operators the sessions\' seeds (default 3 4 5)')
+    parser.add_argument('--operators', help='operators file (config/unseen_operators.yaml): '
+                        'the thesis scenarios with these operators instead of generated maps')
     parser.add_argument('--workers', type=int, default=os.cpu_count() or 2)
     parser.add_argument('--rtf', type=float, default=6.0)
     parser.add_argument('--domain', type=int, default=160, help='first ROS_DOMAIN_ID used')
     args = parser.parse_args(argv)
     root = os.path.abspath(args.root)
-    out = os.path.abspath(args.out or os.path.join(root, 'sessions', 'unseen'))
     results = os.path.abspath(args.results or os.path.join(root, 'docs', 'results'))
-    trials = validation_trials(os.path.join(out, 'scenarios'), args.seeds)
-    scenarios = sorted({t['scenario'] for t in trials})
+    if args.operators:
+        try:
+            operators = load_operators(args.operators)
+        except (OSError, ValueError, yaml.YAMLError) as exc:
+            print(f'unseen: {exc}', file=sys.stderr)
+            return 2
+        seeds = args.seeds or [3, 4, 5]
+        out = os.path.abspath(args.out or os.path.join(root, 'sessions', 'unseen_operators'))
+        trials = operator_trials(os.path.join(out, 'params'), operators, seeds)
+        what = f'{len(operators)} operators on the {len(THESIS)} thesis scenarios'
+    else:
+        seeds = args.seeds or [101, 102, 103]
+        out = os.path.abspath(args.out or os.path.join(root, 'sessions', 'unseen'))
+        trials = validation_trials(os.path.join(out, 'scenarios'), seeds)
+        what = f'{len({t["scenario"] for t in trials})} generated maps'
     todo = [t for t in trials if not os.path.exists(os.path.join(out, t['name'],
                                                                  'metadata.yaml'))]
-    print(f'{len(trials)} sessions on {len(scenarios)} generated maps, {len(todo)} to run',
-          flush=True)
+    print(f'{len(trials)} sessions, {what}, {len(todo)} to run', flush=True)
     failed = run_all(root, out, todo, args.workers, args.domain, args.rtf) if todo else []
     paths = [os.path.join(out, t['name']) for t in trials
              if os.path.exists(os.path.join(out, t['name'], 'metadata.yaml'))]
-    lines = ['# Intent recognition on maps it was not tuned on', '',
-             f'Generated office floors (six rooms off a corridor, one door each, a goal and a '
-             f'desk per room) and warehouses (five shelf rows with one gap each, five goals '
-             f'in the aisles), seeds {", ".join(map(str, args.seeds))}; three random legs '
-             f'per session (drawn from the map\'s seed), without and with clicks; the three '
-             f'simulated operator profiles; '
-             f'the real simulator (`scripts/validate_unseen.sh`). No parameter was chosen on '
-             f'these maps. Mean ± SD over the sessions; p: paired Wilcoxon test on the '
-             f'per-session accuracy.', ''] + table(paths, args.workers)
+    if args.operators:
+        described = '; '.join(
+            f'**{name}**: {base} with ' + ', '.join(f'{k} {v}' for k, v in changes.items())
+            for name, (base, changes) in operators.items())
+        name = 'unseen_operators.md'
+        lines = ['# Intent recognition with operators it was not tuned on', '',
+                 f'The thesis scenarios driven by simulated operators that are not the three '
+                 f'shipped profiles (`{os.path.basename(args.operators)}`: {described}), '
+                 f'seeds {", ".join(map(str, seeds))}; the real simulator, MI off '
+                 f'(`scripts/validate_unseen.sh --operators`). No parameter was chosen on '
+                 f'these operators. Mean ± SD over the seeds; p: paired Wilcoxon test on the '
+                 f'per-session accuracy.', '']
+        lines += table(paths, args.workers, operator_row, ('operator', 'scenario'))
+    else:
+        name = 'unseen_maps.md'
+        lines = ['# Intent recognition on maps it was not tuned on', '',
+                 f'Generated office floors (six rooms off a corridor, one door each, a goal '
+                 f'and a desk per room) and warehouses (five shelf rows with one gap each, '
+                 f'five goals in the aisles), seeds {", ".join(map(str, seeds))}; three random '
+                 f'legs per session (drawn from the map\'s seed), without and with clicks; '
+                 f'the three simulated operator profiles; the real simulator '
+                 f'(`scripts/validate_unseen.sh`). No parameter was chosen on these maps. '
+                 f'Mean ± SD over the sessions; p: paired Wilcoxon test on the per-session '
+                 f'accuracy.', ''] + table(paths, args.workers)
     if failed:
         lines += ['', f'Sessions that failed and are left out: {", ".join(failed)}']
     os.makedirs(results, exist_ok=True)
-    with open(os.path.join(results, 'unseen_maps.md'), 'w', encoding='utf-8') as handle:
+    with open(os.path.join(results, name), 'w', encoding='utf-8') as handle:
         handle.write('\n'.join(lines) + '\n')
-    print(f'wrote {results}/unseen_maps.md', flush=True)
+    print(f'wrote {results}/{name}', flush=True)
     return 1 if failed else 0
 
 

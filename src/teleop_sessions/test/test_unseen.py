@@ -1,9 +1,17 @@
-"""The generated validation maps are valid scenarios whose goals can all be reached."""
+"""The generated validation maps are valid scenarios whose goals can all be reached; the
+unseen operators file gives parameter files the simulated operator accepts."""
+import os
+
 import numpy as np
+import pytest
 
 from teleop_common.distance_field import DistanceFields, FieldConfig, PlanningGrid
 from teleop_common.scenario import leg_plan, load_scenario
-from teleop_sessions.unseen import validation_trials, write_scenarios
+from teleop_common.param_spec import check_overrides, node_defaults
+from teleop_sessions.unseen import load_operators, operator_trials, validation_trials, \
+    write_scenarios
+
+CONFIG = os.path.join(os.path.dirname(__file__), '..', '..', '..', 'config')
 
 
 def test_generated_maps_are_usable_and_differ_by_seed(tmp_path):
@@ -35,3 +43,24 @@ def test_each_map_drives_its_own_random_legs(tmp_path):
     # One plan per map (the profiles drive the same legs), not the same on every map.
     assert all(len(p) == 1 for p in plans.values())
     assert len(set.union(*plans.values())) > 3
+
+
+def test_shipped_unseen_operators_become_parameter_files_the_operator_accepts(tmp_path):
+    operators = load_operators(os.path.join(CONFIG, 'unseen_operators.yaml'))
+    assert set(operators) == {'hesitant', 'brisk'}
+    trials = operator_trials(str(tmp_path), operators, [3, 4, 5])
+    assert len(trials) == 2 * 7 * 3 and len({t['name'] for t in trials}) == len(trials)
+    for t in trials:
+        base, changes = operators[t['operator']]
+        assert t['profile'] == base and t['name'].split('-')[1] == t['operator']
+        checked = check_overrides(t['params'], node_defaults(CONFIG))['sim_operator']
+        assert checked == {f'{base}.{k}': float(v) for k, v in changes.items()}
+
+
+@pytest.mark.parametrize('text', ['[]', 'x: {base: pilot, changes: {speed: 1}}',
+                                  'x: {base: novice}', 'my-op: {base: novice, changes: {a: 1}}'])
+def test_bad_operator_entries_are_refused(tmp_path, text):
+    path = tmp_path / 'ops.yaml'
+    path.write_text(text)
+    with pytest.raises(ValueError, match='ops.yaml'):
+        load_operators(str(path))
