@@ -17,8 +17,9 @@
 #   --intent P          intent filter profile: progress | boir | thesis (default progress)
 #   --params FILE       a ROS 2 parameter file (<node>: ros__parameters: ...) over the nodes'
 #                       config/<node>.yaml defaults, e.g. your own operator's speed and
-#                       noise, or filter constants; repeatable, later files win; the options
-#                       above win over it; checked first, kept in the session's params/
+#                       noise, or filter constants; repeatable, later files win; the other
+#                       options win over it; checked first (names, types; ranges when the
+#                       nodes start), kept in the session's params/
 #   --target T          intent | fixed: what the expert serves (default: intent with
 #                       fuzzy_intent or off, fixed otherwise)
 #   --fixed-goal NAME   goal served with --target fixed (default: the first leg's goal)
@@ -62,7 +63,7 @@ while [ $# -gt 0 ]; do
     --out) out=$2; shift 2 ;;
     --timeout) timeout=$2; shift 2 ;;
     --no-eval) evaluate=0; shift ;;
-    -h|--help) sed -n '2,37p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
+    -h|--help) sed -n '2,38p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
     *) echo "run_session.sh: unknown option $1 (see --help)" >&2; exit 2 ;;
   esac
 done

@@ -1,6 +1,7 @@
 """run_session.sh --params: a user's ROS parameter file over the nodes' defaults - here a
-slower novice operator and a stronger progress term - checked before anything runs, kept
-with the session, and replayed by the evaluator as the live filter ran."""
+slower novice operator and a stronger progress term - checked before anything runs (a
+value out of range when the node starts), kept with the session, and replayed by the
+evaluator as the live filter ran."""
 import json
 import os
 import subprocess
@@ -82,3 +83,13 @@ def test_a_bad_file_is_refused_before_anything_runs(session, tmp_path):
     assert run.returncode == 2 and "section 'sim_opertor' names no node" in run.stderr
     run = run_session(out, tmp_path / 'missing.yaml')
     assert run.returncode == 2 and 'no parameter file' in run.stderr
+
+
+def test_a_value_out_of_range_stops_the_session_at_start_naming_it(session, tmp_path):
+    out, _ = session
+    bad = tmp_path / 'range.yaml'
+    bad.write_text('intent_filter:\n  ros__parameters:\n    beta: 200.0\n')
+    run = run_session(out, bad, name='range')
+    assert run.returncode == 1
+    assert 'intent_filter stopped while starting' in run.stderr
+    assert "parameter 'beta'" in run.stderr and 'expected [-1.0, 100.0]' in run.stderr

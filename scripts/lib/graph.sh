@@ -64,6 +64,17 @@ first_exited() {
   done
 }
 
+# stopped_at_start NAME: true (after saying why: the end of its log, where a node names
+# the parameter or file it refused) if the started node NAME is no longer running.
+stopped_at_start() {
+  local pid
+  pid=$(pid_of "$1") || return 1
+  kill -0 "$pid" 2>/dev/null && return 1
+  echo "[graph] $1 stopped while starting; the end of $log_dir/$1.log:" >&2
+  tail -n 3 "$log_dir/$1.log" | sed 's/^/  /' >&2
+  return 0
+}
+
 # wait_ready TIMEOUT NAME...: until each node has logged its first line (the nodes log when
 # their start-up is done), or TIMEOUT seconds.
 wait_ready() {
@@ -71,6 +82,7 @@ wait_ready() {
   shift
   for name in "$@"; do
     until [ -s "$log_dir/$name.log" ]; do
+      stopped_at_start "$name" && return 1
       if [ $SECONDS -ge $deadline ]; then
         echo "[graph] $name did not come up within the time allowed" >&2
         return 1
@@ -84,6 +96,7 @@ wait_ready() {
 wait_logged() {
   local deadline=$((SECONDS + $1))
   until grep -q -- "$3" "$log_dir/$2.log" 2>/dev/null; do
+    stopped_at_start "$2" && return 1
     if [ $SECONDS -ge $deadline ]; then
       echo "[graph] $2 did not log '$3' within the time allowed" >&2
       return 1
