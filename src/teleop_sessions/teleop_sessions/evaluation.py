@@ -10,8 +10,7 @@ import numpy as np
 
 from teleop_common.distance_field import FieldConfig
 from intent_inference.estimator import build_paths, CLICK_MAX_SKEW, filter_overrides, \
-    FROM_PROFILE, IntentEstimator, \
-    make_params, PATH_MODELS
+    FROM_PROFILE, IntentEstimator, make_params, PATH_MODELS
 from intent_inference.goals import GoalSet
 from mi_control.mi_core import build_controller, MISampler, TaskClassifier
 from teleop_common.contract import LOA

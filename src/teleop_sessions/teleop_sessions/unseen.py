@@ -21,6 +21,8 @@ import sys
 import numpy as np
 import yaml
 
+from teleop_common.param_spec import check_overrides, node_defaults
+
 from .evaluation import evaluate, Variant
 from .metrics import wilcoxon_text
 from .reproduce import _ms, _progress, PROFILES, run_all, THESIS
@@ -192,14 +194,17 @@ def main(argv=None):
     root = os.path.abspath(args.root)
     results = os.path.abspath(args.results or os.path.join(root, 'docs', 'results'))
     if args.operators:
-        try:
-            operators = load_operators(args.operators)
-        except (OSError, ValueError, yaml.YAMLError) as exc:
-            print(f'unseen: {exc}', file=sys.stderr)
-            return 2
         seeds = args.seeds or [3, 4, 5]
         out = os.path.abspath(args.out or os.path.join(root, 'sessions', 'unseen_operators'))
-        trials = operator_trials(os.path.join(out, 'params'), operators, seeds)
+        try:
+            operators = load_operators(args.operators)
+            trials = operator_trials(os.path.join(out, 'params'), operators, seeds)
+            defaults = node_defaults()
+            for params in sorted({t['params'] for t in trials}):
+                check_overrides(params, defaults)
+        except (OSError, ValueError, yaml.YAMLError) as exc:
+            print(f'unseen: {args.operators}: {exc}', file=sys.stderr)
+            return 2
         what = f'{len(operators)} operators on the {len(THESIS)} thesis scenarios'
     else:
         seeds = args.seeds or [101, 102, 103]

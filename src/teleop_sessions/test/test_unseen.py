@@ -8,8 +8,8 @@ import pytest
 from teleop_common.distance_field import DistanceFields, FieldConfig, PlanningGrid
 from teleop_common.scenario import leg_plan, load_scenario
 from teleop_common.param_spec import check_overrides, node_defaults
-from teleop_sessions.unseen import load_operators, operator_trials, validation_trials, \
-    write_scenarios
+from teleop_sessions.unseen import load_operators, main, operator_trials, \
+    validation_trials, write_scenarios
 
 CONFIG = os.path.join(os.path.dirname(__file__), '..', '..', '..', 'config')
 
@@ -64,3 +64,13 @@ def test_bad_operator_entries_are_refused(tmp_path, text):
     path.write_text(text)
     with pytest.raises(ValueError, match='ops.yaml'):
         load_operators(str(path))
+
+
+def test_an_operator_field_the_simulated_operator_lacks_stops_before_any_session(
+        tmp_path, capsys):
+    path = tmp_path / 'ops.yaml'
+    path.write_text('slow: {base: novice, changes: {sped: 0.2}}\n')
+    assert main(['--root', str(tmp_path), '--operators', str(path), '--out',
+                 str(tmp_path / 'out')]) == 2
+    assert "no parameter 'novice.sped' in sim_operator" in capsys.readouterr().err
+    assert not (tmp_path / 'out' / 's1a-slow-s3').exists()
