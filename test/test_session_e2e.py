@@ -103,6 +103,9 @@ def test_evaluation_is_deterministic_and_reproduces_the_live_beliefs(session, tm
     # The recorder stops first: the filter's last update or two may not be in the bag.
     assert 60 < match['live_updates'] <= match['offline_updates'] <= match['live_updates'] + 2
     assert match['max_abs_difference'] < 1e-6
+    # The goal the node named (/intent/goal, the tie rule's choice) at every update but
+    # perhaps one logged after the next belief.
+    assert match['equal_estimates'] >= match['matched_updates'] - 1
 
 
 def test_offline_filter_reproduces_every_live_update(session):

@@ -278,7 +278,10 @@ def align(times, values, recorded_times, recorded_values, max_lag=5.0, match=1e-
 
 def live_run(session, reference):
     """The beliefs the live node published, each on the offline update it reports
-    (:func:`align`); returns the run and the matched offline indices."""
+    (:func:`align`), with the goal it named (/intent/goal, published after the belief
+    whenever it changes: the last one recorded before the next belief; the most probable
+    goal when the bag has no /intent/goal); returns the run and the matched offline
+    indices."""
     k = len(reference.names)
     first = reference.times[0] if len(reference.times) else math.inf
     pairs = [(t, b) for t, b in session.live_beliefs if len(b) == k and t >= first - 2.0]
@@ -286,9 +289,16 @@ def live_run(session, reference):
                 [b for _, b in pairs])
     kept = idx >= 0
     beliefs = np.asarray([b for (_, b), ok in zip(pairs, kept) if ok]).reshape(-1, k)
-    run = IntentRun(reference.names, reference.times[idx[kept]], beliefs,
-                    np.argmax(beliefs, axis=1) if len(beliefs) else np.zeros(0, dtype=int))
-    return run, idx[kept]
+    if session.live_goals:
+        times = np.array([t for t, _ in session.live_goals])
+        named = np.array([g for _, g in session.live_goals] + [-1])
+        upto = np.array([t for t, _ in pairs[1:]] + [math.inf])
+        last = np.searchsorted(times, upto, side='left') - 1
+        estimates = named[last][kept]
+    else:
+        estimates = np.argmax(beliefs, axis=1) if len(beliefs) else np.zeros(0, dtype=int)
+    return IntentRun(reference.names, reference.times[idx[kept]], beliefs,
+                     estimates.astype(int)), idx[kept]
 
 
 def _loa_at(loa, t):
@@ -511,7 +521,8 @@ def evaluate(session, variants=DEFAULT_VARIANTS, mi_controller=None, mi_variants
         reference, compared = _live_reference(session, variants, runs, cache)
         live, matched = live_run(session, reference)
         runs['live'] = live
-        report['intent']['live'] = {'config': 'as published by the live node',
+        report['intent']['live'] = {'config': 'as published by the live node' + (
+            '' if session.live_goals else ' (no /intent/goal recorded: its most probable goal)'),
                                     **intent_metrics(live, segs)}
         diff = np.abs(live.beliefs - reference.beliefs[matched]).max(axis=1) \
             if len(live.times) else np.zeros(0)
@@ -528,7 +539,9 @@ def evaluate(session, variants=DEFAULT_VARIANTS, mi_controller=None, mi_variants
             'offline_updates': int(len(reference.times)),
             'max_abs_difference': float(diff.max()) if diff.size else 0.0,
             'max_abs_difference_once_clicks_arrived':
-                float(diff[~blind].max()) if (~blind).any() else 0.0}
+                float(diff[~blind].max()) if (~blind).any() else 0.0,
+            'equal_estimates': int(np.count_nonzero(live.estimates
+                                                    == reference.estimates[matched]))}
     report['mi'] = mi_metrics(session, cache=cache) if session.loa else {}
     controller = mi_controller or session.info.get('mi')
     if controller and controller != 'off' and session.loa:

@@ -12,20 +12,34 @@ _COLOURS = plt.get_cmap('tab10').colors
 
 
 def belief_plot(path, run, segs, title, clicks=()):
-    """Belief per goal over time; background shaded by the operator's true goal."""
+    """Belief per goal over time, the goal named in a band above; background shaded by
+    the operator's true goal."""
     fig, ax = plt.subplots(figsize=(10, 4), dpi=110)
     for seg in segs:
         ax.axvspan(seg.start, seg.end, color=_COLOURS[seg.goal % 10], alpha=0.12, lw=0)
     for i, name in enumerate(run.names):
         ax.plot(run.times, run.beliefs[:, i], color=_COLOURS[i % 10], lw=1.6,
                 label=f'P({name})')
+    # The goal named at each update (the tie rule may keep one that is not the most
+    # probable): a band above the curves, in that goal's colour.
+    if len(run.times):
+        ends = np.append(run.times[1:], run.times[-1] + np.median(np.diff(run.times))
+                         if len(run.times) > 1 else run.times[-1])
+        change = np.flatnonzero(np.diff(run.estimates)) + 1
+        for a, b in zip(np.append(0, change), np.append(change, len(run.times))):
+            if run.estimates[a] >= 0:
+                ax.broken_barh([(run.times[a], ends[b - 1] - run.times[a])], (1.03, 0.05),
+                               color=_COLOURS[run.estimates[a] % 10])
     for t in clicks:
         ax.axvline(t, color='k', ls=':', lw=1)
-    ax.set_ylim(0, 1.02)
+    ax.set_ylim(0, 1.1)
+    ax.set_yticks(np.linspace(0, 1, 6))
     ax.set_xlabel('simulated time (s)')
     ax.set_ylabel('belief')
-    ax.set_title(title + ' - shading: true goal' + (', dotted: clicks' if clicks else ''))
-    ax.legend(loc='upper left', ncol=min(len(run.names), 6), fontsize=8)
+    ax.set_title(title + ' - shading: true goal, top band: goal named'
+                 + (', dotted: clicks' if clicks else ''))
+    ax.legend(loc='upper left', bbox_to_anchor=(0.0, 0.93), ncol=min(len(run.names), 6),
+              fontsize=8)
     ax.grid(alpha=0.3)
     fig.tight_layout()
     fig.savefig(path)

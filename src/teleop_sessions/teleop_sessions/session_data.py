@@ -110,6 +110,7 @@ class Session:
     mi_inputs: list = field(default_factory=list)  # what the MI controller reads, same form
     goal_sets: list = field(default_factory=list)   # (stamp, names, xy)
     live_beliefs: list = field(default_factory=list)  # (log time, belief array)
+    live_goals: list = field(default_factory=list)    # (log time, goal index the node named)
     truth: list = field(default_factory=list)       # (log time, goal index)
     loa: list = field(default_factory=list)         # (log time, loa)
     loa_requests: list = field(default_factory=list)
@@ -245,6 +246,8 @@ def load_session(path):
         elif topic == '/intent/belief':
             s.live_beliefs.append((t, np.asarray(msg.data, dtype=float)))
             s.mi_inputs.append(('belief', t, s.live_beliefs[-1][1]))
+        elif topic == '/intent/goal':
+            s.live_goals.append((t, int(msg.data)))
         elif topic == '/operator/true_goal':
             s.truth.append((t, int(msg.data)))
         elif topic == '/mi/loa':

@@ -6,8 +6,8 @@ import os
 import numpy as np
 import pytest
 
-from teleop_sessions.evaluation import align, in_time_order, late_clicks, live_variant, \
-    mi_metrics, parse_mi_variant, Variant
+from teleop_sessions.evaluation import align, in_time_order, IntentRun, late_clicks, \
+    live_run, live_variant, mi_metrics, parse_mi_variant, Variant
 from teleop_sessions.session_data import Session
 from teleop_common.scenario import load_scenario
 
@@ -190,3 +190,21 @@ def test_live_variant_takes_the_filter_settings_of_the_sessions_parameter_files(
     assert dict(live.overrides) == {'beta': 3.0, 'tie_break': 'nearest'}
     assert live.params().beta == 3.0 and live.params().delta == plain.params().delta
     assert live_variant(Session(str(tmp_path), {}, None)) is None
+
+
+def test_the_live_run_names_the_goal_the_node_published_not_the_most_probable():
+    """The node's tie rule can keep a goal that is not the most probable: the live run's
+    estimate is the last /intent/goal before the next belief (it follows its belief)."""
+    times = np.array([0.0, 0.25, 0.5, 0.75])
+    beliefs = np.array([[0.5, 0.5], [0.45, 0.55], [0.4, 0.6], [0.2, 0.8]])
+    reference = IntentRun(('A', 'B'), times, beliefs, np.array([0, 0, 0, 1]))
+    session = Session('s', {}, None)
+    session.live_beliefs = [(t + 0.01, b) for t, b in zip(times, beliefs)]
+    # -1 at start, A with the first belief, B with the last (logged just after it).
+    session.live_goals = [(-1.0, -1), (0.011, 0), (0.762, 1)]
+    run, matched = live_run(session, reference)
+    assert list(matched) == [0, 1, 2, 3]
+    assert list(run.estimates) == [0, 0, 0, 1]
+    # A bag without /intent/goal: the most probable goal.
+    session.live_goals = []
+    assert list(live_run(session, reference)[0].estimates) == [0, 1, 1, 1]
