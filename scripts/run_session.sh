@@ -147,9 +147,19 @@ operator_text="$profile operator"
 [ $keyboard = 1 ] && operator_text='keyboard operator'
 [ $console = 1 ] && operator_text='console operator'
 echo "[session] $name: scenario $scenario_name, $operator_text (seed $seed), MI $mi (expert target $target), real-time factor $rtf, camera $( [ $camera = true ] && echo on || echo off)"
-# The recorder first, so that it is listening when the others come up.
+# The recorder first, so that it is listening when the others come up. It starts the
+# session only once it has matched a publisher on every topic the nodes started here
+# publish: one it has not discovered yet would lose its first messages.
+ready=(/clock /pose /scan /odom /map /sim/collisions /intent/goals /intent/goal_names
+       /intent/belief /intent/goal /intent/goal_pose /intent/markers /cmd_vel /mi/loa)
+[ $camera = true ] && ready+=(/camera/image_raw/compressed /camera/camera_info)
+[ "$mi" != off ] && ready+=(/expert/cmd_vel /expert/path /nav/cmd_vel /mi/error
+                            /mi/error_ema /mi/decision /mi/loa_change)
+[ $human = 0 ] && ready+=(/operator/true_goal)
+[ $keyboard = 0 ] && ready+=(/teleop/cmd_vel /clicked_point /mi/loa_request)
+ready_list=$(printf "'%s'," "${ready[@]}")
 start_node session_recorder teleop_sessions session_recorder "${sim_time[@]}" -p "bag_dir:=$out" \
-  -p "name:=$name"
+  -p "name:=$name" -p "ready_topics:=[${ready_list%,}]"
 start_node intent_filter intent_inference intent_filter "${sim_time[@]}" -p "scenario:=$scenario" \
   -p "profile:=$intent"
 if [ "$mi" != off ]; then
