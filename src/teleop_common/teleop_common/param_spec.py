@@ -78,17 +78,16 @@ def _flatten(prefix, tree, out):
     return out
 
 
-def read_parameter_file(path, node_name):
-    """Parameters for ``node_name`` in a ROS parameter file, flattened to dotted names."""
+def file_values(path, node_name):
+    """What a ROS parameter file sets for ``node_name`` (its ``<node>``, ``/<node>`` and
+    ``/**`` sections, later ones winning, as ROS applies them), flattened; {} if none."""
     raw = read_yaml(path, 'parameter file', ParameterError) or {}
-    section = None
-    for key in (node_name, '/' + node_name, '/**'):
-        if isinstance(raw, dict) and key in raw:
-            section = raw[key]
-            break
-    if not isinstance(section, dict) or not isinstance(section.get('ros__parameters'), dict):
-        raise ParameterError(f'{path}: expected {node_name}: ros__parameters: {{...}}')
-    return _flatten('', section['ros__parameters'], {})
+    out = {}
+    for key, section in (raw.items() if isinstance(raw, dict) else ()):
+        if key in (node_name, '/' + node_name, '/**') and isinstance(section, dict) \
+                and isinstance(section.get('ros__parameters'), dict):
+            _flatten('', section['ros__parameters'], out)
+    return out
 
 
 def defaults_for(node_name, specs, path=None):
@@ -103,7 +102,9 @@ def defaults_for(node_name, specs, path=None):
             raise ParameterError(f'no installed config directory: cannot find defaults for '
                                  f'{node_name} (is the workspace built and sourced?)')
         path = os.path.join(base, node_name + '.yaml')
-    values = read_parameter_file(path, node_name)
+    values = file_values(path, node_name)
+    if not values:
+        raise ParameterError(f'{path}: expected {node_name}: ros__parameters: {{...}}')
     names = {p.name for p in specs}
     unknown = sorted(set(values) - names - {'use_sim_time'})
     if unknown:
@@ -114,18 +115,6 @@ def defaults_for(node_name, specs, path=None):
     return {p.name: p.check(values[p.name]) for p in specs}
 
 
-def file_values(path, node_name):
-    """What a ROS parameter file sets for ``node_name`` (its ``<node>``, ``/<node>`` and
-    ``/**`` sections, later ones winning, as ROS applies them), flattened; {} if none."""
-    raw = read_yaml(path, 'parameter file', ParameterError) or {}
-    out = {}
-    for key, section in (raw.items() if isinstance(raw, dict) else ()):
-        if key in (node_name, '/' + node_name, '/**') and isinstance(section, dict) \
-                and isinstance(section.get('ros__parameters'), dict):
-            _flatten('', section['ros__parameters'], out)
-    return out
-
-
 def node_defaults(config_dir=None):
     """{node: {parameter: default}} from every node's ``config/<node>.yaml`` (the installed
     config/ unless ``config_dir``); every declared parameter has its default there."""
@@ -134,13 +123,10 @@ def node_defaults(config_dir=None):
         raise ParameterError('no installed config directory (is the workspace built and '
                              'sourced?)')
     out = {}
-    for name in sorted(os.listdir(base)):
-        node = name[:-5]
-        if name.endswith('.yaml'):
-            raw = read_yaml(os.path.join(base, name), 'parameter file', ParameterError)
-            if isinstance(raw, dict) and list(raw) == [node] and isinstance(raw[node], dict) \
-                    and isinstance(raw[node].get('ros__parameters'), dict):
-                out[node] = _flatten('', raw[node]['ros__parameters'], {})
+    for name in sorted(n for n in os.listdir(base) if n.endswith('.yaml')):
+        values = file_values(os.path.join(base, name), name[:-5])
+        if values:
+            out[name[:-5]] = values
     return out
 
 

@@ -291,6 +291,7 @@ def live_run(session, reference):
     beliefs = np.asarray([b for (_, b), ok in zip(pairs, kept) if ok]).reshape(-1, k)
     if session.live_goals:
         times = np.array([t for t, _ in session.live_goals])
+        # A trailing -1: index -1 (no /intent/goal before that belief) reads "none named".
         named = np.array([g for _, g in session.live_goals] + [-1])
         upto = np.array([t for t, _ in pairs[1:]] + [math.inf])
         last = np.searchsorted(times, upto, side='left') - 1
