@@ -18,6 +18,7 @@ intent_filter:
     turn_scale: -1.0
     turn_deadband: -1.0
     beta: -1.0
+    progress_slack: -1.0
     near_radius: -1.0
     near_weight: -1.0
     tie_margin: -1.0

@@ -48,9 +48,9 @@ TIME_JUMP = 1.0
 # The intent_filter node's parameters that replace a profile's constant unless -1
 # (FROM_PROFILE); likelihood, angle_model, tie_break and click_restarts do unless empty.
 FILTER_CONSTANTS = ('w_phi', 'w_l', 'l_norm', 'delta', 'angle_speed', 'transition_speed',
-                    'turn_scale', 'turn_deadband', 'beta', 'near_radius', 'near_weight',
-                    'tie_margin', 'evidence_period', 'click_radius', 'click_window', 'click_a',
-                    'click_tb', 'floor')
+                    'turn_scale', 'turn_deadband', 'beta', 'progress_slack', 'near_radius',
+                    'near_weight', 'tie_margin', 'evidence_period', 'click_radius',
+                    'click_window', 'click_a', 'click_tb', 'floor')
 FROM_PROFILE = -1.0
 
 
@@ -328,7 +328,7 @@ class IntentEstimator:
     def _step(self, step):
         """Apply one kept update to the filter; returns the belief."""
         if step.restart is not None:
-            self.filter.restart_progress(step.restart)
+            self.filter.restart_progress(*step.restart)
         for t_click, x, y in step.clicks:
             self.filter.click(x, y, t_click)
         return self.filter.update(**step.args)
@@ -361,7 +361,7 @@ class IntentEstimator:
         held = self._loa_at(t) == LOA.AUTONOMY
         if self._held and not held:
             # Applied at the next update, which is the first to read it.
-            self._restart = self.paths.model.lookup(x, y)
+            self._restart = (self.paths.model.lookup(x, y), (x, y))
         self._held = held
         if t < self._next_due - 1e-9:
             return None

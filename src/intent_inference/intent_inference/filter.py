@@ -32,7 +32,11 @@ class FilterParams:
     ``exp(-(L/L_norm)/w_L)`` (the original's, which favours the nearest goal; ``w_l`` 0
     leaves it out); the progress term ``exp(beta * (L(x_prev) - L(x_now)))``, the
     maximum-entropy cost-to-go model (Dragan & Srinivasa 2012), which favours the goals
-    the operator gets closer to; and the proximity term
+    the operator gets closer to (a goal's path length changes by at most the distance
+    moved, plus ``progress_slack`` for the fields' cells and the snap to the nearest free
+    cell: a larger change is a jump of the field, such as the robot's cell snapping across
+    a thin wall or out of a pocket the map leaves unconnected, and counts only up to that);
+    and the proximity term
     ``exp(near_weight * max(0, 1 - L/near_radius))``, which only acts within
     ``near_radius`` metres of a goal. The estimate is the most probable goal; with
     ``tie_margin`` > 0, goals whose belief is within that fraction of the largest are
@@ -65,6 +69,7 @@ class FilterParams:
     turn_scale: float = 0.0
     turn_deadband: float = 0.1
     beta: float = 0.0
+    progress_slack: float = 0.3
     near_radius: float = 0.0
     near_weight: float = 0.0
     tie_margin: float = 0.0
@@ -100,7 +105,7 @@ class FilterParams:
             if getattr(self, name) <= 0:
                 raise ValueError(f'{name} must be positive, got {getattr(self, name)}')
         for name in ('w_phi', 'w_l', 'angle_speed', 'transition_speed', 'turn_scale',
-                     'turn_deadband', 'beta', 'near_radius',
+                     'turn_deadband', 'beta', 'progress_slack', 'near_radius',
                      'near_weight', 'tie_margin', 'evidence_period'):
             if getattr(self, name) < 0:
                 raise ValueError(f'{name} must be >= 0, got {getattr(self, name)}')
@@ -166,12 +171,14 @@ def likelihood(phi, path_length, params):
     return params.w_phi * np.exp(-a) + params.w_l * np.exp(-b)
 
 
-def log_likelihood(phi, path_length, previous, periods, params, speed=None):
+def log_likelihood(phi, path_length, previous, periods, params, speed=None, moved=None):
     """log P(z | g_i) of the product form, up to a constant shared by every goal.
 
     The angle, length and proximity terms weigh ``periods`` evidence periods (the angle
     term less at a ``speed`` below ``angle_speed``: not at all without a speed); the
-    progress term is ``beta * (previous - path_length)`` (none without a previous reading).
+    progress term is ``beta * (previous - path_length)`` (none without a previous reading),
+    each goal's change clipped to ``moved`` (m, the distance moved since then) plus
+    ``progress_slack`` when ``moved`` is given.
     """
     length = np.asarray(path_length, dtype=float)
     out = np.zeros(length.shape)
@@ -181,7 +188,11 @@ def log_likelihood(phi, path_length, previous, periods, params, speed=None):
     if params.w_l > 0:
         out -= periods / params.w_l * length / params.l_norm
     if params.beta > 0 and previous is not None:
-        out += params.beta * (previous - length)
+        progress = previous - length
+        if moved is not None:
+            bound = moved + params.progress_slack
+            progress = np.clip(progress, -bound, bound)
+        out += params.beta * progress
     if params.near_radius > 0 and params.near_weight > 0:
         out += periods * params.near_weight * np.maximum(0.0, 1.0 - length / params.near_radius)
     return out
@@ -284,6 +295,7 @@ class GoalFilter:
         self.updates = 0
         self._last_t = None
         self._last_lengths = None
+        self._last_xy = None
         self._estimate = -1
         self._earned = False
         self._turn_ref = None
@@ -306,9 +318,11 @@ class GoalFilter:
                 self.belief = np.full(self.n, 1.0 / self.n)
         return chosen
 
-    def restart_progress(self, path_length):
-        """Count progress from here on (the operator takes over where autonomy left off)."""
+    def restart_progress(self, path_length, xy=None):
+        """Count progress from here on, ``path_length`` read at ``xy`` (the operator takes
+        over where autonomy left off)."""
         self._last_lengths = np.asarray(path_length, dtype=float)
+        self._last_xy = None if xy is None else (float(xy[0]), float(xy[1]))
 
     def _periods(self, t):
         """How many evidence periods this update stands for (1 per update without rates)."""
@@ -347,7 +361,9 @@ class GoalFilter:
                 prior = mix(prior, math.exp(-turned / p.turn_scale))
             if p.likelihood == 'product':
                 previous = None if reversing else self._last_lengths
-                log_lik = log_likelihood(phi, path_length, previous, periods, p, speed)
+                moved = None if pose is None or self._last_xy is None else \
+                    math.hypot(pose[0] - self._last_xy[0], pose[1] - self._last_xy[1])
+                log_lik = log_likelihood(phi, path_length, previous, periods, p, speed, moved)
                 evidence = np.exp(log_lik - log_lik.max())
             else:
                 evidence = likelihood(phi, path_length, p)
@@ -361,6 +377,7 @@ class GoalFilter:
         self.updates += 1
         self._last_t = float(t)
         self._last_lengths = path_length
+        self._last_xy = None if pose is None else (float(pose[0]), float(pose[1]))
         if not held or self._estimate < 0:
             # A held belief keeps its estimate too: autonomy moving the robot past goals
             # must not change the goal it serves.

@@ -71,6 +71,11 @@ PARAMS = (
           '(pose jitter, small course corrections).' + _PROFILE_NOTE, -1.0, 3.14),
     Param('beta', float, 'Progress evidence per metre of path-length progress (1/m; '
           '0 leaves the progress term out).' + _PROFILE_NOTE, -1.0, 100.0),
+    Param('progress_slack', float, 'A goal\'s path length changes by at most the distance '
+          'moved plus this (m: the fields\' cells, the snap to the nearest free cell); a '
+          'larger change (the robot\'s cell snapping across a thin wall or out of an '
+          'unconnected pocket) counts only up to that as progress.' + _PROFILE_NOTE,
+          -1.0, 100.0),
     Param('near_radius', float, 'Proximity evidence acts within this path length of a goal '
           '(m; 0 leaves the proximity term out).' + _PROFILE_NOTE, -1.0, 1000.0),
     Param('near_weight', float, 'Proximity log-evidence per evidence period at the goal '

@@ -142,6 +142,30 @@ def test_a_detour_round_a_wall_keeps_the_goal_ahead_of_the_goal_it_passes():
     assert any(u.estimate == 1 for u in drive(boir, poses))
 
 
+def test_a_jump_of_the_fields_is_not_progress():
+    # The robot starts in a pocket the map leaves unconnected (a box of walls round it: no
+    # goal can be reached from there), then its pose comes out of it (a localisation jump,
+    # a gap in a SLAM map). Every path length falls from unreachable_length to a few
+    # metres: that is no evidence that it heads for the nearer goal.
+    grid = occupancy(12.0, 10.0, walls=[(1.0, 4.3, 2.2, 4.5), (1.0, 5.5, 2.2, 5.7),
+                                        (0.8, 4.3, 1.0, 5.7), (2.0, 4.3, 2.2, 5.7)])
+    goals = GoalSet(('near', 'far'), np.array([(4.0, 5.0), (11.0, 5.0)]))
+    beliefs = {}
+    for slack in (PROFILES['progress'].progress_slack, 1e4):
+        est, fields = running(goals, grid, progress_slack=slack)
+        assert (fields.lookup(1.5, 5.0) >= 1000.0).all()
+        est.pose(1.5, 5.0, 0.0, 0.0)
+        beliefs[slack] = est.pose(2.5, 5.0, 0.0, 0.25).belief
+    assert beliefs[PROFILES['progress'].progress_slack] == pytest.approx([0.5, 0.5])
+    # Taken as progress, the jump would all but settle the belief: the test can fail.
+    assert beliefs[1e4][0] > 0.999
+    # Progress up to the distance moved counts in full.
+    p = FilterParams(w_l=0.0, beta=2.0)
+    lengths, previous = np.array([4.0, 5.9, 30.0]), np.array([5.0, 5.0, 20.0])
+    clipped = log_likelihood(np.zeros(3), lengths, previous, 1.0, p, moved=1.0)
+    assert clipped == pytest.approx(2.0 * np.array([1.0, -0.9, -1.0 - p.progress_slack]))
+
+
 def test_four_and_twenty_hertz_agree():
     grid = occupancy(12.0, 10.0, walls=[(4.9, 0.0, 5.1, 7.0)])
     goals = GoalSet(('G', 'P', 'Q'), np.array([(8.0, 1.0), (2.0, 6.0), (10.0, 9.0)]))
