@@ -40,3 +40,9 @@ variants:
     variant: profile=progress,path_model=euclidean
   - label: 20 Hz instead of 4 Hz
     variant: profile=progress,rate=20
+  - label: with localisation error (pose noise 5 cm, 0.02 rad)
+    variant: profile=progress,pose_noise=0.05,yaw_noise=0.02
+  - label: with more localisation error (pose noise 10 cm, 0.05 rad)
+    variant: profile=progress,pose_noise=0.1,yaw_noise=0.05
+  - label: the original code with more localisation error (boir, 10 cm, 0.05 rad)
+    variant: profile=boir,pose_noise=0.1,yaw_noise=0.05

@@ -128,6 +128,24 @@ def test_offline_filter_reproduces_every_live_update(session):
         assert np.abs(replay_intent(s, other).beliefs[:len(live)] - live).max() > 1e-3
 
 
+def test_localisation_noise_is_repeatable_and_grows_with_its_size(session):
+    from teleop_sessions.evaluation import replay_intent, Variant
+    from teleop_sessions.session_data import load_session
+    s = load_session(session[0])
+    clean = replay_intent(s, Variant('progress', profile='progress')).beliefs
+    runs = {}
+    for sigma in (0.02, 0.2):
+        text = f'noisy:profile=progress,pose_noise={sigma},yaw_noise={sigma / 2}'
+        runs[sigma] = replay_intent(s, Variant.parse(text)).beliefs
+        again = replay_intent(s, Variant.parse(text)).beliefs
+        assert np.array_equal(runs[sigma], again)
+        assert runs[sigma].shape == clean.shape
+    gaps = [np.abs(runs[sigma] - clean).mean() for sigma in (0.02, 0.2)]
+    assert 0 < gaps[0] < gaps[1]
+    with pytest.raises(ValueError, match='pose_noise'):
+        Variant.parse('x:pose_noise=-0.1').params()
+
+
 def test_ablation_script_tabulates_the_recorded_session_as_the_evaluator_scores_it(
         session, tmp_path):
     path, _ = session

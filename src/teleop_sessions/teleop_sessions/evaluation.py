@@ -5,6 +5,7 @@ metrics. Deterministic: the same bag and options give the same report. No rclpy 
 from dataclasses import dataclass
 import math
 import os
+import zlib
 
 import numpy as np
 
@@ -31,18 +32,22 @@ class Variant:
     robot_radius: float = None   # m; None: the robot description's planning radius
     l_norm_auto: bool = False
     rate: float = None           # updates per second; None: the profile's
+    # Localisation error to test against: Gaussian noise (standard deviations, m and rad)
+    # added to every recorded pose, drawn from the session's name, so a re-run repeats.
+    pose_noise: float = 0.0
+    yaw_noise: float = 0.0
 
     @classmethod
     def parse(cls, text):
         """'name:key=value,key=value' (keys: profile, path_model, robot_radius, l_norm_auto,
-        rate or any filter constant)."""
+        rate, pose_noise, yaw_noise or any filter constant)."""
         name, _, rest = text.partition(':')
         kwargs, overrides = {}, []
         for item in filter(None, rest.split(',')):
             key, _, value = item.partition('=')
             if key in ('profile', 'path_model'):
                 kwargs[key] = value
-            elif key in ('robot_radius', 'rate'):
+            elif key in ('robot_radius', 'rate', 'pose_noise', 'yaw_noise'):
                 kwargs[key] = float(value)
             elif key == 'l_norm_auto':
                 kwargs[key] = value.lower() in ('1', 'true', 'yes')
@@ -64,6 +69,10 @@ class Variant:
                              f'{self.path_model!r}')
         if self.rate is not None and not self.rate > 0:
             raise ValueError(f'rate must be positive, got {self.rate}')
+        for name in ('pose_noise', 'yaw_noise'):
+            if not (math.isfinite(getattr(self, name)) and getattr(self, name) >= 0):
+                raise ValueError(f'{name} must be a finite number >= 0, got '
+                                 f'{getattr(self, name)}')
         return make_params(self.profile, **dict(self.overrides))
 
     def describe(self):
@@ -73,7 +82,18 @@ class Variant:
             parts.append('L_norm auto')
         if self.rate:
             parts.append(f'{self.rate:g} Hz')
+        if self.pose_noise or self.yaw_noise:
+            parts.append(f'pose noise {self.pose_noise:g} m, {self.yaw_noise:g} rad')
         return ', '.join(parts)
+
+    def noise(self, session):
+        """A function adding this variant's pose noise to (x, y, yaw), or None without."""
+        if not (self.pose_noise or self.yaw_noise):
+            return None
+        rng = np.random.default_rng(zlib.crc32(os.path.basename(
+            os.path.normpath(str(session.path))).encode()))
+        sigma = (self.pose_noise, self.pose_noise, self.yaw_noise)
+        return lambda x, y, yaw: tuple(np.array((x, y, yaw)) + rng.normal(0.0, sigma))
 
 
 # s: the most the live filter may receive a message after the recorder does (both match
@@ -125,6 +145,7 @@ def replay_intent(session, variant, rate=None, cache=None, span=None):
     span = span or goal_set_spans(session)[-1]
     params = variant.params()
     est = IntentEstimator(params, rate or variant.rate)
+    noise = variant.noise(session)
     pending = list(session.goal_sets)
     current = None
     times, beliefs, estimates = [], [], []
@@ -139,6 +160,8 @@ def replay_intent(session, variant, rate=None, cache=None, span=None):
                                      variant.l_norm_auto, params.l_norm, cache), current)
             if current is None or frame != 'map':
                 continue
+            if noise is not None:
+                x, y, yaw = noise(x, y, yaw)
             update = est.pose(x, y, yaw, stamp)
             if update is not None and span[0] <= update.t < span[1]:
                 times.append(update.t)
