@@ -361,7 +361,8 @@ class GoalFilter:
                 prior = mix(prior, math.exp(-turned / p.turn_scale))
             if p.likelihood == 'product':
                 previous = None if reversing else self._last_lengths
-                moved = None if pose is None or self._last_xy is None else \
+                moved = None if previous is None or p.beta <= 0 or pose is None \
+                    or self._last_xy is None else \
                     math.hypot(pose[0] - self._last_xy[0], pose[1] - self._last_xy[1])
                 log_lik = log_likelihood(phi, path_length, previous, periods, p, speed, moved)
                 evidence = np.exp(log_lik - log_lik.max())

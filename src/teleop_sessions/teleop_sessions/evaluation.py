@@ -2,7 +2,7 @@
 MI controller on the recorded inputs with the code the nodes run, and compute the SPEC's
 metrics. Deterministic: the same bag and options give the same report. No rclpy here.
 """
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 import math
 import os
 import zlib
@@ -631,10 +631,13 @@ def live_variant(session):
 
 
 def _same_run(a, b):
-    """Whether two variants re-run the filter identically."""
+    """Whether two variants re-run the filter identically: the same constants and update
+    rate, and every other setting (path model, noise, ...) equal."""
     pa, pb = a.params(), b.params()
-    return (pa == pb and a.path_model == b.path_model and a.robot_radius == b.robot_radius
-            and a.l_norm_auto == b.l_norm_auto and (a.rate or pa.rate) == (b.rate or pb.rate))
+
+    def rest(v, params):
+        return replace(v, name='', profile='', overrides=(), rate=v.rate or params.rate)
+    return pa == pb and rest(a, pa) == rest(b, pb)
 
 
 def _live_reference(session, variants, runs, cache):

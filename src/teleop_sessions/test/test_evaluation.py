@@ -208,3 +208,11 @@ def test_the_live_run_names_the_goal_the_node_published_not_the_most_probable():
     # A bag without /intent/goal: the most probable goal.
     session.live_goals = []
     assert list(live_run(session, reference)[0].estimates) == [0, 1, 1, 1]
+
+
+def test_a_noisy_variant_is_not_taken_for_the_live_run():
+    from teleop_sessions.evaluation import _same_run
+    live = Variant('live', profile='progress')
+    assert _same_run(Variant('progress', profile='progress', rate=4.0), live)
+    assert not _same_run(Variant.parse('noisy:profile=progress,pose_noise=0.05'), live)
+    assert not _same_run(Variant('progress', profile='progress', rate=20.0), live)
