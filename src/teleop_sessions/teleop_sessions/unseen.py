@@ -21,12 +21,11 @@ import sys
 import numpy as np
 import yaml
 
-from teleop_common.param_spec import check_overrides, node_defaults
-
 from .evaluation import evaluate, Variant
 from .metrics import wilcoxon_text
 from .reproduce import _ms, _progress, PROFILES, run_all, THESIS
 from .session_data import load_session
+from .session_tool import check_params
 
 KINDS = ('office', 'warehouse')
 VARIANTS = (Variant('progress', profile='progress'), Variant('boir'),
@@ -199,9 +198,7 @@ def main(argv=None):
         try:
             operators = load_operators(args.operators)
             trials = operator_trials(os.path.join(out, 'params'), operators, seeds)
-            defaults = node_defaults()
-            for params in sorted({t['params'] for t in trials}):
-                check_overrides(params, defaults)
+            check_params(sorted({t['params'] for t in trials}))
         except (OSError, ValueError, yaml.YAMLError) as exc:
             print(f'unseen: {args.operators}: {exc}', file=sys.stderr)
             return 2
