@@ -113,6 +113,8 @@ source "$root/scripts/env.sh"
 if [ ${#params[@]} -gt 0 ]; then
   python -m teleop_sessions.session_tool params check "${params[@]}" || exit 2
 fi
+# Before anything is replaced: a bad scenario must not cost the last session of that name.
+python -m teleop_sessions.session_tool scenario check "$scenario" || exit 2
 cd "$root"
 name=${name:-$scenario_name-$( [ $human = 1 ] && echo human || echo "$profile")-$mi-s$seed}
 mkdir -p "$out"

@@ -85,6 +85,22 @@ def test_a_bad_file_is_refused_before_anything_runs(session, tmp_path):
     assert run.returncode == 2 and 'no parameter file' in run.stderr
 
 
+def test_a_bad_scenario_is_refused_before_the_session_of_its_name_is_replaced(session,
+                                                                              tmp_path):
+    out, path = session
+    with open(SCENARIO, encoding='utf-8') as handle:
+        text = handle.read()
+    bad = tmp_path / 'outside.yaml'
+    bad.write_text(text.replace('{name: C, x: 4.0, y: 3.5}', '{name: C, x: 9.0, y: 3.5}'))
+    run = subprocess.run([os.path.join(SCRIPTS, 'run_session.sh'), '--scenario', str(bad),
+                          '--mi', 'off', '--out', str(out), '--name', 'mine', '--no-eval'],
+                         capture_output=True, text=True, timeout=600)
+    assert run.returncode == 2
+    assert 'goals[2] (C): (9.0, 3.5) is outside the world bounds' in run.stderr
+    assert 'replacing' not in run.stdout
+    assert os.path.exists(os.path.join(path, 'evaluation.json'))
+
+
 def test_a_value_out_of_range_stops_the_session_at_start_naming_it(session, tmp_path):
     out, _ = session
     bad = tmp_path / 'range.yaml'

@@ -173,12 +173,22 @@ class PlanningGrid:
         seed = 1.5 * self.resolution
         phi = np.hypot(xs - x, ys - y) - seed
         masked = np.ma.MaskedArray(phi, ~self.free)
-        if speed is None:
-            dist = skfmm.distance(masked, dx=self.resolution, order=2)
-            offset = seed
-        else:
-            dist = skfmm.travel_time(masked, speed, dx=self.resolution, order=2)
-            offset = 0.0
+        try:
+            if speed is None:
+                dist = skfmm.distance(masked, dx=self.resolution, order=2)
+                offset = seed
+            else:
+                dist = skfmm.travel_time(masked, speed, dx=self.resolution, order=2)
+                offset = 0.0
+        except ValueError as exc:
+            if 'zero contour' not in str(exc):
+                raise
+            # A pocket of free cells joined only at their corners (a speck of a scanned
+            # map): no free cell next to the seed lies outside it, so nothing beyond the
+            # seed's own cells can be reached.
+            near = self.free & (phi <= 0)
+            out = np.where(near, np.hypot(xs - x, ys - y), np.inf)
+            return out if speed is None else out / np.where(near, speed, 1.0)
         out = np.ma.filled(dist, np.inf) + offset
         out[~self.free] = np.inf
         return out

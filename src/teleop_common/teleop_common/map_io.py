@@ -78,12 +78,19 @@ class OccupancyMap:
 
     def is_occupied(self, x, y):
         """True where the point falls in an occupied cell (points off the grid are not)."""
+        return self._cell_is(x, y, OCCUPIED)
+
+    def is_unknown(self, x, y):
+        """True where the point falls in an unknown cell (points off the grid are not)."""
+        return self._cell_is(x, y, UNKNOWN)
+
+    def _cell_is(self, x, y, value):
         row, col = self.world_to_cell(x, y)
         ok = self.inside(row, col)
         if np.ndim(ok) == 0:
-            return bool(ok) and self.data[row, col] == OCCUPIED
+            return bool(ok) and self.data[row, col] == value
         out = np.zeros(np.shape(ok), dtype=bool)
-        out[ok] = self.data[row[ok], col[ok]] == OCCUPIED
+        out[ok] = self.data[row[ok], col[ok]] == value
         return out
 
 

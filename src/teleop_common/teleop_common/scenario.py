@@ -329,6 +329,12 @@ def _check_semantics(spec, world, path):
         if world.blocked(x, y):
             raise ScenarioError(f'{path}: {where}: ({x}, {y}) is inside an obstacle; '
                                 'expected a point in free space')
+        if where != 'robot.start' and world.known_map is not None \
+                and world.known_map.is_unknown(x, y):
+            # The planners treat unknown cells as blocked (the inside of a pillar, beyond
+            # the mapped area): no one could ever drive to such a goal.
+            raise ScenarioError(f'{path}: {where}: ({x}, {y}) is on an unknown cell of '
+                                'world.map; expected a point in free space')
     if spec.task is not None:
         if spec.task.random_legs is not None and len(names) < 2:
             raise ScenarioError(f'{path}: task.random_legs: needs at least two goals')

@@ -72,6 +72,23 @@ def test_enclosed_goal_is_unreachable_with_a_large_finite_length():
     assert inside[0] == pytest.approx(math.hypot(0.5, 0.5), abs=0.15) and inside[1] == 500.0
 
 
+def test_a_pocket_joined_only_at_its_corners_is_unreachable_not_an_error():
+    data = room(fill=100)
+    block(data, 0.0, 0.0, 5.0, 10.0, value=0)                 # the free half
+    for k in range(4):                                         # a diagonal speck
+        data[50 + k, 70 + k] = 0
+    grid = OccupancyMap(data, RES, 0.0, 0.0)
+    planning = PlanningGrid(grid, OPEN)
+    field = planning.geodesic(7.05, 5.05)
+    assert np.isfinite(field).sum() == 2                       # its own cell, the next one
+    assert field[50, 70] == pytest.approx(0.0, abs=1e-9) and np.isinf(field[50, 10])
+    timed = planning.geodesic(7.05, 5.05, speed=np.full(planning.shape, 0.5))
+    assert timed[51, 71] == pytest.approx(2 * math.hypot(RES, RES))
+    cfg = FieldConfig(robot_radius=0.0, resolution=0.0, unreachable_length=500.0)
+    fields = DistanceFields.build(grid, [(7.05, 5.05), (2.0, 2.0)], cfg)
+    assert fields.unreachable == [0] and fields.lookup(1.0, 1.0)[0] == 500.0
+
+
 def test_robot_in_an_inflated_cell_snaps_to_free_space():
     data = room()
     block(data, 4.9, 0.0, 5.1, 7.0)

@@ -111,3 +111,24 @@ def test_map_world_relative_path_and_corrupt_image(tmp_path):
     with pytest.raises(ScenarioError) as err:
         load_scenario(str(path))
     assert 'world.map' in str(err.value) and 'cannot read image file' in str(err.value)
+
+
+def test_goal_on_an_unknown_map_cell_refused(tmp_path):
+    # A 4 x 4 m map at 0.1 m: free, with an unknown 1 m square (a pillar's inside, say).
+    pixels = [[254] * 40 for _ in range(40)]
+    for row in range(5, 15):
+        pixels[row][25:35] = [205] * 10
+    (tmp_path / 'm.pgm').write_bytes(b'P5 40 40 255\n' + bytes(sum(pixels, [])))
+    (tmp_path / 'm.yaml').write_text('image: m.pgm\nresolution: 0.1\norigin: [0.0, 0.0, 0.0]\n'
+                                     'mode: trinary\n')
+    scen = {'name': 'unknown', 'world': {'map': 'm.yaml'},
+            'robot': {'start': {'x': 0.5, 'y': 0.5}},
+            'goals': [{'name': 'A', 'x': 1.0, 'y': 3.0}, {'name': 'B', 'x': 3.0, 'y': 3.0}]}
+    path = tmp_path / 's.yaml'
+    path.write_text(yaml.safe_dump(scen))
+    with pytest.raises(ScenarioError, match=r'goals\[1\] \(B\): \(3.0, 3.0\) is on an unknown '
+                       'cell of world.map'):
+        load_scenario(str(path))
+    scen['goals'][1] = {'name': 'B', 'x': 3.0, 'y': 1.0}
+    path.write_text(yaml.safe_dump(scen))
+    assert load_scenario(str(path)).goals[1] == ('B', 3.0, 1.0)

@@ -24,6 +24,7 @@ VIA_PASSED = 0.6     # m: a via point this close counts as passed
 STUCK_TIME = 4.0     # s of pushing without getting anywhere before it backs off
 STUCK_DISTANCE = 0.15  # m: "not getting anywhere"
 BACK_OFF = 1.5       # s of reversing (while turning) to get free
+GIVE_UP_GAIN = 0.3   # m of its own way to the goal that counts as getting closer
 TELEOP, AUTONOMY = 1, 2
 
 
@@ -68,8 +69,9 @@ class Action:
     true_goal: int        # index of the goal it is heading for (-1 before it starts)
     click: tuple = None   # (x, y) clicked this step, or None
     done: bool = False
-    status: str = ''      # driving, reacting, pausing, looking, watching, done
+    status: str = ''      # driving, reacting, pausing, looking, watching, giving up, done
     loa_request: int = None   # an LOA the operator asks for this step, or None
+    gave_up: int = None   # the leg (index) it gave up this step, or None
 
 
 @dataclass
@@ -82,12 +84,19 @@ class _Leg:
 
 
 class SimOperator:
-    """Steps an operator through a scenario's task on a planning grid of the known map."""
+    """Steps an operator through a scenario's task on a planning grid of the known map.
 
-    def __init__(self, scenario, planning, profile, seed, step=0.05):
+    Like a person who cannot get there, it gives a leg up after ``give_up`` seconds of
+    driving without getting GIVE_UP_GAIN closer to its goal (a goal walled in, a gap too
+    narrow for the robot) and goes on with the next leg.
+    """
+
+    def __init__(self, scenario, planning, profile, seed, step=0.05, give_up=60.0):
         task = scenario.task
         if task is None:
             raise ValueError(f'scenario {scenario.name!r} has no task for the operator')
+        if not give_up > 0:
+            raise ValueError(f'give_up must be > 0 s, got {give_up}')
         self.scenario = scenario
         self.planning = planning
         self.profile = profile
@@ -116,6 +125,10 @@ class SimOperator:
         self._pushing = []
         self._backing_until = -math.inf
         self._back_turn = 0.0
+        self.give_up = float(give_up)
+        self._best = math.inf
+        self._stalled = 0.0
+        self.given_up = []
         self.done = False
 
     @property
@@ -129,6 +142,18 @@ class SimOperator:
         if key not in self._fields:
             self._fields[key] = self.planning.geodesic(*key, speed=self._speed)
         return self._fields[key]
+
+    def _way(self, a, b):
+        """Its way from point a to point b: the map's, or the straight line where the map
+        has none."""
+        way = self._field(*b)[self.planning.snapped_cell(*a)]
+        return float(way) if math.isfinite(way) else math.hypot(b[0] - a[0], b[1] - a[1])
+
+    def unreachable_legs(self, x, y):
+        """Indices of the legs whose goal the map gives no way to from (x, y)."""
+        return [k for k, (goal, _, _) in enumerate(self.legs)
+                if not math.isfinite(self._field(*self.goals[goal])[
+                    self.planning.snapped_cell(x, y)])]
 
     def _route(self, x, y, goal):
         """Random via points between the robot and the goal, then the goal itself."""
@@ -184,11 +209,13 @@ class SimOperator:
         self._index = index
         self._leg = _Leg(goal, until, click, started, self._route(x, y, goal))
         self._click_at = t if click and click_pending else None
+        self._best, self._stalled = math.inf, 0.0
 
     def _start_leg(self, t, x, y, index):
         goal, until, click = self.legs[index]
         self._index = index
         self._leg = _Leg(goal, until, click, t, self._route(x, y, goal))
+        self._best, self._stalled = math.inf, 0.0
         if index > 0:
             self._react_until = t + self.profile.reaction_delay
         if click:
@@ -279,6 +306,15 @@ class SimOperator:
             w = math.copysign(min(self.profile.max_angular, 1.5 * abs(error)), error)
             self._last = (0.0, w)
             return Action(0.0, w, goal, click, status='looking')
+        if self._no_closer(x, y):
+            index = self._index
+            self.given_up.append(index)
+            self._last = (0.0, 0.0)
+            if index + 1 >= len(self.legs):
+                self.done = True
+                return Action(0.0, 0.0, goal, click, done=True, status='done', gave_up=index)
+            self._start_leg(t, x, y, index + 1)
+            return Action(0.0, 0.0, self._leg.goal, click, status='giving up', gave_up=index)
         if t < self._backing_until:
             self._last = (-0.2, self._back_turn)
             return Action(-0.2, self._back_turn, goal, click, status='backing off')
@@ -293,6 +329,19 @@ class SimOperator:
             self._pushing = []
         self._last = (v, w)
         return Action(v, w, goal, click, status='driving')
+
+    def _no_closer(self, x, y):
+        """True once it has driven ``give_up`` s without getting closer to the goal along
+        its own way, via points and all (never while there: a leg may end by time)."""
+        gx, gy = self.goals[self._leg.goal]
+        points = [(x, y)] + self._leg.waypoints
+        left = sum(self._way(a, b) for a, b in zip(points, points[1:]))
+        if left < self._best - GIVE_UP_GAIN or \
+                math.hypot(gx - x, gy - y) <= self.task.reach_distance:
+            self._best, self._stalled = left, 0.0
+        else:
+            self._stalled += self.step_dt
+        return self._stalled >= self.give_up - 1e-9
 
     def _stuck(self, t, x, y, v):
         """True when it has been commanding forward motion for STUCK_TIME without moving."""

@@ -56,6 +56,9 @@ PARAMS = (
     Param('progress_period', float, 'Simulated seconds between progress lines.', 0.5, 600.0),
     Param('max_duration', float, 'Give up the task after this many simulated seconds.',
           1.0, 1e6),
+    Param('leg_give_up', float, 'Give a leg up after this many simulated seconds of driving '
+          'without getting closer to its goal (one it cannot reach), and go on with the next.',
+          1.0, 1e6),
     Param('map_frame', str, 'Frame of poses and clicks.'),
     Param('state_file', str, 'Where it keeps its place in the task while it runs, to resume '
           'it after a kill (empty: a file per ROS domain in the runtime directory).'),
@@ -144,9 +147,18 @@ class SimOperatorNode(Node):
             self.get_logger().warning(f'ignored a /map: {exc}')
             return
         self.operator = SimOperator(self.scenario, planning, self.profile, self.params['seed'],
-                                    1.0 / self.params['rate'])
+                                    1.0 / self.params['rate'], self.params['leg_give_up'])
         legs = ', '.join(self.operator.names[g] for g, _, _ in self.operator.legs)
         self.get_logger().info(f'task: {legs}')
+        x, y, _ = self._pose or self.scenario.start
+        for k in self.operator.unreachable_legs(x, y):
+            self.get_logger().error(
+                f'leg {k + 1}: the map gives no way to {self._leg_goal(k)} from the start '
+                f'({x:.2f}, {y:.2f}); the operator will head straight for it and give the leg '
+                f"up after {self.params['leg_give_up']:.0f} s without getting closer")
+
+    def _leg_goal(self, index):
+        return self.operator.names[self.operator.legs[index][0]]
 
     def _on_loa(self, msg):
         if msg.data not in (0, 1, 2):
@@ -198,10 +210,21 @@ class SimOperatorNode(Node):
             click.point.x, click.point.y = action.click
             self.pub_click.publish(click)
             self.get_logger().info(f'click at ({action.click[0]:.2f}, {action.click[1]:.2f})')
+        if action.gave_up is not None:
+            self.get_logger().warning(
+                f'gave up leg {action.gave_up + 1}/{len(self.operator.legs)} '
+                f'({self._leg_goal(action.gave_up)}) at t={now:.1f} s: '
+                f"{self.params['leg_give_up']:.0f} s of driving without getting closer")
         if action.done:
             if self._done_at is None:
                 self._done_at = now
-                self.get_logger().info(f'task complete at t={now:.1f} s')
+                given_up = self.operator.given_up
+                if given_up:
+                    self.get_logger().warning(
+                        f'task over at t={now:.1f} s with {len(given_up)} leg(s) given up: '
+                        + ', '.join(str(k + 1) for k in given_up))
+                else:
+                    self.get_logger().info(f'task complete at t={now:.1f} s')
             if now - self._done_at >= self.params['linger']:
                 self.finished = True
                 self.state.clear()

@@ -9,7 +9,7 @@ import yaml
 
 from teleop_common.distance_field import FieldConfig, PlanningGrid
 from teleop_operator.operator import AUTONOMY, leg_plan, OperatorProfile, SimOperator, TELEOP
-from teleop_common.scenario import load_scenario
+from teleop_common.scenario import load_scenario, parse_scenario
 
 CONFIG = os.path.join(os.path.dirname(__file__), '..', '..', '..', 'config')
 
@@ -202,3 +202,63 @@ def test_a_restarted_operator_resumes_its_leg():
     assert pending.step(t, x, y, 0.0).click is not None            # a click still to come
     with pytest.raises(ValueError, match='no leg 7'):
         restarted.resume(t, x, y, 7, t, False)
+
+
+def drive_blocked(scenario, planning, who, seed, seconds, give_up):
+    """drive() with a robot that cannot move into obstacles (it stays where it is)."""
+    op = SimOperator(scenario, planning, profile(who), seed, give_up=give_up)
+    x, y, yaw = scenario.start
+    actions, t, dt = [], 0.0, 0.05
+    while t < seconds:
+        a = op.step(t, x, y, yaw)
+        actions.append((t, a, (x, y)))
+        if a.done:
+            break
+        nx, ny = x + a.linear * math.cos(yaw) * dt, y + a.linear * math.sin(yaw) * dt
+        if not scenario.world.blocked(nx, ny, margin=0.4):
+            x, y = nx, ny
+        yaw += a.angular * dt
+        t += dt
+    return op, actions
+
+
+def test_gives_up_a_leg_it_cannot_reach_and_goes_on():
+    # B is walled in on every side: free space, but no way to it.
+    walls = [{'from': a, 'to': b, 'thickness': 0.2} for a, b in
+             (([2, 2], [4, 2]), ([4, 2], [4, 4]), ([4, 4], [2, 4]), ([2, 4], [2, 2]))]
+    spec = {'name': 'walled', 'world': {'bounds': [-5, -5, 5, 5], 'walls': walls},
+            'robot': {'start': {'x': -3, 'y': -3}},
+            'goals': [{'name': 'A', 'x': -3, 'y': 3}, {'name': 'B', 'x': 3, 'y': 3}],
+            'task': {'legs': [{'goal': 'B'}, {'goal': 'A'}]}}
+    scenario = parse_scenario(spec, 'walled.yaml')
+    planning = PlanningGrid(scenario.world.rasterise(0.05), FieldConfig(robot_radius=0.45))
+    op, actions = drive_blocked(scenario, planning, 'expert', 1, 200.0, give_up=20.0)
+    assert op.unreachable_legs(-3.0, -3.0) == [0]
+    gave_up = [(t, a) for t, a, _ in actions if a.gave_up is not None]
+    assert [a.gave_up for _, a in gave_up] == [0] and op.given_up == [0]
+    assert 20.0 < gave_up[0][0] < 60.0            # it drove at B for 20 s and more first
+    assert gave_up[0][1].true_goal == 0            # and now heads for A
+    t, last, (x, y) = actions[-1]
+    assert last.done and math.hypot(x + 3.0, y - 3.0) <= 0.7
+
+
+def test_never_gives_up_a_leg_it_is_getting_through_or_has_reached():
+    scenario, planning = world('s2')               # round a wall: farther before closer
+    op, actions = drive_blocked(scenario, planning, 'novice', 1, 300.0, give_up=15.0)
+    assert actions[-1][1].done and op.given_up == []
+    spec = {'name': 'wait', 'world': {'bounds': [-5, -5, 5, 5]},
+            'robot': {'start': {'x': -3, 'y': -3}},
+            'goals': [{'name': 'A', 'x': 2, 'y': 2}, {'name': 'B', 'x': -3, 'y': 3}],
+            'task': {'legs': [{'goal': 'A', 'until': {'time': 80.0}}, {'goal': 'B'}]}}
+    scenario = parse_scenario(spec, 'wait.yaml')
+    planning = PlanningGrid(scenario.world.rasterise(0.05), FieldConfig(robot_radius=0.45))
+    op, actions = drive_blocked(scenario, planning, 'expert', 1, 200.0, give_up=10.0)
+    assert actions[-1][1].done and op.given_up == []
+    switch = next(t for t, a, _ in actions if a.true_goal == 1)
+    assert switch == pytest.approx(80.0, abs=0.06)  # it waited at A for the script's time
+
+
+def test_give_up_time_checked():
+    scenario, planning = world('s1a')
+    with pytest.raises(ValueError, match='give_up'):
+        SimOperator(scenario, planning, profile('expert'), 1, give_up=0.0)

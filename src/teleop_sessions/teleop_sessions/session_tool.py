@@ -123,6 +123,8 @@ def main(argv=None):
             write_info(os.path.join(argv[3], 'session.yaml'),
                        [f'fixed_goal={goal}' if p == 'fixed_goal=' else p for p in argv[4:]])
             print(goal)
+        elif argv[:2] == ['scenario', 'check'] and len(argv) == 3:
+            load_scenario(argv[2])
         elif argv == ['resume']:
             resume()
         elif argv[:2] == ['params', 'check'] and len(argv) > 2:
@@ -131,7 +133,8 @@ def main(argv=None):
             print('\n'.join(add_params(argv[2], argv[3:])))
         else:
             print('usage: session_tool prepare SCENARIO SEED DIR [k=v ...] | resume | '
-                  'params check FILE... | params add DIR FILE...', file=sys.stderr)
+                  'scenario check FILE | params check FILE... | params add DIR FILE...',
+                  file=sys.stderr)
             return 2
     except ParameterError as exc:
         print(exc, file=sys.stderr)
