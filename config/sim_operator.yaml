@@ -9,7 +9,7 @@ sim_operator:
     linger: 1.0
     progress_period: 5.0
     max_duration: 900.0
-    leg_give_up: 60.0
+    leg_give_up: 120.0
     map_frame: map
     state_file: ''
     resume_window: 30.0

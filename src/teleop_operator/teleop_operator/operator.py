@@ -91,7 +91,7 @@ class SimOperator:
     narrow for the robot) and goes on with the next leg.
     """
 
-    def __init__(self, scenario, planning, profile, seed, step=0.05, give_up=60.0):
+    def __init__(self, scenario, planning, profile, seed, step=0.05, give_up=120.0):
         task = scenario.task
         if task is None:
             raise ValueError(f'scenario {scenario.name!r} has no task for the operator')
