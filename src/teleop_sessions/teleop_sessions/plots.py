@@ -11,15 +11,30 @@ from teleop_common.contract import LOA  # noqa: E402
 _COLOURS = plt.get_cmap('tab10').colors
 
 
+def goal_colours(n):
+    """n colours that all differ: tab10 up to 10 goals, tab20 up to 20, then n evenly
+    spaced hues (a cycled palette would give two goals one colour)."""
+    if n <= 10:
+        return list(_COLOURS[:max(n, 0)])
+    if n <= 20:
+        return list(plt.get_cmap('tab20').colors[:n])
+    return [plt.get_cmap('hsv')(k / n) for k in range(n)]
+
+
 def belief_plot(path, run, segs, title, clicks=()):
-    """Belief per goal over time, the goal named in a band above; background shaded by
-    the operator's true goal."""
-    fig, ax = plt.subplots(figsize=(10, 4), dpi=110)
+    """Belief per goal over time, the goal named in a band above (with its name where
+    there is room); background shaded by the operator's true goal, named at the bottom."""
+    many = len(run.names) > 6
+    fig, ax = plt.subplots(figsize=(12 if many else 10, 4), dpi=110)
+    colours = goal_colours(len(run.names))
+    span = (run.times[-1] - run.times[0]) if len(run.times) > 1 else 0.0
     for seg in segs:
-        ax.axvspan(seg.start, seg.end, color=_COLOURS[seg.goal % 10], alpha=0.12, lw=0)
+        ax.axvspan(seg.start, seg.end, color=colours[seg.goal], alpha=0.12, lw=0)
+        if span and seg.end - seg.start > 0.04 * span:
+            ax.text(seg.start + 0.005 * span, 0.02, f'true: {run.names[seg.goal]}',
+                    fontsize=7, va='bottom')
     for i, name in enumerate(run.names):
-        ax.plot(run.times, run.beliefs[:, i], color=_COLOURS[i % 10], lw=1.6,
-                label=f'P({name})')
+        ax.plot(run.times, run.beliefs[:, i], color=colours[i], lw=1.6, label=f'P({name})')
     # The goal named at each update (the tie rule may keep one that is not the most
     # probable): a band above the curves, in that goal's colour.
     if len(run.times):
@@ -28,8 +43,12 @@ def belief_plot(path, run, segs, title, clicks=()):
         change = np.flatnonzero(np.diff(run.estimates)) + 1
         for a, b in zip(np.append(0, change), np.append(change, len(run.times))):
             if run.estimates[a] >= 0:
-                ax.broken_barh([(run.times[a], ends[b - 1] - run.times[a])], (1.03, 0.05),
-                               color=_COLOURS[run.estimates[a] % 10])
+                width = ends[b - 1] - run.times[a]
+                ax.broken_barh([(run.times[a], width)], (1.03, 0.05),
+                               color=colours[run.estimates[a]])
+                if span and width > 0.04 * span:
+                    ax.text(run.times[a] + width / 2, 1.055, run.names[run.estimates[a]],
+                            fontsize=6, ha='center', va='center')
     for t in clicks:
         ax.axvline(t, color='k', ls=':', lw=1)
     ax.set_ylim(0, 1.1)
@@ -38,8 +57,12 @@ def belief_plot(path, run, segs, title, clicks=()):
     ax.set_ylabel('belief')
     ax.set_title(title + ' - shading: true goal, top band: goal named'
                  + (', dotted: clicks' if clicks else ''))
-    ax.legend(loc='upper left', bbox_to_anchor=(0.0, 0.93), ncol=min(len(run.names), 6),
-              fontsize=8)
+    if many:
+        ax.legend(loc='upper left', bbox_to_anchor=(1.01, 1.0), fontsize=8,
+                  ncol=-(-len(run.names) // 14))
+    else:
+        ax.legend(loc='upper left', bbox_to_anchor=(0.0, 0.93), ncol=len(run.names),
+                  fontsize=8)
     ax.grid(alpha=0.3)
     fig.tight_layout()
     fig.savefig(path)
