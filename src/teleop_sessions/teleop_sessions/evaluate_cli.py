@@ -56,6 +56,10 @@ def markdown(report):
                   f"| {_fmt(mi['completion_time'], 1)} | {mi['robot_switches']} | "
                   f"{mi['operator_switches']} | {mi['false_switches']} | {mi['collisions']} | "
                   f'{loa} |']
+        if mi.get('legs_not_reached'):
+            lines += ['', f"Not reached in the recording (a leg the operator gave up, or a "
+                          f"recording that ended first): "
+                          f"{', '.join(mi['legs_not_reached'])}; so no completion time."]
         if reactions:
             lines += ['', f'Reaction to degradation: {reactions}.']
         if mi.get('variants'):
@@ -87,7 +91,9 @@ def summary_lines(report):
         out.append(f"  MI: {mi['robot_switches']} robot-initiated and "
                    f"{mi['operator_switches']} operator switches, {mi['false_switches']} "
                    f"false, {mi['collisions']} collisions, task done in "
-                   f"{_fmt(mi['completion_time'], 1, ' s')}")
+                   f"{_fmt(mi['completion_time'], 1, ' s')}"
+                   + (f" (not reached: {', '.join(mi['legs_not_reached'])})"
+                      if mi.get('legs_not_reached') else ''))
         out += ['  ' + variant_line(name, v) for name, v in (mi.get('variants') or {}).items()]
     return out
 

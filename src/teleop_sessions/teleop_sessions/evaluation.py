@@ -17,6 +17,7 @@ from mi_control.mi_core import build_controller, MISampler, TaskClassifier
 from teleop_common.contract import LOA
 from teleop_common.param_spec import file_values
 from teleop_common.paths import installed_config_dir
+from teleop_common.scenario import leg_plan
 
 from . import metrics
 
@@ -414,6 +415,33 @@ def _onsets(session):
     return sorted(out, key=lambda o: o[1])
 
 
+def legs_not_reached(session, reach):
+    """Names of the goals of the task's legs that end on arrival but that the robot never
+    came within ``reach`` of while they lasted (legs the operator gave up), in order.
+    Empty without a simulated operator's task and seed, or when the recorded true goals
+    do not follow its legs."""
+    scenario, seed = session.scenario, session.info.get('seed')
+    if not session.truth or scenario is None or scenario.task is None \
+            or not isinstance(seed, int) or not len(session.poses):
+        return []
+    plan = leg_plan(scenario, seed)
+    # Legs in a row to one goal are one stretch of the true goal: the last one ends it.
+    legs = [leg for k, leg in enumerate(plan) if k + 1 == len(plan) or plan[k + 1][0] != leg[0]]
+    segs = metrics.segments(session.truth, session.end)
+    if [g for g, _, _ in legs] != [seg.goal for seg in segs]:
+        return []
+    out = []
+    for (goal, until, _), seg in zip(legs, segs):
+        if until != 'reached':
+            continue
+        gx, gy = scenario.goals[goal][1:]
+        during = session.poses[(session.poses[:, 0] >= seg.start)
+                               & (session.poses[:, 0] <= seg.end + 0.5)]
+        if not (np.hypot(during[:, 1] - gx, during[:, 2] - gy) <= reach + 0.05).any():
+            out.append(scenario.goals[goal][0])
+    return out
+
+
 def mi_metrics(session, reach_distance=None, cache=None):
     """What the MI did in this session (from the recorded LOA timeline)."""
     scenario = session.scenario
@@ -429,6 +457,9 @@ def mi_metrics(session, reach_distance=None, cache=None):
         close = after[np.hypot(after[:, 1] - gx, after[:, 2] - gy) <= reach]
         if len(close):
             completion = float(close[0, 0] - session.start)
+    unreached = legs_not_reached(session, reach)
+    if unreached:
+        completion = None
     false_switches = _false_switches(session, robot, cache)
     onsets = _onsets(session)
     reactions = []
@@ -439,6 +470,7 @@ def mi_metrics(session, reach_distance=None, cache=None):
     loa_time = metrics.time_in_loa(session.loa, session.start, session.end)
     return {
         'completion_time': completion,
+        'legs_not_reached': unreached,
         'robot_switches': len(robot),
         'operator_switches': sum(s['by'] == 'operator' for s in switches),
         'false_switches': false_switches,

@@ -51,6 +51,20 @@ def test_switches_by_initiator_false_switches_and_reaction():
     assert m['completion_time'] == pytest.approx(40.65, abs=0.06)
 
 
+def test_a_leg_given_up_is_named_and_leaves_no_completion_time():
+    reached = synthetic()
+    reached.info['seed'] = 1
+    m = mi_metrics(reached)
+    assert m['legs_not_reached'] == [] and m['completion_time'] == pytest.approx(40.65, abs=0.06)
+    short = synthetic()
+    short.info['seed'] = 1
+    short.poses = short.poses[short.poses[:, 1] < 4.0]      # never within 0.7 m of A
+    m = mi_metrics(short)
+    assert m['legs_not_reached'] == ['A'] and m['completion_time'] is None
+    # Without the operator's seed the legs are unknown: nothing is claimed.
+    assert mi_metrics(synthetic())['legs_not_reached'] == []
+
+
 def test_variant_parsing():
     v = Variant.parse('fast:profile=thesis,delta=0.1,path_model=euclidean,l_norm_auto=true')
     assert (v.name, v.profile, v.path_model) == ('fast', 'thesis', 'euclidean')
