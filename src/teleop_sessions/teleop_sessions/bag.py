@@ -6,7 +6,10 @@ and footer written) every ``split_seconds`` of log time and the metadata rewritt
 it, atomically; the open split's chunk is also completed and flushed at every
 :meth:`BagWriter.flush` (the recorder calls it twice a second), so a kill loses at most the
 messages since the last flush, and :func:`repair_bag` recovers the complete chunks of the
-open split. A restarted recorder repairs the bag and adds splits to it.
+open split. A restarted recorder repairs the bag and adds splits to it. While a writer has
+a bag open it holds a lock on ``<dir>/<name>/.recording`` (released by the OS if it is
+killed): a second writer, or a repair that would rewrite the split being written, is
+refused with :class:`BagInUse`.
 
 Message definitions come from rosbags' typestore (the ROS 2 Jazzy types, in the form
 rosbag2 stores them); records are written with the ``mcap`` library. rosbags' own rosbag2
@@ -16,6 +19,7 @@ and it cannot add splits to an existing bag. mcap-ros2-support's writer serialis
 message objects itself, while the recorder receives messages already serialised. No rclpy.
 """
 from collections import Counter
+import fcntl
 import os
 import re
 
@@ -113,6 +117,28 @@ def write_metadata(directory, topics, files, counts):
     os.replace(path + '.tmp', path)
 
 
+LOCK_FILE = '.recording'
+
+
+class BagInUse(RuntimeError):
+    """The bag is open in a live writer (a session still being recorded)."""
+
+
+def recording(directory):
+    """True while a :class:`BagWriter`, in this process or another, has the bag open."""
+    try:
+        fd = os.open(os.path.join(directory, LOCK_FILE), os.O_RDONLY)
+    except FileNotFoundError:
+        return False
+    try:
+        fcntl.flock(fd, fcntl.LOCK_SH | fcntl.LOCK_NB)
+    except BlockingIOError:
+        return True
+    finally:
+        os.close(fd)
+    return False
+
+
 class BagWriter:
     """Writes serialized messages of the given topics into a split, crash-safe bag.
 
@@ -142,13 +168,24 @@ class BagWriter:
         self._split = None
         self._split_started = None
         self._next_index = 0
-        if os.path.exists(os.path.join(self.directory, 'metadata.yaml')):
-            if not resume:
-                raise FileExistsError(f'{self.directory} already holds a bag')
-            self._resume()
-        else:
-            os.makedirs(self.directory, exist_ok=True)
-        write_metadata(self.directory, self._described, self.closed_files, self.counts)
+        if os.path.exists(os.path.join(self.directory, 'metadata.yaml')) and not resume:
+            raise FileExistsError(f'{self.directory} already holds a bag')
+        os.makedirs(self.directory, exist_ok=True)
+        # A file object, so that a writer dropped without close() lets go as a killed
+        # recorder does.
+        self._lock = open(os.path.join(self.directory, LOCK_FILE), 'a', encoding='utf-8')
+        try:
+            fcntl.flock(self._lock.fileno(), fcntl.LOCK_EX | fcntl.LOCK_NB)
+        except BlockingIOError:
+            self._lock.close()
+            raise BagInUse(f'{self.directory} is being written by another recorder') from None
+        try:
+            if os.path.exists(os.path.join(self.directory, 'metadata.yaml')):
+                self._resume()
+            write_metadata(self.directory, self._described, self.closed_files, self.counts)
+        except BaseException:
+            self._unlock()
+            raise
 
     def _resume(self):
         info = _read_metadata(self.directory)
@@ -158,7 +195,7 @@ class BagWriter:
         if theirs != ours:
             raise ValueError(f'{self.directory} records other topics ({sorted(theirs)}); '
                              f'cannot continue it with {sorted(ours)}')
-        self.recovered = repair_bag(self.directory)
+        self.recovered = _repair(self.directory)
         info = _read_metadata(self.directory)
         self.counts.update({e['topic_metadata']['name']: e['message_count']
                             for e in info['topics_with_message_count']})
@@ -208,6 +245,13 @@ class BagWriter:
             self._close_split()
         else:
             write_metadata(self.directory, self._described, self.closed_files, self.counts)
+        self._unlock()
+
+    def _unlock(self):
+        if self._lock is not None:
+            os.unlink(os.path.join(self.directory, LOCK_FILE))
+            self._lock.close()
+            self._lock = None
 
 
 def _read_metadata(directory):
@@ -242,8 +286,16 @@ def repair_bag(directory):
     """Make a bag left by a killed recorder complete: rewrite unlisted or cut-off split
     files from the messages they still hold, then rewrite metadata.yaml.
 
-    Returns the number of messages recovered from such files.
+    Returns the number of messages recovered from such files. Refused (:class:`BagInUse`)
+    while a writer has the bag open: its open split is not cut off, only still growing.
     """
+    if recording(directory):
+        raise BagInUse(f'{directory} is still being recorded; evaluate it once its session '
+                       'has ended')
+    return _repair(directory)
+
+
+def _repair(directory):
     info = _read_metadata(directory)
     described = [e['topic_metadata'] for e in info['topics_with_message_count']]
     topics = {m['name']: (m['type'], m.get('offered_qos_profiles', '')) for m in described}

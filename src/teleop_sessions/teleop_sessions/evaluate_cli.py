@@ -14,6 +14,7 @@ import time
 
 import numpy as np
 
+from .bag import BagInUse
 from .evaluation import _onsets, DEFAULT_VARIANTS, evaluate, parse_mi_variant, Variant
 from .plots import belief_plot, mi_plot
 from .session_data import load_session
@@ -149,11 +150,16 @@ def main(argv=None):
     folders = [f for p in args.paths for f in session_folders(p)]
     if not folders:
         parser.error(f'no session bags (metadata.yaml) under {args.paths}')
-    reports, total_sim, total_compute = [], 0.0, 0.0
+    reports, total_sim, total_compute, skipped = [], 0.0, 0.0, []
     for k, folder in enumerate(folders):
         out = os.path.join(args.out, os.path.basename(folder)) if args.out else folder
-        report, compute, wall = evaluate_one(folder, variants, out, not args.no_plots,
-                                             mi_variants)
+        try:
+            report, compute, wall = evaluate_one(folder, variants, out, not args.no_plots,
+                                                 mi_variants)
+        except BagInUse as exc:
+            print(f'[evaluate] skipped: {exc}', file=sys.stderr, flush=True)
+            skipped.append(folder)
+            continue
         reports.append(report)
         total_sim += report['duration']
         total_compute += compute
@@ -169,9 +175,12 @@ def main(argv=None):
                       'by a killed recorder)')
             print(f'  results: {out}/evaluation.md, evaluation.json'
                   + ('' if args.no_plots else ', belief.png, mi.png'))
+    if not reports:
+        return 1
     speed = total_sim / max(total_compute, 1e-9)
-    print(f'[evaluate] {len(folders)} session(s), {total_sim:.1f} s simulated, evaluated '
-          f'in {total_compute:.2f} s without plots: {speed:.0f}x real time')
+    print(f'[evaluate] {len(reports)} session(s), {total_sim:.1f} s simulated, evaluated '
+          f'in {total_compute:.2f} s without plots: {speed:.0f}x real time'
+          + (f'; {len(skipped)} still being recorded, skipped' if skipped else ''))
     if len(folders) > 1:
         base = args.out or (args.paths[0] if len(args.paths) == 1 else '.')
         with open(os.path.join(base, 'summary.json'), 'w', encoding='utf-8') as handle:

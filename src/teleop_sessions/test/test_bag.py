@@ -8,7 +8,8 @@ from rosbags.rosbag2 import Reader
 from rosbags.typesys import get_typestore, Stores
 import yaml
 
-from teleop_sessions.bag import BagWriter, message_definition, repair_bag
+from teleop_sessions.bag import BagInUse, BagWriter, message_definition, recording, \
+    repair_bag
 from teleop_common.contract import TOPICS
 
 TYPESTORE = get_typestore(Stores.ROS2_JAZZY)
@@ -106,6 +107,26 @@ def test_bag_of_a_killed_recorder_keeps_what_was_written(tmp_path):
     assert times == sorted(times)
 
 
+def test_a_bag_being_written_is_neither_repaired_nor_written_twice(tmp_path):
+    bag = BagWriter(str(tmp_path), 'b', {'/cmd_vel': TOPICS['/cmd_vel']}, 10.0)
+    for k in range(50):
+        bag.write('/cmd_vel', serialize_message(Twist()), k * 10_000_000)
+    bag.flush()
+    path = os.path.join(str(tmp_path), 'b')
+    split = os.path.join(path, 'b_0.mcap')
+    size = os.path.getsize(split)
+    assert recording(path)
+    with pytest.raises(BagInUse, match='still being recorded'):
+        repair_bag(path)
+    with pytest.raises(BagInUse, match='another recorder'):
+        BagWriter(str(tmp_path), 'b', {'/cmd_vel': TOPICS['/cmd_vel']}, resume=True)
+    assert os.path.getsize(split) == size            # the open split was left alone
+    bag.write('/cmd_vel', serialize_message(Twist()), 60 * 10_000_000)
+    bag.close()
+    assert not recording(path) and not os.path.exists(os.path.join(path, '.recording'))
+    assert len(read(path)[0]) == 51 and repair_bag(path) == 0
+
+
 def test_existing_bag_not_overwritten(tmp_path):
     write(tmp_path, 3, close=True)
     with pytest.raises(FileExistsError):
@@ -118,3 +139,15 @@ def test_message_definitions_carry_their_dependencies():
                 'MSG: geometry_msgs/Vector3', 'MSG: builtin_interfaces/Time'):
         assert dep in text
     assert text.count('MSG: geometry_msgs/Vector3') == 1
+
+
+def test_the_evaluator_skips_a_session_still_being_recorded(tmp_path, capsys):
+    from teleop_sessions import evaluate_cli
+    bag = BagWriter(str(tmp_path), 'live', {'/cmd_vel': TOPICS['/cmd_vel']}, 10.0)
+    bag.write('/cmd_vel', serialize_message(Twist()), 0)
+    bag.flush()
+    assert evaluate_cli.main([str(tmp_path), '--no-plots']) == 1
+    err = capsys.readouterr().err
+    assert 'skipped' in err and 'live is still being recorded' in err
+    assert recording(os.path.join(str(tmp_path), 'live'))     # the recorder carries on
+    bag.close()
