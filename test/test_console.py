@@ -13,7 +13,7 @@ import urllib.parse
 import urllib.request
 
 import aiohttp
-from geometry_msgs.msg import PointStamped, PoseArray, Twist
+from geometry_msgs.msg import PointStamped, Pose, PoseArray, Twist
 from playwright.sync_api import sync_playwright
 import pytest
 from std_msgs.msg import Int8
@@ -61,10 +61,10 @@ def graph():
             os.unlink(url_file)
 
 
-def open_page(graph, role='driving'):
+def open_page(graph, role='driving', viewport=(1400, 850)):
     """A new page, once it shows `role` (a page closed just before may hold the drive until
     the server notices it left)."""
-    page = graph['browser'].new_page(viewport={'width': 1400, 'height': 850})
+    page = graph['browser'].new_page(viewport={'width': viewport[0], 'height': viewport[1]})
     page.goto(graph['url'])
     page.wait_for_function('window.consoleView && window.consoleView.ready()', timeout=30000)
     page.wait_for_function(f"document.getElementById('role').innerText.includes('{role}')",
@@ -351,6 +351,39 @@ def test_a_second_page_views_while_the_first_drives(graph):
         viewer.close()
         if not driver.is_closed():
             driver.close()
+
+
+def test_many_goals_scroll_in_their_panel_and_the_page_stays_whole(graph):
+    # Last in the module: it replaces the scenario's goals (named G1... from here on).
+    publisher = graph['probe'].publisher('/intent/set_goals', PoseArray)
+    graph['probe'].wait_matched(publisher)
+    goals = PoseArray()
+    goals.header.frame_id = 'map'
+    for k in range(24):
+        pose = Pose()
+        pose.position.x, pose.position.y = -6.0 + (k % 8) * 1.7, -3.0 + (k // 8) * 2.5
+        pose.orientation.w = 1.0
+        goals.poses.append(pose)
+    publisher.publish(goals)
+    page = open_page(graph, viewport=(1024, 700))
+    try:
+        wait_page(page, "document.querySelectorAll('#bars .bar').length === 24", 30)
+        layout = page.evaluate("""() => {
+            const bars = document.getElementById('bars');
+            const help = document.getElementById('help').getBoundingClientRect();
+            bars.scrollTop = bars.scrollHeight;
+            const box = bars.getBoundingClientRect();
+            const last = bars.lastElementChild.getBoundingClientRect();
+            return {page: document.documentElement.scrollHeight, view: window.innerHeight,
+                    help: help.bottom, scrolls: bars.scrollHeight > bars.clientHeight,
+                    lastInside: last.top >= box.top - 1 && last.bottom <= box.bottom + 1};
+        }""")
+        page.screenshot(path=os.path.join(tempfile.gettempdir(), 'console_24_goals.png'))
+    finally:
+        page.close()
+    assert layout['page'] <= layout['view'], layout          # nothing below the fold
+    assert layout['help'] <= layout['view'], layout          # the keys stay in sight
+    assert layout['scrolls'] and layout['lastInside'], layout
 
 
 def test_a_non_loopback_address_needs_allow_remote():
