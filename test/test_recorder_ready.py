@@ -43,3 +43,46 @@ def test_a_ready_topic_that_is_not_recorded_is_refused(tmp_path):
     assert recorder.wait(timeout=30) == 1
     assert "parameter 'ready_topics'" in recorder.output()
     assert "['/pose'] are not recorded" in recorder.output()
+
+
+def test_a_bag_another_recorder_is_writing_is_refused_at_start(tmp_path):
+    from teleop_common.contract import TOPICS
+    from teleop_sessions.bag import BagWriter
+    live = BagWriter(str(tmp_path), 'taken', {'/clock': TOPICS['/clock']})
+    params = {'bag_dir': str(tmp_path), 'name': 'taken', 'resume': True,
+              'topics': "['/clock']", 'ready_topics': "['/clock']"}
+    recorder = NodeProcess('teleop_sessions', 'session_recorder', params)
+    assert recorder.wait(timeout=30) == 1
+    assert 'is being written by another recorder' in recorder.output()
+    assert 'Traceback' not in recorder.output()
+    live.close()
+    # Once that writer is done, the same recorder continues the bag.
+    recorder = NodeProcess('teleop_sessions', 'session_recorder', params)
+    try:
+        wait_output(recorder, 'recording', 20)
+    finally:
+        assert recorder.stop() == 0, recorder.output()
+
+
+def test_a_bag_folder_taken_away_is_counted_and_the_recorder_carries_on(tmp_path):
+    import shutil
+    from geometry_msgs.msg import Twist
+    from ros_harness import Probe
+    recorder = NodeProcess('teleop_sessions', 'session_recorder', {
+        'bag_dir': str(tmp_path), 'name': 'gone', 'topics': "['/cmd_vel']",
+        'ready_topics': "['/cmd_vel']", 'split_seconds': 1.0})
+    probe = Probe('recorder_probe')
+    try:
+        publisher = probe.publisher('/cmd_vel', Twist)
+        wait_output(recorder, READY, 30)
+        for k in range(80):
+            if k == 10:
+                shutil.rmtree(tmp_path / 'gone')       # the split after this cannot close
+            publisher.publish(Twist())
+            time.sleep(0.05)
+        wait_output(recorder, 'could not write a /cmd_vel message', 10)
+        assert recorder.proc.poll() is None, recorder.output()
+    finally:
+        probe.close()
+        code = recorder.stop()
+    assert code == 0 and 'Traceback' not in recorder.output(), recorder.output()

@@ -14,11 +14,12 @@ from rclpy.clock import Clock, ClockType
 from rclpy.node import Node
 from teleop_common.contract import message_class, TOPICS
 from teleop_common.contract import qos_profile
+from teleop_common.drops import Drops
 from teleop_common.node_runner import run_node
 from teleop_common.param_spec import Param, ParameterError
 from teleop_common.ros_params import declare_parameters
 
-from .bag import BagWriter
+from .bag import BagInUse, BagWriter
 
 NODE_NAME = 'session_recorder'
 # Queue depth of every recorded topic: a burst while a chunk is compressed must not drop
@@ -62,6 +63,9 @@ class SessionRecorderNode(Node):
                                  p['chunk_kb'] * 1024, resume=p['resume'])
         except FileExistsError as exc:
             raise ParameterError(f"parameter 'resume' is false and {exc}") from None
+        except BagInUse as exc:
+            raise ParameterError(str(exc)) from None
+        self.dropped = Drops(self.get_logger())
         if self.bag.recovered is not None:
             self.get_logger().warning(
                 f'continuing the bag {self.bag.directory} (a restart): '
@@ -80,7 +84,7 @@ class SessionRecorderNode(Node):
         self._waiting_since, self._next_report = time.monotonic(), READY_REPORT
         self._ready_timer = self.create_timer(0.1, self._check_ready,
                                               clock=Clock(clock_type=ClockType.STEADY_TIME))
-        self.create_timer(p['flush_period'], self.bag.flush,
+        self.create_timer(p['flush_period'], self._flush,
                           clock=Clock(clock_type=ClockType.STEADY_TIME))
         if p['status_period'] > 0:
             self.create_timer(p['status_period'], self._status,
@@ -113,13 +117,28 @@ class SessionRecorderNode(Node):
             self._early.append((topic, data))
             return
         for early_topic, early_data in self._early:
-            self.bag.write(early_topic, early_data, now)
+            self._write(early_topic, early_data, now)
         self._early.clear()
         jumps = self.bag.clock_jumps
-        self.bag.write(topic, data, now)
+        self._write(topic, data, now)
         if self.bag.clock_jumps > jumps:
             self.get_logger().warning(f'the clock went back to {now * 1e-9:.2f} s: the bag '
                                       'goes on in a new split')
+
+    def _write(self, topic, data, now):
+        # A full disk or a folder taken away must not stop the recording of what still
+        # can be written: the message is counted and the bag goes on (a failed metadata
+        # write is redone at the next split).
+        try:
+            self.bag.write(topic, data, now)
+        except OSError as exc:
+            self.dropped.drop('unwritten', f'could not write a {topic} message: {exc}')
+
+    def _flush(self):
+        try:
+            self.bag.flush()
+        except OSError as exc:
+            self.dropped.drop('unflushed', f'could not flush the bag: {exc}')
 
     def _status(self):
         counts = self.bag.counts
@@ -135,10 +154,15 @@ class SessionRecorderNode(Node):
             for topic, data in self._early:
                 self.bag.write(topic, data, 0)
             self._early.clear()
-        self.bag.close()
+        try:
+            self.bag.close()
+        except OSError as exc:
+            self.get_logger().error(f'could not close the bag {self.bag.directory}: {exc}')
+            return
         counts = self.bag.counts
         self.get_logger().info(f'bag {self.bag.directory}: {sum(counts.values())} messages on '
-                               f'{len(counts)} topics')
+                               f'{len(counts)} topics'
+                               + (f'; not written: {dict(self.dropped)}' if self.dropped else ''))
 
 
 def main(args=None):
