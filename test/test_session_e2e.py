@@ -81,6 +81,37 @@ def test_summary_matches_evaluate_sh(session, tmp_path):
     assert os.path.exists(os.path.join(path, 'mi.png'))
 
 
+def test_a_truth_file_scores_a_session_as_its_recorded_truth_does(session, tmp_path):
+    from teleop_sessions.session_data import load_session
+    path, _ = session
+    s = load_session(path)
+    names = s.goal_sets[0][1]
+    truth = tmp_path / 'truth.yaml'
+    truth.write_text(''.join(f'- {{t: {t - s.start}, goal: {names[g]}}}\n' for t, g in s.truth))
+
+    def evaluate(*extra):
+        run = subprocess.run([os.path.join(SCRIPTS, 'evaluate.sh'), path, '--out',
+                              str(tmp_path / str(len(extra))), '--no-plots', *extra],
+                             capture_output=True, text=True, timeout=300)
+        return run
+    recorded, given = evaluate(), evaluate('--truth', str(truth))
+    assert recorded.returncode == 0 and given.returncode == 0, given.stderr[-2000:]
+    reports = [json.loads((tmp_path / str(k) / 'e2e' / 'evaluation.json').read_text())
+               for k in (0, 2)]
+    assert reports[1]['truth_file'] == str(truth)
+    for name in ('live', 'boir'):
+        assert reports[1]['intent'][name]['accuracy'] == reports[0]['intent'][name]['accuracy']
+    # Another truth gives another score; a goal the session does not have is refused.
+    truth.write_text(f'- {{t: 0.0, goal: {names[2]}}}\n')
+    other = evaluate('--truth', str(truth))
+    report = json.loads((tmp_path / '2' / 'e2e' / 'evaluation.json').read_text())
+    assert other.returncode == 0
+    assert report['intent']['live']['accuracy'] < reports[0]['intent']['live']['accuracy']
+    truth.write_text('- {t: 0.0, goal: Z}\n')
+    bad = evaluate('--truth', str(truth))
+    assert bad.returncode == 2 and "entry 0: no goal 'Z' in this session" in bad.stderr
+
+
 def test_evaluation_is_deterministic_and_reproduces_the_live_beliefs(session, tmp_path):
     path, _ = session
     reports = []

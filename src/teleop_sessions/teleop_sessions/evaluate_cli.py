@@ -15,7 +15,8 @@ import time
 import numpy as np
 
 from .bag import BagInUse
-from .evaluation import _onsets, DEFAULT_VARIANTS, evaluate, parse_mi_variant, Variant
+from .evaluation import _onsets, DEFAULT_VARIANTS, evaluate, parse_mi_variant, \
+    truth_from_file, TruthError, Variant
 from .plots import belief_plot, mi_plot
 from .session_data import load_session
 
@@ -34,7 +35,9 @@ def markdown(report):
     lines = [f"# Session {info.get('name', os.path.basename(report['bag']))}", '',
              f"Scenario {info.get('scenario', '?')}, operator {info.get('profile', '?')} "
              f"(seed {info.get('seed', '?')}), MI {info.get('mi', '?')}; "
-             f"{report['duration']:.1f} s simulated.", '']
+             f"{report['duration']:.1f} s simulated"
+             + (f"; true goals from {report['truth_file']}" if report.get('truth_file')
+                else '') + '.', '']
     if report['intent']:
         lines += ['| filter | accuracy (%) | mean delay (s) | unrecognised | log-loss | '
                   'updates |', '|---|---:|---:|---:|---:|---:|']
@@ -99,10 +102,14 @@ def summary_lines(report):
     return out
 
 
-def evaluate_one(path, variants, out_dir, plots, mi_variants=()):
+def evaluate_one(path, variants, out_dir, plots, mi_variants=(), truth=None):
     start = time.perf_counter()
     session = load_session(path)
+    if truth:
+        session.truth = truth_from_file(truth, session)
     report, runs, segs = evaluate(session, variants, mi_variants=mi_variants)
+    if truth:
+        report['truth_file'] = os.path.abspath(truth)
     compute = time.perf_counter() - start
     os.makedirs(out_dir, exist_ok=True)
     with open(os.path.join(out_dir, 'evaluation.json'), 'w', encoding='utf-8') as handle:
@@ -141,6 +148,9 @@ def main(argv=None):
     parser.add_argument('--out', help='write results here instead of beside each bag')
     parser.add_argument('--no-plots', action='store_true')
     parser.add_argument('--summary', action='store_true', help='print a short summary')
+    parser.add_argument('--truth', help="a YAML list of {t, goal}: the true goal from t s "
+                        "after the session's start, for one session without a simulated "
+                        "operator (a person, a real robot); replaces any recorded truth")
     args = parser.parse_args(argv)
     try:
         variants = tuple(Variant.parse(v) for v in args.variant) or DEFAULT_VARIANTS
@@ -150,12 +160,19 @@ def main(argv=None):
     folders = [f for p in args.paths for f in session_folders(p)]
     if not folders:
         parser.error(f'no session bags (metadata.yaml) under {args.paths}')
+    if args.truth and len(folders) != 1:
+        parser.error(f'--truth is for one session, got {len(folders)}')
+    if args.truth and not os.path.isfile(args.truth):
+        parser.error(f'--truth: no file {args.truth}')
     reports, total_sim, total_compute, skipped = [], 0.0, 0.0, []
     for k, folder in enumerate(folders):
         out = os.path.join(args.out, os.path.basename(folder)) if args.out else folder
         try:
             report, compute, wall = evaluate_one(folder, variants, out, not args.no_plots,
-                                                 mi_variants)
+                                                 mi_variants, args.truth)
+        except TruthError as exc:
+            print(f'evaluate: --truth {exc}', file=sys.stderr)
+            return 2
         except BagInUse as exc:
             print(f'[evaluate] skipped: {exc}', file=sys.stderr, flush=True)
             skipped.append(folder)

@@ -8,6 +8,7 @@ import os
 import zlib
 
 import numpy as np
+import yaml
 
 from teleop_common.distance_field import FieldConfig
 from intent_inference.estimator import build_paths, CLICK_MAX_SKEW, filter_overrides, \
@@ -413,6 +414,46 @@ def _onsets(session):
                 out.append((event.type, float(t)))
                 break
     return sorted(out, key=lambda o: o[1])
+
+
+class TruthError(ValueError):
+    """A truth file that cannot be used, naming the file and the entry."""
+
+
+def truth_from_file(path, session):
+    """The true goal over time from a YAML file, for a session without a simulated
+    operator (a person at the console, a real robot): a list of ``{t, goal}``, ``t`` in
+    seconds from the session's start (increasing), ``goal`` a name of the session's goals.
+    Returns [(time, goal index)] on the session's clock; TruthError naming the entry."""
+    with open(path, encoding='utf-8') as handle:
+        try:
+            entries = yaml.safe_load(handle)
+        except yaml.YAMLError as exc:
+            raise TruthError(f'{path}: not valid YAML ({exc})') from None
+    if session.goal_sets:
+        names = list(session.goal_sets[0][1])
+    elif session.scenario is not None:
+        names = [g[0] for g in session.scenario.goals]
+    else:
+        names = []
+    if not isinstance(entries, list) or not entries:
+        raise TruthError(f'{path}: expected a list of {{t: seconds, goal: NAME}}')
+    out, last = [], -math.inf
+    for k, entry in enumerate(entries):
+        if not isinstance(entry, dict) or set(entry) != {'t', 'goal'}:
+            raise TruthError(f'{path}: entry {k}: expected {{t: seconds, goal: NAME}}, got '
+                             f'{entry!r}')
+        t, goal = entry['t'], entry['goal']
+        if isinstance(t, bool) or not isinstance(t, (int, float)) or not math.isfinite(t) \
+                or t < 0 or t <= last:
+            raise TruthError(f'{path}: entry {k}: t must be a number of seconds >= 0, later '
+                             f'than the entry before, got {t!r}')
+        if str(goal) not in names:
+            raise TruthError(f'{path}: entry {k}: no goal {goal!r} in this session; expected '
+                             f'one of {names}')
+        out.append((session.start + float(t), names.index(str(goal))))
+        last = t
+    return out
 
 
 def legs_not_reached(session, reach):

@@ -230,3 +230,27 @@ def test_a_noisy_variant_is_not_taken_for_the_live_run():
     assert _same_run(Variant('progress', profile='progress', rate=4.0), live)
     assert not _same_run(Variant.parse('noisy:profile=progress,pose_noise=0.05'), live)
     assert not _same_run(Variant('progress', profile='progress', rate=20.0), live)
+
+
+@pytest.mark.parametrize('text, message', [
+    ('- {t: 0, goal: B}\n- {t: 0, goal: A}\n', 'entry 1: t must be'),
+    ('- {t: -1, goal: B}\n', 'entry 0: t must be'),
+    ('- {t: .nan, goal: B}\n', 'entry 0: t must be'),
+    ('- {t: 1, goal: D}\n', "entry 0: no goal 'D'"),
+    ('- {t: 1, goal: B, note: x}\n', 'entry 0: expected'),
+    ('{t: 1, goal: B}\n', 'expected a list'),
+    ('- [unclosed\n', 'not valid YAML'),
+])
+def test_a_truth_file_is_read_on_the_sessions_clock_and_bad_ones_named(tmp_path, text,
+                                                                       message):
+    from teleop_sessions.evaluation import truth_from_file, TruthError
+    s = Session('person', {}, None)
+    s.goal_sets = [[0.0, ('A', 'B', 'C'), np.zeros((3, 2))]]
+    s.start = 2.0
+    good = tmp_path / 'good.yaml'
+    good.write_text('- {t: 0, goal: B}\n- {t: 12.5, goal: A}\n')
+    assert truth_from_file(str(good), s) == [(2.0, 1), (14.5, 0)]
+    bad = tmp_path / 'bad.yaml'
+    bad.write_text(text)
+    with pytest.raises(TruthError, match=message):
+        truth_from_file(str(bad), s)
