@@ -128,7 +128,8 @@ def test_evaluation_is_deterministic_and_reproduces_the_live_beliefs(session, tm
     # stamps, so an input the recorder received a little later than the MI node can be
     # read one sample later offline).
     mi = json.loads(reports[0])['mi']['offline']['against_live']
-    assert abs(mi['offline_samples'] - mi['live_samples']) <= 2
+    assert abs(mi['offline_samples_while_live'] - mi['live_samples']) <= 2
+    assert mi['live_samples'] <= mi['offline_samples'] <= mi['live_samples'] + 10
     assert mi['offline_switches'] == mi['live_switches']
     assert mi['equal_decisions'] >= 0.8 * mi['live_decisions'] > 0
     # The recorder stops first: the filter's last update or two may not be in the bag.

@@ -364,8 +364,14 @@ def replay_mi(session, controller, rate=5.0, task_margin=0.1, goal_tolerance=1.0
 
 def mi_agreement(session, samples):
     """How the offline samples of the live controller compare with what the live node
-    published: samples, decisions equal (within 1e-9) and switches."""
+    published: samples (also those within the stretch the live node sampled: at start-up
+    it begins once its inputs have reached it, which under load can be later than they
+    reached the recorder), decisions equal (within 1e-9) and switches."""
     live = session.mi.get('decision')
+    errors = session.mi.get('error', np.empty((0, 2)))
+    # Half a sample period either side: the live samples are logged when they arrived.
+    during = sum(errors[0, 0] - 0.1 <= s.t <= errors[-1, 0] + 0.1 for s in samples) \
+        if len(errors) else 0
     decided = [s for s in samples if not math.isnan(s.decision)]
     equal = 0
     if live is not None and decided:
@@ -373,8 +379,9 @@ def mi_agreement(session, samples):
                     live[:, 1])
         equal = sum(abs(decided[j].decision - value) <= 1e-9
                     for j, value in zip(idx, live[:, 1]) if j >= 0)
-    return {'live_samples': int(len(session.mi.get('error', ()))),
-            'offline_samples': len(samples), 'live_decisions': int(len(live)) if live is not
+    return {'live_samples': int(len(errors)), 'offline_samples': len(samples),
+            'offline_samples_while_live': int(during),
+            'live_decisions': int(len(live)) if live is not
             None else 0, 'offline_decisions': len(decided), 'equal_decisions': int(equal),
             'live_switches': len(session.loa_changes),
             'offline_switches': int(sum(s.switch for s in samples))}
