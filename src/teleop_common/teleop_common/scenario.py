@@ -329,10 +329,10 @@ def _check_semantics(spec, world, path):
         if world.blocked(x, y):
             raise ScenarioError(f'{path}: {where}: ({x}, {y}) is inside an obstacle; '
                                 'expected a point in free space')
-        if where != 'robot.start' and world.known_map is not None \
-                and world.known_map.is_unknown(x, y):
-            # The planners treat unknown cells as blocked (the inside of a pillar, beyond
-            # the mapped area): no one could ever drive to such a goal.
+    for where, x, y in points[1:] if world.known_map is not None else ():
+        # The planners treat unknown cells as blocked (the inside of a pillar, beyond the
+        # mapped area): no one could ever drive to such a goal.
+        if world.known_map.is_unknown(x, y):
             raise ScenarioError(f'{path}: {where}: ({x}, {y}) is on an unknown cell of '
                                 'world.map; expected a point in free space')
     if spec.task is not None:

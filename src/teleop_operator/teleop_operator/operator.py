@@ -143,17 +143,20 @@ class SimOperator:
             self._fields[key] = self.planning.geodesic(*key, speed=self._speed)
         return self._fields[key]
 
+    def _map_way(self, a, b):
+        """Its way on the map from point a to point b (inf where the map has none)."""
+        return float(self._field(*b)[self.planning.snapped_cell(*a)])
+
     def _way(self, a, b):
         """Its way from point a to point b: the map's, or the straight line where the map
         has none."""
-        way = self._field(*b)[self.planning.snapped_cell(*a)]
-        return float(way) if math.isfinite(way) else math.hypot(b[0] - a[0], b[1] - a[1])
+        way = self._map_way(a, b)
+        return way if math.isfinite(way) else math.hypot(b[0] - a[0], b[1] - a[1])
 
     def unreachable_legs(self, x, y):
         """Indices of the legs whose goal the map gives no way to from (x, y)."""
         return [k for k, (goal, _, _) in enumerate(self.legs)
-                if not math.isfinite(self._field(*self.goals[goal])[
-                    self.planning.snapped_cell(x, y)])]
+                if not math.isfinite(self._map_way((x, y), self.goals[goal]))]
 
     def _route(self, x, y, goal):
         """Random via points between the robot and the goal, then the goal itself."""

@@ -19,6 +19,7 @@ and it cannot add splits to an existing bag. mcap-ros2-support's writer serialis
 message objects itself, while the recorder receives messages already serialised. No rclpy.
 """
 from collections import Counter
+import contextlib
 import fcntl
 import os
 import re
@@ -249,7 +250,8 @@ class BagWriter:
 
     def _unlock(self):
         if self._lock is not None:
-            os.unlink(os.path.join(self.directory, LOCK_FILE))
+            with contextlib.suppress(FileNotFoundError):
+                os.unlink(os.path.join(self.directory, LOCK_FILE))
             self._lock.close()
             self._lock = None
 

@@ -15,7 +15,7 @@ def goal_colours(n):
     """n colours that all differ: tab10 up to 10 goals, tab20 up to 20, then n evenly
     spaced hues (a cycled palette would give two goals one colour)."""
     if n <= 10:
-        return list(_COLOURS[:max(n, 0)])
+        return list(_COLOURS[:n])
     if n <= 20:
         return list(plt.get_cmap('tab20').colors[:n])
     return [plt.get_cmap('hsv')(k / n) for k in range(n)]

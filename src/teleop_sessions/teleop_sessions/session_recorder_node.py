@@ -152,7 +152,7 @@ class SessionRecorderNode(Node):
     def close_bag(self):
         if self._early:
             for topic, data in self._early:
-                self.bag.write(topic, data, 0)
+                self._write(topic, data, 0)
             self._early.clear()
         try:
             self.bag.close()
