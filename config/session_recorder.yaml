@@ -33,6 +33,7 @@ session_recorder:
       - '/mi/error_ema'
       - '/mi/decision'
       - '/operator/true_goal'
+      - '/operator/task'
       - '/sim/collisions'
     ready_topics: ['/clock', '/pose', '/scan', '/odom', '/intent/goals', '/intent/belief',
                    '/mi/loa']

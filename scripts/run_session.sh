@@ -5,7 +5,7 @@
 # scenario - simulator, intent filter, expert planner, navigator, MI controller, control
 # mixer, a simulated operator (or a person at the keyboard or the browser console) and the
 # session recorder - on accelerated simulated time, runs to the end of the operator's task
-# script (a person: until Ctrl-C), stops every node, and
+# script (a person: to the end of the task they are given, or Ctrl-C), stops every node, and
 # evaluates the bag: a summary table, evaluation.json / evaluation.md and plots (PNG) next
 # to the bag in sessions/<name>/.
 #
@@ -28,8 +28,11 @@
 #   --camera on|off     render the camera (default on)
 #   --keyboard          drive yourself with the keyboard instead of the simulated operator
 #   --console           drive yourself from the browser console instead: open the address
-#                       it prints; Ctrl-C (or --duration) ends the session, which is then
-#                       evaluated like the others
+#                       it prints; the page shows the scenario's task leg by leg, and the
+#                       session ends when the task is complete (or at Ctrl-C, or
+#                       --duration), then is evaluated like the others
+#   --free              with --keyboard or --console: drive as you like, no task (and no
+#                       true goal, so no intent accuracy)
 #   --port N            the console's port (default 8080; 0: any free port)
 #   --duration S        end a --console session after S wall seconds (default: at Ctrl-C)
 #   --name NAME         session name (default <scenario>-<profile>-<mi>-s<seed>)
@@ -40,7 +43,7 @@ set -euo pipefail
 root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 scenario=s1b profile=novice seed=1 mi=fuzzy_intent intent=progress target='' fixed_goal=''
 loa=1 rtf=''
-camera=true keyboard=0 console=0 port=8080 duration=0 name='' out=$root/sessions timeout=1800 evaluate=1
+camera=true keyboard=0 console=0 free=0 port=8080 duration=0 name='' out=$root/sessions timeout=1800 evaluate=1
 params=()
 while [ $# -gt 0 ]; do
   case $1 in
@@ -57,13 +60,14 @@ while [ $# -gt 0 ]; do
     --camera) [ "$2" = off ] && camera=false || camera=true; shift 2 ;;
     --keyboard) keyboard=1; shift ;;
     --console) console=1; shift ;;
+    --free) free=1; shift ;;
     --port) port=$2; shift 2 ;;
     --duration) duration=$2; shift 2 ;;
     --name) name=$2; shift 2 ;;
     --out) out=$2; shift 2 ;;
     --timeout) timeout=$2; shift 2 ;;
     --no-eval) evaluate=0; shift ;;
-    -h|--help) sed -n '2,38p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
+    -h|--help) sed -n '2,41p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
     *) echo "run_session.sh: unknown option $1 (see --help)" >&2; exit 2 ;;
   esac
 done
@@ -115,6 +119,12 @@ if [ ${#params[@]} -gt 0 ]; then
 fi
 # Before anything is replaced: a bad scenario must not cost the last session of that name.
 python -m teleop_sessions.session_tool scenario check "$scenario" || exit 2
+# A person is given the scenario's task by the task_script node, which names the true goal.
+task=0
+if [ $human = 1 ] && [ $free = 0 ] && \
+   [ -n "$(python -m teleop_sessions.session_tool scenario legs "$scenario" "$seed")" ]; then
+  task=1
+fi
 cd "$root"
 name=${name:-$scenario_name-$( [ $human = 1 ] && echo human || echo "$profile")-$mi-s$seed}
 mkdir -p "$out"
@@ -157,7 +167,8 @@ ready=(/clock /pose /scan /odom /map /sim/collisions /intent/goals /intent/goal_
 [ $camera = true ] && ready+=(/camera/image_raw/compressed /camera/camera_info)
 [ "$mi" != off ] && ready+=(/expert/cmd_vel /expert/path /nav/cmd_vel /mi/error
                             /mi/error_ema /mi/decision /mi/loa_change)
-[ $human = 0 ] && ready+=(/operator/true_goal)
+{ [ $human = 0 ] || [ $task = 1 ]; } && ready+=(/operator/true_goal)
+[ $task = 1 ] && ready+=(/operator/task)
 [ $keyboard = 0 ] && ready+=(/teleop/cmd_vel /clicked_point /mi/loa_request)
 ready_list=$(printf "'%s'," "${ready[@]}")
 start_node session_recorder teleop_sessions session_recorder "${sim_time[@]}" -p "bag_dir:=$out" \
@@ -179,6 +190,8 @@ if [ $console = 1 ]; then
   start_node operator_console teleop_operator operator_console "${sim_time[@]}" \
     -p "port:=$port" -p "url_file:=$session/console.url"
 fi
+[ $task = 1 ] && quiet=0 start_node task_script teleop_operator task_script "${sim_time[@]}" \
+  -p "scenario:=$scenario" -p "seed:=$seed" -p "state_file:=$log_dir/task_script.state.json"
 [ $human = 1 ] || quiet=0 start_node sim_operator teleop_operator sim_operator "${sim_time[@]}" \
   -p "scenario:=$scenario" -p "profile:=$profile" -p "seed:=$seed" \
   -p "state_file:=$log_dir/sim_operator.state.json"
@@ -192,17 +205,22 @@ wait_ready 60 "${names[@]}"
 wait_logged 60 intent_filter 'path lengths for'
 wait_logged 60 session_recorder 'publishers matched on every recorded topic'
 [ $human = 1 ] || wait_logged 60 sim_operator 'task:'
+[ $task = 0 ] || wait_logged 60 task_script 'task for scenario'
 [ $console = 1 ] && wait_logged 30 operator_console 'console: http'
 python -m teleop_sessions.session_tool resume
 if [ $console = 1 ]; then
   echo "[session] console operator: open $(cat "$session/console.url") in a browser;" \
-    "Ctrl-C here ends the session"
+    "$( [ $task = 1 ] && echo 'the session ends when the task is complete, or at' )" \
+    "Ctrl-C here"
   ended=0
   trap 'ended=1' INT TERM
   deadline=$(( duration > 0 ? SECONDS + duration : 0 ))
   while [ $ended = 0 ] && kill -0 "$(pid_of operator_console)" 2>/dev/null; do
     if [ $duration -gt 0 ] && [ $SECONDS -ge $deadline ]; then break; fi
     if [ -n "$(first_exited)" ]; then
+      if [ "$(first_exited)" = task_script ] && wait "$(pid_of task_script)"; then
+        break
+      fi
       echo "[session] $(first_exited) stopped unexpectedly; see $log_dir/$(first_exited).log" >&2
       status=1
       break

@@ -9,6 +9,7 @@ import time
 
 from playwright.sync_api import sync_playwright
 import pytest
+import yaml
 from rosbags.rosbag2 import Reader
 from rosbags.typesys import get_typestore, Stores
 
@@ -36,6 +37,10 @@ def test_a_console_session_is_recorded_and_evaluated(tmp_path):
             page = browser.new_page(viewport={'width': 1400, 'height': 850})
             page.goto(url_file.read_text().strip())
             page.wait_for_function('window.consoleView.ready()', timeout=60000)
+            # The person is told the task: the first leg of s1b is B.
+            page.wait_for_function("document.getElementById('task').innerText === "
+                                   "'Task: Leg 1/2: drive to B'", timeout=30000)
+            page.screenshot(path=str(tmp_path / 'console-task.png'))
             page.keyboard.down('w')
             time.sleep(3.0)
             page.keyboard.up('w')
@@ -52,9 +57,13 @@ def test_a_console_session_is_recorded_and_evaluated(tmp_path):
     assert 'console operator: open http://127.0.0.1:' in output
     with Reader(session) as reader:
         typestore = get_typestore(Stores.ROS2_JAZZY)
-        commands, clicks = [], []
+        commands, clicks, truth, told = [], [], [], []
         for connection, _, raw in reader.messages():
-            if connection.topic == '/teleop/cmd_vel':
+            if connection.topic == '/operator/true_goal':
+                truth.append(typestore.deserialize_cdr(raw, connection.msgtype).data)
+            elif connection.topic == '/operator/task':
+                told.append(typestore.deserialize_cdr(raw, connection.msgtype).data)
+            elif connection.topic == '/teleop/cmd_vel':
                 commands.append(typestore.deserialize_cdr(raw, connection.msgtype))
             elif connection.topic == '/clicked_point':
                 clicks.append(typestore.deserialize_cdr(raw, connection.msgtype))
@@ -66,3 +75,40 @@ def test_a_console_session_is_recorded_and_evaluated(tmp_path):
     with open(session / 'evaluation.json', encoding='utf-8') as handle:
         evaluation = json.load(handle)
     assert evaluation['session']['profile'] == 'human'
+    # s1b: B for 10 s, then A; the session ran past the change, so both legs are scored.
+    assert truth == [1, 0]
+    assert told[-2:] == ['Leg 1/2: drive to B', 'Leg 2/2: drive to A']
+    live = evaluation['intent']['live']
+    assert live['accuracy'] is not None and len(live['segments']) == 2
+
+
+def test_a_console_session_ends_when_the_task_is_complete_and_free_driving_has_no_task(
+        tmp_path):
+    spec = yaml.safe_load(open(os.path.join(WORKSPACE, 'config', 'scenarios', 's1b.yaml'),
+                               encoding='utf-8'))
+    spec['task'] = {'legs': [{'goal': 'C', 'until': {'time': 3.0}}]}
+    scenario = tmp_path / 'short.yaml'
+    scenario.write_text(yaml.safe_dump(spec))
+    runs = {}
+    for name, extra in (('task', []), ('free', ['--free'])):
+        began = time.monotonic()
+        run = subprocess.run([os.path.join(WORKSPACE, 'scripts', 'run_session.sh'), '--console',
+                              '--port', '0', '--duration', '25', '--scenario', str(scenario),
+                              '--mi', 'off', '--camera', 'off', '--out', str(tmp_path),
+                              '--name', name] + extra,
+                             stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True,
+                             timeout=240)
+        assert run.returncode == 0, run.stdout[-3000:]
+        runs[name] = (run.stdout, time.monotonic() - began)
+    output, _ = runs['task']
+    assert 'the session ends when the task is complete' in output
+    assert 'task complete at t=3.' in output
+    free_output, free_took = runs['free']
+    assert 'task_script' not in free_output
+    assert free_took >= 25
+    with open(tmp_path / 'task' / 'evaluation.json', encoding='utf-8') as handle:
+        scored = json.load(handle)
+    with open(tmp_path / 'free' / 'evaluation.json', encoding='utf-8') as handle:
+        unscored = json.load(handle)
+    assert scored['intent']['live']['accuracy'] is not None
+    assert unscored['intent']['live']['accuracy'] is None

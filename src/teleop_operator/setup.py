@@ -26,6 +26,7 @@ setup(
             'sim_operator = teleop_operator.sim_operator_node:main',
             'keyboard_teleop = teleop_operator.keyboard_teleop_node:main',
             'operator_console = teleop_operator.console_node:main',
+            'task_script = teleop_operator.task_script_node:main',
         ],
     },
 )

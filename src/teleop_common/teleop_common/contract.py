@@ -64,6 +64,7 @@ TOPICS = {
     '/mi/error_ema': ('std_msgs/msg/Float64', RELIABLE),
     '/mi/decision': ('std_msgs/msg/Float64', RELIABLE),
     '/operator/true_goal': ('std_msgs/msg/Int32', LATCHED),
+    '/operator/task': ('std_msgs/msg/String', LATCHED),
     '/sim/collisions': ('std_msgs/msg/UInt32', LATCHED),
 }
 

@@ -381,3 +381,19 @@ def leg_plan(scenario, seed):
         previous = int(rng.choice([i for i in range(len(names)) if i != previous]))
         legs.append((previous, 'reached', task.clicks))
     return legs
+
+
+def leg_over(scenario, goal, until, started, t, x, y):
+    """Whether a leg of ``leg_plan`` toward goal index ``goal``, begun at ``started``, is
+    over at time t with the robot at (x, y)."""
+    if until == 'reached':
+        gx, gy = scenario.goals[goal][1:]
+        return math.hypot(gx - x, gy - y) <= scenario.task.reach_distance
+    if hasattr(until, 'time'):
+        return t - started >= until.time
+    if hasattr(until, 'near_goal'):
+        names = [g[0] for g in scenario.goals]
+        nx, ny = scenario.goals[names.index(until.near_goal)][1:]
+    else:
+        nx, ny = until.near_point
+    return math.hypot(nx - x, ny - y) <= until.distance

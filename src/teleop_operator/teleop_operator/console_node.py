@@ -4,8 +4,9 @@ Serves one page (HTTP + WebSocket, :mod:`console_server`) with the camera (the c
 frames passed through as they are), the map with the robot, the laser, the goals coloured
 by belief and the expert's path, the LOA and the MI signals. From the page a person drives
 (keys or a gamepad, hold to drive) on /teleop/cmd_vel, clicks goals on /clicked_point and
-asks for an LOA on /mi/loa_request. Binds loopback unless told otherwise; the address it
-logs carries a token that is new at every start.
+asks for an LOA on /mi/loa_request; the task the operator is given (/operator/task, from
+the ``task_script`` node) is shown above the panels. Binds loopback unless told otherwise;
+the address it logs carries a token that is new at every start.
 """
 import base64
 import math
@@ -38,6 +39,7 @@ from .publishers import operator_publishers
 NODE_NAME = 'operator_console'
 FRAME_HEADER = struct.Struct('<ddB')      # capture stamp, node time at forwarding, format
 MAX_PATH_POINTS = 300
+MAX_TASK_TEXT = 200
 
 PARAMS = (
     Param('host', str, 'Address the console listens on; a non-loopback one needs '
@@ -86,7 +88,8 @@ class ConsoleNode(Node):
         self._map_message = None
         self._state = {'pose': None, 'scan': None, 'goals': [], 'names': [], 'belief': [],
                        'goal': -1, 'loa': None, 'path': [], 'error': None, 'ema': None,
-                       'decision': None, 'collisions': None, 'clicked': None}
+                       'decision': None, 'collisions': None, 'clicked': None,
+                       'task': None}
         self.frames = 0
         self.pub_cmd, self.pub_click, self.pub_loa = operator_publishers(self)
         subscriptions = (
@@ -104,6 +107,7 @@ class ConsoleNode(Node):
             (Float64, 'mi/error_ema', lambda m: self._on_scalar('ema', m)),
             (Float64, 'mi/decision', lambda m: self._on_scalar('decision', m)),
             (UInt32, 'sim/collisions', self._on_collisions),
+            (String, 'operator/task', self._on_task),
         )
         for kind, topic, callback in subscriptions:
             self.create_subscription(kind, topic, callback, topic_qos(topic))
@@ -215,6 +219,9 @@ class ConsoleNode(Node):
 
     def _on_collisions(self, msg):
         self._state['collisions'] = msg.data
+
+    def _on_task(self, msg):
+        self._state['task'] = msg.data[:MAX_TASK_TEXT] or None
 
     def _on_state_tick(self):
         with self._lock:

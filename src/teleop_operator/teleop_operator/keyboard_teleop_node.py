@@ -2,7 +2,8 @@
 
 Publishes /teleop/cmd_vel while a drive key is held (key repeat), clicks goals on
 /clicked_point (digits; goals from the scenario or /intent/goals), and asks for LOA changes
-on /mi/loa_request. Needs a terminal; stops the robot when it quits.
+on /mi/loa_request; prints the task the operator is given (/operator/task). Needs a
+terminal; stops the robot when it quits.
 """
 import os
 import select
@@ -66,6 +67,8 @@ class KeyboardTeleopNode(Node):
                                      topic_qos('intent/goals'))
             self.create_subscription(String, 'intent/goal_names', self._on_names,
                                      topic_qos('intent/goal_names'))
+        self.create_subscription(String, 'operator/task', self._on_task,
+                                 topic_qos('operator/task'))
         self.create_timer(1.0 / p['rate'], self._on_tick,
                           clock=Clock(clock_type=ClockType.STEADY_TIME))
         self._say(HELP)
@@ -73,6 +76,9 @@ class KeyboardTeleopNode(Node):
     def _say(self, text):
         sys.stdout.write(text.replace('\n', '\r\n') + '\r\n')
         sys.stdout.flush()
+
+    def _on_task(self, msg):
+        self._say(f'TASK: {msg.data}')
 
     def _on_goals(self, msg):
         self.goals = [(p.position.x, p.position.y) for p in msg.poses]

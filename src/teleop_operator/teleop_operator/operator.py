@@ -13,7 +13,7 @@ import math
 import numpy as np
 
 from teleop_common.grid_paths import descend, lookahead_point, visible, wrap
-from teleop_common.scenario import leg_plan
+from teleop_common.scenario import leg_over, leg_plan
 
 _ROUTE, _NOISE, _PAUSE, _LOOK, _CLICK = 1, 2, 3, 4, 6
 WALL_COMFORT = 0.6    # m of clearance beyond the inflation below which it slows its route
@@ -183,17 +183,7 @@ class SimOperator:
 
     def _leg_over(self, t, x, y):
         leg = self._leg
-        until = leg.until
-        gx, gy = self.goals[leg.goal]
-        if until == 'reached':
-            return math.hypot(gx - x, gy - y) <= self.task.reach_distance
-        if hasattr(until, 'time'):
-            return t - leg.start >= until.time
-        if hasattr(until, 'near_goal'):
-            nx, ny = self.goals[self.names.index(until.near_goal)]
-        else:
-            nx, ny = until.near_point
-        return math.hypot(nx - x, ny - y) <= until.distance
+        return leg_over(self.scenario, leg.goal, leg.until, leg.start, t, x, y)
 
     def progress(self):
         """(leg index, the leg's start time, whether its click is still to come), what a

@@ -110,6 +110,16 @@ function showCameraAge() {
 }
 
 // ---------------------------------------------------------------- state panels
+function showTask(text) {
+  const task = $('task');
+  task.hidden = !text;
+  if (!text || task.textContent === `Task: ${text}`) return;
+  task.textContent = `Task: ${text}`;
+  task.classList.remove('new');
+  void task.offsetWidth;   // restarts the flash
+  task.classList.add('new');
+}
+
 const LOA_NAMES = { 0: 'stop', 1: 'teleoperation', 2: 'autonomy' };
 
 function showState() {
@@ -117,6 +127,7 @@ function showState() {
   for (const level of [0, 1, 2]) $(`loa-${level}`).classList.toggle('active', state.loa === level);
   $('clock').textContent = state.t.toFixed(1);
   $('collisions').textContent = state.collisions === null ? '-' : state.collisions;
+  showTask(state.task);
   const bars = $('bars');
   const names = state.goals.map((_, i) => state.names[i] || `goal ${i + 1}`);
   if (bars.children.length !== names.length) {

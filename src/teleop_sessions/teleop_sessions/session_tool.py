@@ -19,6 +19,14 @@ def first_goal(scenario_path, seed):
     return scenario.goals[leg_plan(scenario, int(seed))[0][0]][0]
 
 
+def task_legs(scenario_path, seed):
+    """The goal names of the task's legs, in order (empty without a task)."""
+    scenario = load_scenario(scenario_path)
+    if scenario.task is None:
+        return []
+    return [scenario.goals[goal][0] for goal, _, _ in leg_plan(scenario, int(seed))]
+
+
 def copy_scenario(source, directory):
     """Copy a scenario into a session folder as scenario.yaml, with its map file (and the
     map's image) beside it, so that the session can be evaluated on its own."""
@@ -125,6 +133,9 @@ def main(argv=None):
             print(goal)
         elif argv[:2] == ['scenario', 'check'] and len(argv) == 3:
             load_scenario(argv[2])
+        elif argv[:2] == ['scenario', 'legs'] and len(argv) == 4:
+            # scenario legs FILE SEED: the goals of the task's legs (nothing: no task).
+            print(' '.join(task_legs(argv[2], argv[3])))
         elif argv == ['resume']:
             resume()
         elif argv[:2] == ['params', 'check'] and len(argv) > 2:
@@ -133,7 +144,8 @@ def main(argv=None):
             print('\n'.join(add_params(argv[2], argv[3:])))
         else:
             print('usage: session_tool prepare SCENARIO SEED DIR [k=v ...] | resume | '
-                  'scenario check FILE | params check FILE... | params add DIR FILE...',
+                  'scenario check FILE | scenario legs FILE SEED | params check FILE... | '
+                  'params add DIR FILE...',
                   file=sys.stderr)
             return 2
     except ParameterError as exc:

@@ -1,0 +1,72 @@
+"""A scenario's task script, leg by leg, for a person at the keyboard or the console.
+
+The experimenter's part of a human trial: it tells the operator which goal to drive to,
+moves on to the next leg when the scenario says the leg is over (the goal reached, near a
+point or a goal, a time), and names the true goal from the moment the operator is told it,
+as the simulated operator does, so that a person's session is scored like a simulated
+one. The legs are the simulated operator's (``leg_plan``: random legs come from the same
+seed). No rclpy here.
+"""
+from dataclasses import dataclass
+
+from teleop_common.scenario import leg_over, leg_plan
+
+
+@dataclass(frozen=True)
+class TaskStep:
+    """Where the task is after one pose: the leg (-1 before it starts), its goal (index,
+    -1 before the start), whether this pose began a leg or ended the task, and the
+    instruction for the operator."""
+
+    leg: int
+    goal: int
+    changed: bool
+    done: bool
+    text: str
+
+
+class TaskScript:
+    """Steps a scenario's task on the robot's poses."""
+
+    def __init__(self, scenario, seed):
+        if scenario.task is None:
+            raise ValueError(f'scenario {scenario.name!r} has no task')
+        self.scenario = scenario
+        self.names = [g[0] for g in scenario.goals]
+        self.legs = leg_plan(scenario, seed)
+        self.leg = -1
+        self.started = None
+        self.done = False
+        self.done_at = None
+
+    def instruction(self):
+        """What the operator is asked to do now."""
+        if self.done:
+            return f'Task complete ({len(self.legs)} legs): stop the robot'
+        if self.leg < 0:
+            return 'Waiting for the task to start'
+        goal, _, click = self.legs[self.leg]
+        text = f'Leg {self.leg + 1}/{len(self.legs)}: drive to {self.names[goal]}'
+        return text + (f' (click {self.names[goal]} on the map first)' if click else '')
+
+    def resume(self, leg, started):
+        """Carry on with ``leg``, begun at ``started`` (a restarted node)."""
+        if not 0 <= leg < len(self.legs):
+            raise ValueError(f'no leg {leg} (the task has {len(self.legs)})')
+        self.leg, self.started, self.done = leg, float(started), False
+
+    def step(self, t, x, y):
+        """The task at time t with the robot at (x, y)."""
+        changed = False
+        if not self.done:
+            if self.leg < 0:
+                self.leg, self.started, changed = 0, t, True
+            else:
+                goal, until, _ = self.legs[self.leg]
+                if leg_over(self.scenario, goal, until, self.started, t, x, y):
+                    if self.leg + 1 < len(self.legs):
+                        self.leg, self.started, changed = self.leg + 1, t, True
+                    else:
+                        self.done, self.done_at, changed = True, t, True
+        return TaskStep(self.leg, self.legs[self.leg][0], changed, self.done,
+                        self.instruction())
