@@ -190,7 +190,7 @@ if [ $console = 1 ]; then
   start_node operator_console teleop_operator operator_console "${sim_time[@]}" \
     -p "port:=$port" -p "url_file:=$session/console.url"
 fi
-[ $task = 1 ] && quiet=0 start_node task_script teleop_operator task_script "${sim_time[@]}" \
+[ $task = 1 ] && quiet=$keyboard start_node task_script teleop_operator task_script "${sim_time[@]}" \
   -p "scenario:=$scenario" -p "seed:=$seed" -p "state_file:=$log_dir/task_script.state.json"
 [ $human = 1 ] || quiet=0 start_node sim_operator teleop_operator sim_operator "${sim_time[@]}" \
   -p "scenario:=$scenario" -p "profile:=$profile" -p "seed:=$seed" \

@@ -1,13 +1,14 @@
-"""keyboard_teleop in a real terminal (a pty): keys drive, click, request LOA, quit."""
+"""keyboard_teleop in a real terminal (a pty): keys drive, click, request LOA, quit; the
+task the operator is given is printed."""
 import os
 import pty
 import subprocess
 import time
 
 from geometry_msgs.msg import PointStamped, Twist
-from std_msgs.msg import Int8
+from std_msgs.msg import Int8, String
 
-from ros_harness import executable, Probe, RELIABLE, WORKSPACE
+from ros_harness import executable, LATCHED, Probe, RELIABLE, WORKSPACE
 
 SCENARIO = os.path.join(WORKSPACE, 'config', 'scenarios', 's1b.yaml')
 
@@ -17,6 +18,8 @@ def test_keys_drive_click_request_and_quit():
     cmd = probe.subscribe('/teleop/cmd_vel', Twist, RELIABLE)
     clicks = probe.subscribe('/clicked_point', PointStamped, RELIABLE)
     requests = probe.subscribe('/mi/loa_request', Int8, RELIABLE)
+    task = probe.publisher('/operator/task', String, LATCHED)
+    task.publish(String(data='Leg 1/2: drive to B'))
     master, slave = pty.openpty()
     proc = subprocess.Popen([executable('teleop_operator', 'keyboard_teleop'), '--ros-args', '-p',
                              f'scenario:={SCENARIO}'], stdin=slave, stdout=slave,
@@ -44,6 +47,7 @@ def test_keys_drive_click_request_and_quit():
         assert proc.wait(timeout=10) == 0
         screen = os.read(master, 65536).decode(errors='replace')
         assert 'no goal 9' in screen and 'clicked goal 2 B' in screen
+        assert screen.count('TASK: Leg 1/2: drive to B') == 1
     finally:
         if proc.poll() is None:
             proc.kill()
