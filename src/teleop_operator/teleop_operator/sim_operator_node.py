@@ -18,15 +18,14 @@ from rclpy.node import Node
 from teleop_common.drops import Drops
 from teleop_common.node_runner import run_node
 from teleop_common.param_spec import Param, ParameterError
-from teleop_common.paths import resolve_config_path
 from teleop_common.ros_convert import msg_to_occupancy, now_seconds, planar_pose, to_stamp
 from teleop_common.ros_params import declare_parameters
-from teleop_common.scenario import load_scenario
 from std_msgs.msg import Int8, Int32
 from teleop_common.contract import topic_qos
 
 from .operator import OperatorProfile, SimOperator
 from .publishers import operator_publishers
+from .task_script import resumable, task_scenario
 
 NODE_NAME = 'sim_operator'
 PROFILES = ('expert', 'novice', 'distracted')
@@ -86,11 +85,7 @@ class SimOperatorNode(Node):
         super().__init__(NODE_NAME, context=context)
         p = declare_parameters(self, PARAMS)
         self.params = p
-        if not p['scenario']:
-            raise ParameterError("parameter 'scenario': the operator needs a scenario file")
-        self.scenario = load_scenario(resolve_config_path(p['scenario']))
-        if self.scenario.task is None:
-            raise ParameterError(f"parameter 'scenario': {self.scenario.path} has no task")
+        self.scenario = task_scenario(p['scenario'], 'the operator')
         self.profile = load_profile(p, p['profile'])
         self.operator = None
         self.finished = False
@@ -100,7 +95,8 @@ class SimOperatorNode(Node):
         self._true_goal = None
         self.dropped = Drops(self.get_logger())
         self.state = CrashState(p['state_file'] or default_path(NODE_NAME), p['resume_window'])
-        self._resume = self._load_state()
+        self._resume = resumable(self.state, self.get_logger().warning, self.scenario,
+                                 p['seed'])
         self._saved = None
         self.pub_cmd, self.pub_click, self.pub_loa = operator_publishers(self)
         self.pub_truth = self.create_publisher(Int32, 'operator/true_goal',
@@ -112,13 +108,6 @@ class SimOperatorNode(Node):
         self.create_timer(1.0 / p['rate'], self._on_step)
         self.get_logger().info(f"{p['profile']} operator (seed {p['seed']}) for scenario "
                                f'{self.scenario.name!r}')
-
-    def _load_state(self):
-        state = self.state.resume(self.get_logger().warning)
-        if state is None or (state.get('scenario'), state.get('seed')) != \
-                (self.scenario.path, self.params['seed']):
-            return None
-        return state
 
     def _save_state(self):
         progress = self.operator.progress()

@@ -9,7 +9,28 @@ seed). No rclpy here.
 """
 from dataclasses import dataclass
 
-from teleop_common.scenario import leg_over, leg_plan
+from teleop_common.param_spec import ParameterError
+from teleop_common.paths import resolve_config_path
+from teleop_common.scenario import leg_over, leg_plan, load_scenario
+
+
+def task_scenario(path, who):
+    """The scenario of a node's ``scenario`` parameter, refused when it has no task."""
+    if not path:
+        raise ParameterError(f"parameter 'scenario': {who} needs a scenario file")
+    scenario = load_scenario(resolve_config_path(path))
+    if scenario.task is None:
+        raise ParameterError(f"parameter 'scenario': {scenario.path} has no task")
+    return scenario
+
+
+def resumable(state, warn, scenario, seed):
+    """The place in the task a killed node left in ``state`` (a CrashState), or None when
+    there is none or it is another scenario's or seed's."""
+    found = state.resume(warn)
+    if found is None or (found.get('scenario'), found.get('seed')) != (scenario.path, seed):
+        return None
+    return found
 
 
 @dataclass(frozen=True)

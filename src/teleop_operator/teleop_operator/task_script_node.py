@@ -15,13 +15,11 @@ from teleop_common.contract import topic_qos
 from teleop_common.crash_state import CrashState, default_path
 from teleop_common.drops import Drops
 from teleop_common.node_runner import run_node
-from teleop_common.param_spec import Param, ParameterError
-from teleop_common.paths import resolve_config_path
+from teleop_common.param_spec import Param
 from teleop_common.ros_convert import now_seconds, planar_pose
 from teleop_common.ros_params import declare_parameters
-from teleop_common.scenario import load_scenario
 
-from .task_script import TaskScript
+from .task_script import resumable, task_scenario, TaskScript
 
 NODE_NAME = 'task_script'
 
@@ -47,18 +45,15 @@ class TaskScriptNode(Node):
         super().__init__(NODE_NAME, context=context)
         p = declare_parameters(self, PARAMS)
         self.params = p
-        if not p['scenario']:
-            raise ParameterError("parameter 'scenario': the task needs a scenario file")
-        self.scenario = load_scenario(resolve_config_path(p['scenario']))
-        if self.scenario.task is None:
-            raise ParameterError(f"parameter 'scenario': {self.scenario.path} has no task")
+        self.scenario = task_scenario(p['scenario'], 'the task')
         self.script = TaskScript(self.scenario, p['seed'])
         self.finished = False
         self._pose = None
         self._text = None
         self.dropped = Drops(self.get_logger())
         self.state = CrashState(p['state_file'] or default_path(NODE_NAME), p['resume_window'])
-        self._resume = self._load_state()
+        self._resume = resumable(self.state, self.get_logger().warning, self.scenario,
+                                 p['seed'])
         self.pub_task = self.create_publisher(String, 'operator/task', topic_qos('operator/task'))
         self.pub_truth = self.create_publisher(Int32, 'operator/true_goal',
                                                topic_qos('operator/true_goal'))
@@ -67,13 +62,6 @@ class TaskScriptNode(Node):
         self._publish_text()
         legs = ', '.join(self.script.names[g] for g, _, _ in self.script.legs)
         self.get_logger().info(f'task for scenario {self.scenario.name!r}: {legs}')
-
-    def _load_state(self):
-        state = self.state.resume(self.get_logger().warning)
-        if state is None or (state.get('scenario'), state.get('seed')) != \
-                (self.scenario.path, self.params['seed']):
-            return None
-        return state
 
     def _on_pose(self, msg):
         pose = planar_pose(msg, self.params['map_frame'])
