@@ -7,6 +7,7 @@ operator_console:
     allow_remote: false
     max_linear: 0.8
     max_angular: 1.2
+    start_linear: 0.4
     command_rate: 20.0
     deadman_timeout: 0.3
     state_rate: 15.0

@@ -157,6 +157,21 @@ def test_holding_w_drives_and_release_stops_within_100_ms(graph):
         page.close()
 
 
+def test_the_page_starts_at_the_speed_the_mi_is_built_for(graph):
+    probe, cmd = graph['probe'], graph['cmd']
+    page = open_page(graph)
+    try:
+        assert page.inner_text('#speed-text') == '0.40 m/s'
+        start = len(cmd)
+        page.keyboard.down('w')
+        probe.wait_for(lambda: any(forward(m) for m in cmd.messages[start:]), 5, 'forward')
+        page.keyboard.up('w')
+        probe.wait_for(lambda: cmd.last.linear.x == 0.0, 2, 'a zero on release')
+        assert {m.linear.x for m in cmd.messages[start:] if forward(m)} == {0.4}
+    finally:
+        page.close()
+
+
 def test_closing_the_page_with_w_held_gives_a_zero_then_nothing(graph):
     probe, cmd = graph['probe'], graph['cmd']
     page = open_page(graph)
@@ -390,3 +405,10 @@ def test_a_non_loopback_address_needs_allow_remote():
     refused = NodeProcess('teleop_operator', 'operator_console', {'host': '0.0.0.0', 'port': 0})
     assert refused.wait(timeout=30) == 1
     assert 'allow_remote' in refused.output()
+
+
+def test_a_start_speed_above_the_top_speed_is_refused():
+    refused = NodeProcess('teleop_operator', 'operator_console', {'port': 0, 'max_linear': 0.5,
+                                                                  'start_linear': 0.6})
+    assert refused.wait(timeout=30) == 1
+    assert "parameter 'start_linear': 0.6 m/s is above max_linear" in refused.output()

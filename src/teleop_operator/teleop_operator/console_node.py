@@ -49,6 +49,9 @@ PARAMS = (
           'token can drive the robot).'),
     Param('max_linear', float, 'Linear speed of a full key press or stick (m/s).', 0.05, 2.0),
     Param('max_angular', float, 'Turn rate of a full key press or stick (rad/s).', 0.1, 4.0),
+    Param('start_linear', float, 'Where the page\'s speed slider starts (m/s, at most '
+          'max_linear); the default is the expert\'s v_max, the speed range the MI rule base '
+          'is built for: faster driving reads as a large error.', 0.05, 2.0),
     Param('command_rate', float, 'Commands a (wall) second while the operator drives.',
           5.0, 100.0),
     Param('deadman_timeout', float, 'Wall seconds without a word from the driving page '
@@ -77,6 +80,9 @@ class ConsoleNode(Node):
         super().__init__(NODE_NAME, context=context)
         p = declare_parameters(self, PARAMS)
         self.params = p
+        if p['start_linear'] > p['max_linear']:
+            raise ParameterError(f"parameter 'start_linear': {p['start_linear']} m/s is above "
+                                 f"max_linear ({p['max_linear']} m/s)")
         if not is_loopback(p['host']) and not p['allow_remote']:
             raise ParameterError(f"parameter 'host': {p['host']!r} is not a loopback address; "
                                  'set allow_remote:=true to listen there')
@@ -242,6 +248,7 @@ class ConsoleNode(Node):
     def _hello(self, role):
         return {'type': 'hello', 'role': role, 'camera_stale': self.params['camera_stale'],
                 'max_linear': self.params['max_linear'],
+                'start_linear': self.params['start_linear'],
                 'max_angular': self.params['max_angular']}
 
     def on_message(self, client_id, msg):

@@ -53,6 +53,12 @@ function onJson(msg) {
     role = msg.role;
     setBadge('role', role === 'driver' ? 'driving' : 'viewing (another page drives)',
       role === 'driver');
+    // The first hello sets the slider; a later one (this page now drives) keeps the
+    // person's choice.
+    if (!speedSet) {
+      $('speed').value = msg.start_linear / msg.max_linear;
+      speedSet = true;
+    }
     showSpeed();
   } else if (msg.type === 'map') {
     const img = new Image();
@@ -337,6 +343,7 @@ const held = new Set();
 let command = [0, 0];
 let padActive = false;
 
+let speedSet = false;
 function speed() { return Number($('speed').value); }
 
 function setCommand(next) {
