@@ -18,6 +18,7 @@ from .bag import BagInUse
 from .evaluation import _onsets, DEFAULT_VARIANTS, evaluate, parse_mi_variant, \
     truth_from_file, TruthError, Variant
 from .plots import belief_plot, mi_plot
+from .reproduce import _ms, THESIS
 from .session_data import load_session
 
 
@@ -71,6 +72,33 @@ def markdown(report):
         for name, v in (mi.get('variants') or {}).items():
             lines.append(variant_line(name, v))
     return '\n'.join(lines) + '\n'
+
+
+def scenario_table(reports):
+    """Markdown lines: per scenario, the sessions' intent accuracy and delay (mean ± SD)
+    beside the thesis' (human operators), for a set of sessions such as a person's trials;
+    empty when no session has a true goal."""
+    groups = {}
+    for r in reports:
+        if r['intent'].get('live', {}).get('accuracy') is not None:
+            groups.setdefault(r['session'].get('scenario', '?'), []).append(r)
+    if not groups:
+        return []
+    lines = ['| scenario | sessions | operators | thesis acc. (%) | thesis delay (s) | '
+             'live acc. (%) | live delay (s) | boir acc. (%) | boir delay (s) |',
+             '|---|---:|---|---:|---:|---:|---:|---:|---:|']
+    for scenario, rows in sorted(groups.items()):
+        thesis = THESIS.get(scenario)
+        cells = ['-', '-'] if thesis is None else [
+            f'{m:.2f} ± {sd:.2f}' if m is not None else '-'
+            for m, sd in (thesis[1], thesis[2] or (None, None))]
+        for name in ('live', 'boir'):
+            got = [row['intent'].get(name) for row in rows]
+            cells += [_ms([g['accuracy'] for g in got if g]),
+                      _ms([g['mean_delay'] for g in got if g], 2)]
+        operators = ', '.join(sorted({str(row['session'].get('profile', '?')) for row in rows}))
+        lines.append(f'| {scenario} | {len(rows)} | {operators} | ' + ' | '.join(cells) + ' |')
+    return lines
 
 
 def variant_line(name, v):
@@ -203,13 +231,18 @@ def main(argv=None):
         with open(os.path.join(base, 'summary.json'), 'w', encoding='utf-8') as handle:
             json.dump(reports, handle, indent=1, sort_keys=True)
             handle.write('\n')
+        table = scenario_table(reports)
         with open(os.path.join(base, 'summary.md'), 'w', encoding='utf-8') as handle:
+            if table:
+                handle.write('# Per scenario\n\n' + '\n'.join(table) + '\n\n')
             handle.write('\n'.join(markdown(r) for r in reports))
         accuracy = [r['intent'].get('live', {}).get('accuracy') for r in reports]
         accuracy = [a for a in accuracy if a is not None]
         if accuracy:
             print(f'[evaluate] live accuracy {np.mean(accuracy):.1f} +- '
                   f'{np.std(accuracy):.1f} % over {len(accuracy)} sessions')
+        if table:
+            print('[evaluate] per scenario (written to summary.md):\n' + '\n'.join(table))
     return 0
 
 

@@ -254,3 +254,24 @@ def test_a_truth_file_is_read_on_the_sessions_clock_and_bad_ones_named(tmp_path,
     bad.write_text(text)
     with pytest.raises(TruthError, match=message):
         truth_from_file(str(bad), s)
+
+
+def test_a_set_of_sessions_is_tabled_per_scenario_beside_the_thesis():
+    from teleop_sessions.evaluate_cli import scenario_table
+
+    def report(scenario, profile, live, boir):
+        return {'session': {'scenario': scenario, 'profile': profile},
+                'intent': {'live': {'accuracy': live[0], 'mean_delay': live[1]},
+                           'boir': {'accuracy': boir[0], 'mean_delay': boir[1]}}}
+
+    free = {'session': {'scenario': 's1b', 'profile': 'human'},
+            'intent': {'live': {'accuracy': None, 'mean_delay': float('nan')}}}
+    rows = scenario_table([report('s1b', 'human', (80.0, 2.0), (90.0, 1.0)),
+                           report('s1b', 'human', (90.0, 4.0), (92.0, 1.5)),
+                           report('office', 'human', (70.0, 10.0), (60.0, 20.0)), free])
+    assert rows[2] == ('| office | 1 | human | - | - | 70.0 ± 0.0 | 10.00 ± 0.00 | '
+                       '60.0 ± 0.0 | 20.00 ± 0.00 |')
+    assert rows[3] == ('| s1b | 2 | human | 83.97 ± 3.51 | 3.20 ± 0.68 | 85.0 ± 7.1 | '
+                       '3.00 ± 1.41 | 91.0 ± 1.4 | 1.25 ± 0.35 |')
+    assert len(rows) == 4                       # the session without a true goal is left out
+    assert scenario_table([free]) == []
