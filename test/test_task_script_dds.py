@@ -61,7 +61,7 @@ def test_the_task_is_told_leg_by_leg_and_the_true_goal_follows_it(tmp_path):
         robot = Robot(probe)
         probe.wait_for(lambda: truth.messages and
                        task.last.data.startswith('Leg 1/3'), 20.0, 'the first leg', [node])
-        assert task.last.data == 'Leg 1/3: drive to A (click A on the map first)'
+        assert task.last.data == 'Leg 1/3: drive to A (click A first)'
         assert [m.data for m in truth.messages] == [0]
         # At B before A: nothing moves on (the leg ends at its own goal).
         robot.where = AT['B']
@@ -88,9 +88,9 @@ def test_the_task_is_told_leg_by_leg_and_the_true_goal_follows_it(tmp_path):
         assert node.wait(timeout=15.0) == 0, node.output()[-2000:]
         assert [m.data for m in truth.messages] == [0, 1, 2]
         assert texts(task) == ['Waiting for the task to start',
-                               'Leg 1/3: drive to A (click A on the map first)',
-                               'Leg 2/3: drive to B (click B on the map first)',
-                               'Leg 3/3: drive to C (click C on the map first)',
+                               'Leg 1/3: drive to A (click A first)',
+                               'Leg 2/3: drive to B (click B first)',
+                               'Leg 3/3: drive to C (click C first)',
                                'Task complete (3 legs): stop the robot']
         assert "pose in frame 'odom'" in node.output()
         assert not (tmp_path / 'task.json').exists()

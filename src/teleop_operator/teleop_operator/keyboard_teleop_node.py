@@ -78,7 +78,8 @@ class KeyboardTeleopNode(Node):
         sys.stdout.flush()
 
     def _on_task(self, msg):
-        self._say(f'TASK: {msg.data}')
+        keys = '  '.join(f'{k + 1} {name}' for k, name in enumerate(self.goal_names[:9]))
+        self._say(f'TASK: {msg.data}' + (f'   (goal keys: {keys})' if keys else ''))
 
     def _on_goals(self, msg):
         self.goals = [(p.position.x, p.position.y) for p in msg.poses]

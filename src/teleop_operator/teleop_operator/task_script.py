@@ -68,7 +68,7 @@ class TaskScript:
             return 'Waiting for the task to start'
         goal, _, click = self.legs[self.leg]
         text = f'Leg {self.leg + 1}/{len(self.legs)}: drive to {self.names[goal]}'
-        return text + (f' (click {self.names[goal]} on the map first)' if click else '')
+        return text + (f' (click {self.names[goal]} first)' if click else '')
 
     def resume(self, leg, started):
         """Carry on with ``leg``, begun at ``started`` (a restarted node)."""

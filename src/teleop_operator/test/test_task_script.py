@@ -42,7 +42,7 @@ def test_a_leg_near_another_goal_ends_there_and_clicks_are_asked_for():
     task = {'clicks': True, 'legs': [{'goal': 'C', 'until': {'near_goal': 'B', 'distance': 1.0}},
                                      {'goal': 'A', 'click': False}]}
     script = TaskScript(scenario('s1b', task), seed=1)
-    assert script.step(0.0, 0.0, -3.0).text == 'Leg 1/2: drive to C (click C on the map first)'
+    assert script.step(0.0, 0.0, -3.0).text == 'Leg 1/2: drive to C (click C first)'
     assert not script.step(5.0, 0.0, 2.0).changed        # 1.5 m from B
     step = script.step(6.0, 0.5, 3.0)
     assert step.changed and step.goal == 0 and step.text == 'Leg 2/2: drive to A'
