@@ -60,15 +60,28 @@ class TaskScript:
         self.done = False
         self.done_at = None
 
-    def instruction(self):
-        """What the operator is asked to do now."""
+    def instruction(self, t=None):
+        """What the operator is asked to do now (at time t: a scripted pause)."""
         if self.done:
             return f'Task complete ({len(self.legs)} legs): stop the robot'
         if self.leg < 0:
             return 'Waiting for the task to start'
         goal, _, click = self.legs[self.leg]
         text = f'Leg {self.leg + 1}/{len(self.legs)}: drive to {self.names[goal]}'
-        return text + (f' (click {self.names[goal]} first)' if click else '')
+        text += f' (click {self.names[goal]} first)' if click else ''
+        return text + ('' if t is None else self._pause(t))
+
+    def _pause(self, t):
+        """The scripted pause at time t, as the simulated operator keeps it (the operator's
+        degradation of an MI scenario), or ''."""
+        for pause in self.scenario.task.pauses:
+            start, end = pause.window
+            if start <= t < end:
+                if pause.kind == 'stop':
+                    return f'; now stop and wait until t={end:g} s (as if distracted)'
+                return (f'; now drive at {100 * pause.speed_factor:.0f} % of your speed until '
+                        f't={end:g} s')
+        return ''
 
     def resume(self, leg, started):
         """Carry on with ``leg``, begun at ``started`` (a restarted node)."""
@@ -90,4 +103,4 @@ class TaskScript:
                     else:
                         self.done, self.done_at, changed = True, t, True
         return TaskStep(self.leg, self.legs[self.leg][0], changed, self.done,
-                        self.instruction())
+                        self.instruction(t))

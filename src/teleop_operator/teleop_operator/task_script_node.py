@@ -59,7 +59,7 @@ class TaskScriptNode(Node):
                                                topic_qos('operator/true_goal'))
         self.create_subscription(PoseStamped, 'pose', self._on_pose, topic_qos('pose'))
         self.create_timer(1.0 / p['rate'], self._on_step)
-        self._publish_text()
+        self._publish_text(self.script.instruction())
         legs = ', '.join(self.script.names[g] for g, _, _ in self.script.legs)
         self.get_logger().info(f'task for scenario {self.scenario.name!r}: {legs}')
 
@@ -71,8 +71,7 @@ class TaskScriptNode(Node):
             return
         self._pose = pose
 
-    def _publish_text(self):
-        text = self.script.instruction()
+    def _publish_text(self, text):
         if text != self._text:
             self._text = text
             self.pub_task.publish(String(data=text))
@@ -99,7 +98,7 @@ class TaskScriptNode(Node):
             self.get_logger().info(f'task complete at t={now:.1f} s')
         else:
             self.state.touch()
-        self._publish_text()
+        self._publish_text(step.text)
         if step.done and now - self.script.done_at >= self.params['linger']:
             self.finished = True
 

@@ -48,6 +48,19 @@ def test_a_leg_near_another_goal_ends_there_and_clicks_are_asked_for():
     assert step.changed and step.goal == 0 and step.text == 'Leg 2/2: drive to A'
 
 
+def test_a_scripted_pause_is_told_while_it_lasts():
+    script = TaskScript(scenario('m1_operator_distraction'), seed=1)
+    assert script.step(5.0, *script.scenario.start[:2]).text == 'Leg 1/1: drive to A'
+    paused = script.step(12.0, *script.scenario.start[:2]).text
+    assert paused.endswith('; now stop and wait until t=32 s (as if distracted)')
+    assert not script.step(32.0, *script.scenario.start[:2]).text.endswith('distracted)')
+    slow = scenario('s1b', {'legs': [{'goal': 'A'}], 'pauses': [
+        {'window': [2.0, 6.5], 'kind': 'slow', 'speed_factor': 0.5}]})
+    script = TaskScript(slow, seed=1)
+    assert script.step(3.0, 0.0, 0.0).text == ('Leg 1/1: drive to A; now drive at 50 % of your '
+                                               'speed until t=6.5 s')
+
+
 def test_random_legs_are_the_simulated_operators_for_the_same_seed():
     s4b = scenario('s4b')
     for seed in (1, 2, 3):
