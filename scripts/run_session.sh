@@ -229,7 +229,7 @@ if [ $console = 1 ]; then
   done
   trap 'stop_all; exit 130' INT TERM
 elif [ $keyboard = 1 ]; then
-  echo "[session] keyboard operator: drive in this terminal, q ends the session"
+  echo "[session] keyboard operator: drive in this terminal, Q (shift+q) ends the session"
   "$root/install/teleop_operator/lib/teleop_operator/keyboard_teleop" --ros-args \
     --params-file "$root/config/keyboard_teleop.yaml" "${extra_params[@]}" "${sim_time[@]}" \
     -p "scenario:=$scenario" || status=$?
