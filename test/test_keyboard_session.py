@@ -1,0 +1,66 @@
+"""A person's session at the keyboard: run_session.sh --keyboard in a real terminal (a pty),
+told the task, driven, clicked, ended with Q, then recorded and scored like the others."""
+import json
+import os
+import pty
+import select
+import subprocess
+import time
+
+from rosbags.rosbag2 import Reader
+from rosbags.typesys import get_typestore, Stores
+
+from ros_harness import WORKSPACE
+
+
+def read_until(master, text, timeout, screen):
+    """Append the terminal's output to ``screen`` until ``text`` shows or ``timeout``."""
+    deadline = time.monotonic() + timeout
+    while text not in screen[0] and time.monotonic() < deadline:
+        if select.select([master], [], [], 0.1)[0]:
+            try:
+                screen[0] += os.read(master, 65536).decode(errors='replace')
+            except OSError:
+                break
+    return text in screen[0]
+
+
+def test_a_keyboard_session_is_told_its_task_and_scored(tmp_path):
+    master, slave = pty.openpty()
+    run = subprocess.Popen([os.path.join(WORKSPACE, 'scripts', 'run_session.sh'), '--keyboard',
+                            '--scenario', 's3b', '--mi', 'off', '--camera', 'off',
+                            '--out', str(tmp_path), '--name', 'keys'],
+                           stdin=slave, stdout=slave, stderr=slave, start_new_session=True)
+    os.close(slave)
+    screen = ['']
+    try:
+        assert read_until(master, 'TASK: Leg 1/3: drive to A (click A first)', 120, screen), \
+            screen[0][-3000:]
+        assert '(goal keys: 1 A  2 B  3 C)' in screen[0]
+        for _ in range(10):
+            os.write(master, b'w')
+            time.sleep(0.2)
+        os.write(master, b'1')
+        assert read_until(master, 'clicked goal 1 A', 10, screen), screen[0][-3000:]
+        os.write(master, b'Q')
+        assert read_until(master, 'results:', 120, screen), screen[0][-3000:]
+        assert run.wait(timeout=60) == 0
+    finally:
+        if run.poll() is None:
+            run.kill()
+        os.close(master)
+    session = tmp_path / 'keys'
+    typestore = get_typestore(Stores.ROS2_JAZZY)
+    with Reader(session) as reader:
+        truth = [typestore.deserialize_cdr(raw, c.msgtype).data
+                 for c, _, raw in reader.messages() if c.topic == '/operator/true_goal']
+        forward = [m for m in (typestore.deserialize_cdr(raw, c.msgtype)
+                               for c, _, raw in reader.messages() if c.topic == '/cmd_vel')
+                   if m.linear.x > 0]
+    assert truth == [0]                           # A, the first leg: told, not reached
+    assert len(forward) >= 20, f'{len(forward)} forward commands reached the robot'
+    with open(session / 'evaluation.json', encoding='utf-8') as handle:
+        evaluation = json.load(handle)
+    assert evaluation['session']['profile'] == 'human'
+    assert evaluation['intent']['live']['accuracy'] is not None
+    assert 'intent live      accuracy' in screen[0]
