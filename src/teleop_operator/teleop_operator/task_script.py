@@ -35,9 +35,8 @@ def resumable(state, warn, scenario, seed):
 
 @dataclass(frozen=True)
 class TaskStep:
-    """Where the task is after one pose: the leg (-1 before it starts), its goal (index,
-    -1 before the start), whether this pose began a leg or ended the task, and the
-    instruction for the operator."""
+    """Where the task is after one pose: the leg and its goal (index), whether this pose
+    began a leg or ended the task, and the instruction for the operator."""
 
     leg: int
     goal: int
