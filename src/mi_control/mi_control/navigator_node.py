@@ -21,7 +21,7 @@ from teleop_common.laser import scan_problem
 from teleop_common.drops import Drops
 from teleop_common.node_runner import run_node
 from teleop_common.param_spec import Param
-from teleop_common.ros_convert import now_seconds, planar_pose
+from teleop_common.ros_convert import now_seconds, usable_pose
 from teleop_common.robot import robot as robot_geometry
 from teleop_common.ros_params import declare_parameters
 
@@ -97,10 +97,8 @@ class NavigatorNode(Node):
         self._path = path
 
     def _on_pose(self, msg):
-        pose = planar_pose(msg, self.params['map_frame'])
+        pose = usable_pose(msg, self.params['map_frame'], self.dropped)
         if pose is None:
-            self.dropped.drop('pose', f'ignored a /pose in frame {msg.header.frame_id!r} or '
-                              'not finite')
             return
         self._pose = (now_seconds(self), *pose)
 

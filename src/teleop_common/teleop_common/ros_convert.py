@@ -78,6 +78,14 @@ def planar_pose(msg, frame_id):
     return pose if all(math.isfinite(v) for v in pose) else None
 
 
+def usable_pose(msg, frame_id, dropped):
+    """:func:`planar_pose`, or None with the refusal counted in ``dropped`` (a Drops)."""
+    pose = planar_pose(msg, frame_id)
+    if pose is None:
+        dropped.drop('pose', f'ignored a /pose in frame {msg.header.frame_id!r} or not finite')
+    return pose
+
+
 def now_seconds(node):
     """The node's clock (simulated time with use_sim_time) in seconds."""
     return node.get_clock().now().nanoseconds * 1e-9

@@ -18,7 +18,7 @@ from rclpy.node import Node
 from teleop_common.drops import Drops
 from teleop_common.node_runner import run_node
 from teleop_common.param_spec import Param, ParameterError
-from teleop_common.ros_convert import msg_to_occupancy, now_seconds, planar_pose, to_stamp
+from teleop_common.ros_convert import msg_to_occupancy, now_seconds, to_stamp, usable_pose
 from teleop_common.ros_params import declare_parameters
 from std_msgs.msg import Int8, Int32
 from teleop_common.contract import topic_qos
@@ -156,10 +156,8 @@ class SimOperatorNode(Node):
         self._loa = msg.data
 
     def _on_pose(self, msg):
-        pose = planar_pose(msg, self.params['map_frame'])
+        pose = usable_pose(msg, self.params['map_frame'], self.dropped)
         if pose is None:
-            self.dropped.drop('pose', f'ignored a /pose in frame {msg.header.frame_id!r} or '
-                              'not finite')
             return
         self._pose = pose
 

@@ -16,7 +16,7 @@ from teleop_common.crash_state import CrashState, default_path
 from teleop_common.drops import Drops
 from teleop_common.node_runner import run_node
 from teleop_common.param_spec import Param
-from teleop_common.ros_convert import now_seconds, planar_pose
+from teleop_common.ros_convert import now_seconds, usable_pose
 from teleop_common.ros_params import declare_parameters
 
 from .task_script import resumable, task_scenario, TaskScript
@@ -64,10 +64,8 @@ class TaskScriptNode(Node):
         self.get_logger().info(f'task for scenario {self.scenario.name!r}: {legs}')
 
     def _on_pose(self, msg):
-        pose = planar_pose(msg, self.params['map_frame'])
+        pose = usable_pose(msg, self.params['map_frame'], self.dropped)
         if pose is None:
-            self.dropped.drop('pose', f'ignored a /pose in frame {msg.header.frame_id!r} or '
-                              'not finite')
             return
         self._pose = pose
 
@@ -92,7 +90,7 @@ class TaskScriptNode(Node):
         if step.changed and not step.done:
             self.pub_truth.publish(Int32(data=step.goal))
             self.state.save({'scenario': self.scenario.path, 'seed': self.params['seed'],
-                             'leg': step.leg, 'started': now})
+                             'leg': step.leg, 'started': self.script.started})
             self.get_logger().info(f'{step.text} at t={now:.1f} s')
         elif step.changed:
             self.get_logger().info(f'task complete at t={now:.1f} s')
