@@ -51,6 +51,33 @@ def test_bag_opens_with_rosbags_with_every_topic_at_a_plausible_count(session):
     assert 'jpeg' in image.format and len(image.data) > 1000
 
 
+def test_every_message_keeps_the_time_it_was_sent(session):
+    """The publish time of each message is its DDS source timestamp (as rosbag2 records
+    it): the wall clock when it was sent, not the simulated time it was logged at."""
+    import glob
+    import time
+    from mcap.reader import make_reader
+    path, _ = session
+    sent, logged = {}, {}
+    for name in sorted(glob.glob(os.path.join(path, '*.mcap'))):
+        with open(name, 'rb') as handle:
+            for _, channel, message in make_reader(handle).iter_messages(
+                    topics=['/pose', '/mi/loa', '/cmd_vel']):
+                sent.setdefault(channel.topic, []).append(message.publish_time)
+                logged.setdefault(channel.topic, []).append(message.log_time)
+    now = time.time_ns()
+    for topic, times in sent.items():
+        times = np.array(times)
+        assert ((now - 3600e9 < times) & (times < now)).all(), topic
+        assert not np.isin(times, logged[topic]).any(), topic
+    # One publisher sends its poses in order; a reliable topic is delivered in order too.
+    assert (np.diff(sent['/pose']) > 0).all() and (np.diff(sent['/cmd_vel']) >= 0).all()
+    # The simulated time logged runs faster than the wall clock sent (real-time factor 5).
+    wall = (sent['/pose'][-1] - sent['/pose'][0]) * 1e-9
+    simulated = (logged['/pose'][-1] - logged['/pose'][0]) * 1e-9
+    assert 3.0 < simulated / wall < 6.0
+
+
 def test_summary_matches_evaluate_sh(session, tmp_path):
     path, stdout = session
     out = subprocess.run([os.path.join(SCRIPTS, 'evaluate.sh'), path, '--out', str(tmp_path),

@@ -17,9 +17,13 @@ with a count (``click_stamp_clamped``), never queued for a time that will not co
 
 While autonomy drives (LOA 2) the robot's motion says nothing about the operator's goal:
 those updates hold the belief (no transition, no pose evidence; clicks still apply), and
-the progress term restarts from where the operator takes over. An LOA change takes effect
-at the updates stamped after the later of its arrival time and the last pose's stamp.
-No rclpy here.
+the progress term restarts at the first update the operator drives again. An LOA change
+given with the time it was sent (the DDS source timestamp, on the same clock as the
+poses' ``sent``) applies to the poses sent after it, whichever of them arrives first: one
+that arrives after such poses re-runs the kept updates (``loa_replayed``), so the live node
+and the offline re-run, which receive them in different orders, agree. Without a send
+time it takes effect at the poses taken after it arrives (and stamped after its arrival
+time). No rclpy here.
 """
 from collections import Counter, deque
 import copy
@@ -133,14 +137,23 @@ def build_paths(goals, grid=None, path_model='geodesic', field_cfg=None, l_norm_
 
 @dataclass
 class _Step:
-    """What one update did, to re-run it with a click that arrived late: the filter
-    before it, a progress restart, the clicks it applied and its arguments."""
+    """What one update did, to re-run it with a click or an LOA change that arrived late:
+    the filter before it, whether the update before it was held, the clicks it applied,
+    its arguments and its pose's order (``key``: send time, else stamp)."""
 
     t: float
+    key: float
     before: GoalFilter
-    restart: object
+    after_held: bool
     clicks: list
     args: dict
+
+    @property
+    def restart(self):
+        """(lengths, xy) to count progress from, on the first update after a held one."""
+        if self.after_held and not self.args['held']:
+            return self.args['path_length'], self.args['pose'][:2]
+        return None
 
 
 @dataclass(frozen=True)
@@ -189,10 +202,11 @@ class IntentEstimator:
         self._last_update_t = None
         self._clicks = []
         self._loa = [(-math.inf, None)]
+        self._last_key = None
+        self._last_sent = False
         self._held = False
         self.last_update = None
         self._steps = deque()
-        self._restart = None
 
     @property
     def running(self):
@@ -232,7 +246,7 @@ class IntentEstimator:
         self._last_update_t = None
         self.last_update = None
         self._steps.clear()
-        self._restart = None
+        self._held = False
 
     def reject(self, reason):
         """Count one unusable input (and report it to ``on_reject``)."""
@@ -246,23 +260,67 @@ class IntentEstimator:
         self.started = t
         self._next_due = t
 
-    def loa(self, level, t):
-        """The level of autonomy became ``level`` at time ``t`` (its arrival, on the poses'
-        clock); updates stamped after the later of ``t`` and the last pose's stamp see it."""
-        if not math.isfinite(t):
+    def loa(self, level, t, sent=None):
+        """The level of autonomy became ``level``: sent at ``sent`` (ns, the clock of the
+        poses' ``sent``), it applies to the poses sent after it; without it (or with poses
+        that have none), to the poses taken from now on stamped after ``t`` (its arrival,
+        on the poses' clock). The middleware gives send times to every message or to
+        none."""
+        if not math.isfinite(t) or (sent is not None and not math.isfinite(sent)):
             self.reject('loa_non_finite')
             return
-        if self._last_t is not None:
-            t = max(t, self._last_t)
-        if self._loa[-1][0] > t:
-            t = self._loa[-1][0]
-        self._loa.append((t, int(level)))
+        if sent is not None and (self._last_sent or self._last_key is None):
+            key = sent
+        elif self._last_key is None:
+            key = t
+        elif self._last_sent:
+            key = self._last_key
+        else:
+            key = max(t, self._last_key)
+        late = self._last_key is not None and key < self._last_key
+        k = len(self._loa)
+        while k > 1 and self._loa[k - 1][0] > key:
+            k -= 1
+        if k == 1 and late and key < self._loa[0][0]:
+            # Older than every change kept: its place in the kept updates is known, but
+            # not what came before them.
+            self.adjusted['loa_late'] += 1
+            key = self._loa[0][0]
+        self._loa.insert(k, (key, int(level)))
+        if late:
+            self._relevel(key)
 
-    def _loa_at(self, t):
-        """The LOA in effect for an update stamped ``t``; drops entries no longer needed."""
-        while len(self._loa) > 1 and self._loa[1][0] < t:
+    def _loa_at(self, key):
+        """The LOA in effect for a pose of order ``key`` (send time, else stamp)."""
+        k = len(self._loa) - 1
+        while k > 0 and self._loa[k][0] >= key:
+            k -= 1
+        return self._loa[k][1]
+
+    def _prune_loa(self):
+        """Drop the changes no kept update, nor any later one, can read."""
+        oldest = self._steps[0].key if self._steps else self._last_key
+        while len(self._loa) > 1 and self._loa[1][0] < oldest:
             self._loa.pop(0)
-        return self._loa[0][1]
+
+    def _relevel(self, key):
+        """Re-run the kept updates from the first an LOA change at ``key`` (which arrived
+        after them) alters."""
+        steps = list(self._steps)
+        start = None
+        for k, step in enumerate(steps):
+            held = self._loa_at(step.key) == LOA.AUTONOMY
+            if step.key > key and held != step.args['held'] and start is None:
+                start = k
+            step.args['held'] = held
+            if k > 0:
+                step.after_held = steps[k - 1].args['held']
+        if steps:
+            self._held = steps[-1].args['held']
+        if start is None:
+            return
+        self.adjusted['loa_replayed'] += 1
+        self._rerun(start)
 
     def click(self, x, y, stamp, frame_ok=True):
         """A click at (x, y) stamped ``stamp`` (0: now); returns (goal index, None) or
@@ -314,16 +372,21 @@ class IntentEstimator:
                       if step.t > click[0] + self.click_latency), None)
         if start is None:
             return False
+        self._steps[start].clicks = sorted(self._steps[start].clicks + [click])
+        self._rerun(start)
+        return True
+
+    def _rerun(self, start):
+        """Re-run the kept updates from the ``start``-th on, as they are now recorded."""
         steps = list(self._steps)[start:]
         self.filter = steps[0].before
-        steps[0].clicks = sorted(steps[0].clicks + [click])
         for step in steps:
             step.before = copy.copy(self.filter)
             belief = self._step(step)
         last = self.last_update
         self.last_update = Update(last.t, last.x, last.y, last.yaw, belief,
-                                  self.filter.estimate, last.path_lengths, last.held)
-        return True
+                                  self.filter.estimate, last.path_lengths,
+                                  steps[-1].args['held'])
 
     def _step(self, step):
         """Apply one kept update to the filter; returns the belief."""
@@ -333,15 +396,18 @@ class IntentEstimator:
             self.filter.click(x, y, t_click)
         return self.filter.update(**step.args)
 
-    def pose(self, x, y, yaw, t):
-        """A pose stamped ``t``; returns an :class:`Update` when one falls due, else None."""
-        if not all(map(math.isfinite, (x, y, yaw, t))):
+    def pose(self, x, y, yaw, t, sent=None):
+        """A pose stamped ``t`` (sent at ``sent``, ns, if known: see :meth:`loa`); returns
+        an :class:`Update` when one falls due, else None."""
+        if not all(map(math.isfinite, (x, y, yaw, t))) or \
+                (sent is not None and not math.isfinite(sent)):
             self.reject('pose_non_finite')
             return None
         if self._last_t is not None and t < self._last_t:
             if t < self._last_t - TIME_JUMP:
                 self.reject('time_jump_back')
                 self._last_t = t
+                self._last_key = None
                 self._loa = self._loa[-1:]
                 self._loa[0] = (-math.inf, self._loa[0][1])
                 if self.filter is not None:
@@ -350,6 +416,12 @@ class IntentEstimator:
                 self.reject('pose_out_of_order')
                 return None
         self._last_t = t
+        key = t if sent is None else sent
+        if self._last_key is not None and key < self._last_key:
+            # Sent before the last one but stamped after it (another publisher, or a
+            # clock stepped): its LOA is read in arrival order.
+            key = self._last_key
+        self._last_key, self._last_sent = key, sent is not None
         if self.goals is None:
             self.reject('no_goals')
             return None
@@ -358,13 +430,9 @@ class IntentEstimator:
             return None
         if self.filter is None:
             self._start(t)
-        held = self._loa_at(t) == LOA.AUTONOMY
-        if self._held and not held:
-            # Applied at the next update, which is the first to read it.
-            self._restart = (self.paths.model.lookup(x, y), (x, y))
-        self._held = held
         if t < self._next_due - 1e-9:
             return None
+        held = self._loa_at(key) == LOA.AUTONOMY
         self._next_due += self.period
         if self._next_due <= t:
             self._next_due = t + self.period
@@ -386,14 +454,15 @@ class IntentEstimator:
             speed = math.hypot(dx, dy) / (t - previous.t)
             # Backing away from an obstacle is a manoeuvre, not a change of goal.
             reversing = dx * math.cos(yaw) + dy * math.sin(yaw) < 0
-        step = _Step(t, copy.copy(self.filter), self._restart, due,
+        step = _Step(t, key, copy.copy(self.filter), self._held, due,
                      dict(phi=phi, path_length=lengths, t=t, held=held, speed=speed,
                           reversing=reversing, pose=(x, y, yaw)))
         belief = self._step(step)
+        self._held = held
         self._steps.append(step)
         while self._steps[0].t < t - CLICK_MAX_SKEW:
             self._steps.popleft()
-        self._restart = None
+        self._prune_loa()
         self._last_update_t = t
         self.last_update = Update(t, x, y, yaw, belief, self.filter.estimate, lengths, held)
         return self.last_update

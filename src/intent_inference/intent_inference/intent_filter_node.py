@@ -127,7 +127,14 @@ _ADJUSTED = {
     'click_replayed': 'arrived after its update, the updates since re-run with it',
     'click_late': 'arrived after its update, counted from the next one',
     'click_queue_full': 'too many clicks waiting, the oldest dropped',
+    'loa_replayed': 'arrived after poses sent after it, the updates since re-run with it',
+    'loa_late': 'sent before every update kept, applied from the oldest kept',
 }
+
+
+def _sent(info):
+    """The DDS source timestamp (ns) of a message, None where the middleware gives none."""
+    return info.get('source_timestamp') or None
 
 
 def _colour(p):
@@ -165,6 +172,9 @@ class IntentFilterNode(Node):
         for name, kind, topic in out:
             setattr(self, 'pub_' + name, self.create_publisher(kind, topic, topic_qos(topic)))
         self.create_subscription(OccupancyGrid, 'map', self._on_map, topic_qos('map'))
+        # Before the poses: the executor takes ready subscriptions in the order they were
+        # made, and an LOA change taken after a pose sent later re-runs updates.
+        self.create_subscription(Int8, 'mi/loa', self._on_loa, topic_qos('mi/loa'))
         # Best effort like any sensor stream, but a queue deep enough that a busy moment
         # (a loaded machine, a fast simulation) delays poses instead of dropping them:
         # updates go by the poses' stamps, and a replay must see the same poses.
@@ -172,8 +182,7 @@ class IntentFilterNode(Node):
                                  topic_qos('pose', depth=POSE_QUEUE))
         inputs = ((PointStamped, 'clicked_point', self._on_click),
                   (PoseStamped, 'goal_pose', self._on_goal_pose),
-                  (PoseArray, 'intent/set_goals', self._on_set_goals),
-                  (Int8, 'mi/loa', self._on_loa))
+                  (PoseArray, 'intent/set_goals', self._on_set_goals))
         for kind, topic, callback in inputs:
             self.create_subscription(kind, topic, callback, topic_qos(topic))
         self.add_on_set_parameters_callback(self._on_set_parameters)
@@ -237,22 +246,31 @@ class IntentFilterNode(Node):
         if self.params['path_model'] == 'geodesic':
             self._build()
 
-    def _on_pose(self, msg):
+    def _on_pose(self, msg, info):
         self._take_built()
         if not self._frame_ok(msg.header.frame_id, 'pose'):
             return
         pos = msg.pose.position
         update = self.estimator.pose(pos.x, pos.y, quaternion_to_yaw(msg.pose.orientation),
-                                     from_stamp(msg.header.stamp))
+                                     from_stamp(msg.header.stamp), _sent(info))
         if update is not None:
             self._publish(update)
 
-    def _on_loa(self, msg):
+    def _on_loa(self, msg, info):
         if msg.data not in tuple(LOA):
             self._reject('loa_invalid', f'ignored /mi/loa {msg.data}: not an LOA')
             return
         now = self.get_clock().now().nanoseconds * 1e-9
-        self.estimator.loa(msg.data, now)
+        before = dict(self.estimator.adjusted)
+        # /mi/loa has no header: the time it was sent orders it among the poses, as the
+        # recorder's bag does offline.
+        self.estimator.loa(msg.data, now, _sent(info))
+        for kind, count in self.estimator.adjusted.items():
+            if count != before.get(kind, 0):
+                # A re-run is routine under load; only a change too old to place is not.
+                log = self.get_logger().info if kind == 'loa_replayed' else \
+                    self.get_logger().warning
+                log(f'/mi/loa {msg.data}: {_ADJUSTED[kind]} ({kind}, {count} so far)')
         held = msg.data == LOA.AUTONOMY
         if held != self._held:
             self._held = held

@@ -301,6 +301,61 @@ def test_a_late_click_gives_the_belief_it_would_have_given_in_time():
     assert in_time[after[0]][1] > 0.5 > none[after[0]][1]
 
 
+def _loa_session(poses, changes, sent=True):
+    """Feed ``poses`` (x, y, yaw, t), pose k sent at SENT0 + k * 8 ms; LOA change i of
+    ``changes`` (level, sent after pose j, arrives after pose m) is delivered after pose m.
+    Returns ({t: belief}, the estimator)."""
+    grid = occupancy(12.0, 10.0)
+    goals = GoalSet(('A', 'B'), np.array([(10.0, 2.0), (10.0, 8.0)]))
+    est, _ = running(goals, grid)
+    est.loa(1, 0.0, SENT0 - 1 if sent else None)
+    beliefs = {}
+    for k, (x, y, yaw, t) in enumerate(poses):
+        update = est.pose(x, y, yaw, t, SENT0 + 8_000_000 * k if sent else None)
+        if update is not None:
+            beliefs[t] = update
+        for level, after, arrives in changes:
+            if arrives == k:
+                est.loa(level, t, SENT0 + 8_000_000 * after + 4_000_000 if sent else None)
+    return beliefs, est
+
+
+SENT0 = 1_797_000_000_000_000_000      # ns, a wall clock's DDS source timestamp
+
+
+def test_an_loa_change_gives_the_same_belief_whether_it_arrives_before_or_after_its_poses():
+    # Autonomy drives from after pose 40 (t 2.0 s) to after pose 70, toward B while the
+    # operator had driven toward A.
+    poses = [(1.0 + 0.02 * k, 5.0 - 0.01 * k, -0.3, round(0.05 * k, 2)) for k in range(40)]
+    poses += [(1.8 + 0.02 * k, 4.6 + 0.04 * k, 1.1, round(2.0 + 0.05 * k, 2))
+              for k in range(30)]
+    poses += [(2.4 + 0.03 * k, 5.8 - 0.01 * k, -0.3, round(3.5 + 0.05 * k, 2))
+              for k in range(40)]
+    in_order, est = _loa_session(poses, [(2, 40, 40), (1, 70, 70)])
+    assert est.adjusted == {}
+    held = [t for t, u in in_order.items() if u.held]
+    assert held[0] == 2.25 and held[-1] == 3.5
+    # Updates are at every fifth pose: a change that arrives after one sent after it
+    # re-runs the updates since.
+    for name, changes, replayed in (('late', [(2, 40, 46), (1, 70, 75)], 2),
+                                    ('early', [(2, 40, 38), (1, 70, 66)], 0),
+                                    ('late between updates', [(2, 40, 40), (1, 70, 72)], 0)):
+        other, est = _loa_session(poses, changes)
+        arrived = poses[max(c[2] for c in changes)][3]
+        # From the last change's arrival on, every belief is the in-order one to the bit
+        # (a late change re-ran the updates it should have held or released).
+        after = [t for t in in_order if t > arrived]
+        assert all(np.array_equal(in_order[t].belief, other[t].belief) for t in after), name
+        assert est.adjusted.get('loa_replayed', 0) == replayed, name
+    # Without send times the order of arrival decides, and a late change gives another
+    # belief: the comparison above can fail.
+    unsent, _ = _loa_session(poses, [(2, 40, 46), (1, 70, 75)], sent=False)
+    last = max(in_order)
+    assert not np.array_equal(unsent[last].belief, in_order[last].belief)
+    # The held stretch does not count autonomy's motion toward B.
+    assert in_order[3.5].belief[1] < 0.5
+
+
 def test_late_and_future_clicks_are_counted_not_queued_forever():
     grid = occupancy(12.0, 10.0)
     goals = GoalSet(('A', 'B'), np.array([(10.0, 2.0), (10.0, 8.0)]))

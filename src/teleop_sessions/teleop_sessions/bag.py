@@ -63,8 +63,9 @@ class _Split:
         self.start = None
         self.end = None
 
-    def write(self, topic, data, log_time):
-        self.writer.add_message(self.channels[topic], log_time, data, log_time, self.count)
+    def write(self, topic, data, log_time, publish_time=None):
+        self.writer.add_message(self.channels[topic], log_time, data,
+                                log_time if publish_time is None else publish_time, self.count)
         # Chunks are buffered in memory until complete; a completed one goes to the OS now
         # (a no-op otherwise), so that a killed recorder leaves whole chunks behind.
         self.handle.flush()
@@ -221,8 +222,9 @@ class BagWriter:
                                   'count': split.count})
         write_metadata(self.directory, self._described, self.closed_files, self.counts)
 
-    def write(self, topic, data, log_time):
-        """Append one serialized message (bytes) of ``topic`` at ``log_time`` (ns)."""
+    def write(self, topic, data, log_time, publish_time=None):
+        """Append one serialized message (bytes) of ``topic`` at ``log_time`` (ns), sent at
+        ``publish_time`` (ns; None: unknown, recorded as ``log_time``)."""
         if topic not in self.topics:
             raise KeyError(f'topic {topic!r} is not recorded in this bag')
         if self._split is None:
@@ -233,7 +235,7 @@ class BagWriter:
             self.clock_jumps += log_time < self._split_started
             self._close_split()
             self._open_split(log_time)
-        self._split.write(topic, data, log_time)
+        self._split.write(topic, data, log_time, publish_time)
         self.counts[topic] += 1
 
     def flush(self):

@@ -153,7 +153,7 @@ def replay_intent(session, variant, rate=None, cache=None, span=None):
     times, beliefs, estimates = [], [], []
     for kind, t, payload in in_time_order(session.events, est.click_latency):
         if kind == 'pose':
-            (stamp, x, y, yaw), frame = payload
+            (stamp, x, y, yaw), frame, sent = payload
             while pending and stamp >= pending[0][0]:
                 start, names, xy = pending.pop(0)
                 current = GoalSet(tuple(names), xy)
@@ -164,7 +164,7 @@ def replay_intent(session, variant, rate=None, cache=None, span=None):
                 continue
             if noise is not None:
                 x, y, yaw = noise(x, y, yaw)
-            update = est.pose(x, y, yaw, stamp)
+            update = est.pose(x, y, yaw, stamp, sent)
             if update is not None and span[0] <= update.t < span[1]:
                 times.append(update.t)
                 beliefs.append(update.belief)
@@ -173,7 +173,7 @@ def replay_intent(session, variant, rate=None, cache=None, span=None):
             x, y, stamp, frame = payload
             est.click(x, y, stamp, frame == 'map')
         elif kind == 'loa':
-            est.loa(payload, t)
+            est.loa(payload[0], t, payload[1])
     beliefs = np.asarray(beliefs).reshape(len(times), -1)
     return IntentRun(span[2], np.asarray(times), beliefs, np.asarray(estimates, dtype=int))
 
@@ -225,13 +225,22 @@ def in_time_order(events, click_latency):
     order, which can put a click after that pose, or, while the recorder's poses lag,
     before poses stamped earlier than the click). Clicks whose stamps the filter clamps
     (0, another clock: more than ``CLICK_MAX_SKEW`` from both the recorder's clock and
-    the pose before them) stay where they arrived."""
-    clicks = [k for k, e in enumerate(events) if e[0] == 'click']
-    if not clicks:
-        return list(events)
+    the pose before them) stay where they arrived. An LOA change with a send time moves
+    just before the first pose sent after it (the live filter re-runs its updates to the
+    same effect when it gets the change after such a pose)."""
     where = np.array([k for k, e in enumerate(events) if e[0] == 'pose'], dtype=int)
-    stamps = np.array([events[k][2][0][0] for k in where])
     moved = {}
+    sent = [events[k][2][2] for k in where]
+    if where.size and None not in sent:
+        sent = np.array(sent, dtype=np.int64)
+        for k, (kind, _, payload) in enumerate(events):
+            if kind == 'loa' and payload[1] is not None:
+                first = int(np.searchsorted(sent, payload[1], side='right'))
+                moved[k] = where[first] - 0.5 if first < len(where) else len(events)
+    clicks = [k for k, e in enumerate(events) if e[0] == 'click']
+    if not clicks and not moved:
+        return list(events)
+    stamps = np.array([events[k][2][0][0] for k in where])
     for k in clicks:
         received, stamp = events[k][1], events[k][2][2]
         before = int(np.searchsorted(where, k)) - 1

@@ -132,8 +132,9 @@ class Session:
 
 
 def _messages(path, listed):
-    """(topic, type, log time ns, raw) of the needed topics, split file by split file, in
-    the order the recorder wrote them (arrival order: no re-sorting needed, or wanted)."""
+    """(topic, type, log time ns, publish time ns, raw) of the needed topics, split file by
+    split file, in the order the recorder wrote them (arrival order: no re-sorting needed,
+    or wanted)."""
     for name in listed:
         with open(os.path.join(path, name), 'rb') as handle:
             summary = make_reader(handle).get_summary()
@@ -156,7 +157,8 @@ def _messages_generic(handle):
     """The same through mcap's message iterator, for a file without a summary section."""
     for schema, channel, message in make_reader(handle).iter_messages(
             topics=list(NEEDED), log_time_order=False):
-        yield channel.topic, schema.name, message.log_time, message.data
+        yield channel.topic, schema.name, message.log_time, message.publish_time, \
+            message.data
 
 
 _MESSAGE = 0x05
@@ -175,8 +177,8 @@ def _chunk_messages(data, wanted):
         if opcode == _MESSAGE:
             channel = struct.unpack_from('<H', data, body)[0]
             if channel in wanted:
-                log_time = struct.unpack_from('<Q', data, body + 6)[0]
-                yield (*wanted[channel], log_time, data[body + 22:body + length])
+                log_time, publish_time = struct.unpack_from('<QQ', data, body + 6)
+                yield (*wanted[channel], log_time, publish_time, data[body + 22:body + length])
         pos = body + length
 
 
@@ -207,13 +209,16 @@ def load_session(path):
     mi = {'/mi/error': [], '/mi/error_ema': [], '/mi/decision': []}
     names_by_time = []
     times = []
-    for topic, msgtype, log_ns, raw in _messages(path, listed):
+    for topic, msgtype, log_ns, publish_ns, raw in _messages(path, listed):
         t = log_ns * 1e-9
         times.append(t)
+        # The recorder writes the DDS source timestamp as the publish time; earlier ones
+        # wrote the log time there (no send time known).
+        sent = publish_ns if publish_ns != log_ns else None
         if topic == '/pose':
             row, frame = pose_stamped(raw)
             poses.append(row)
-            s.events.append(('pose', t, (row, frame)))
+            s.events.append(('pose', t, (row, frame, sent)))
             s.mi_inputs.append(('pose', t, row[:3]))
             continue
         if topic == '/expert/cmd_vel':
@@ -252,7 +257,7 @@ def load_session(path):
             s.truth.append((t, int(msg.data)))
         elif topic == '/mi/loa':
             s.loa.append((t, int(msg.data)))
-            s.events.append(('loa', t, int(msg.data)))
+            s.events.append(('loa', t, (int(msg.data), sent)))
             s.mi_inputs.append(('loa', t, int(msg.data)))
         elif topic == '/mi/loa_request':
             s.loa_requests.append((t, int(msg.data)))

@@ -77,7 +77,8 @@ class SessionRecorderNode(Node):
                                  f"expected some of the 'topics' parameter")
         self._early = []
         self._subs = {topic: self.create_subscription(
-            message_class(type_name), topic, lambda data, t=topic: self._on_message(t, data),
+            message_class(type_name), topic,
+            lambda data, info, t=topic: self._on_message(t, data, info),
             qos_profile(kind, RECORD_DEPTH), raw=True)
             for topic, (type_name, kind) in topics.items()}
         self._ready_topics = p['ready_topics']
@@ -111,26 +112,30 @@ class SessionRecorderNode(Node):
             self._next_report += READY_REPORT
             self.get_logger().warning(f'still waiting for publishers on {missing}')
 
-    def _on_message(self, topic, data):
+    def _on_message(self, topic, data, info):
+        # The publish time is the DDS source timestamp, as rosbag2 records it: the order in
+        # which messages were sent, whatever order they arrived in (the intent filter
+        # orders /mi/loa among the poses by it).
+        sent = info.get('source_timestamp') or None
         now = self.get_clock().now().nanoseconds
         if now <= 0:
-            self._early.append((topic, data))
+            self._early.append((topic, data, sent))
             return
-        for early_topic, early_data in self._early:
-            self._write(early_topic, early_data, now)
+        for early_topic, early_data, early_sent in self._early:
+            self._write(early_topic, early_data, now, early_sent)
         self._early.clear()
         jumps = self.bag.clock_jumps
-        self._write(topic, data, now)
+        self._write(topic, data, now, sent)
         if self.bag.clock_jumps > jumps:
             self.get_logger().warning(f'the clock went back to {now * 1e-9:.2f} s: the bag '
                                       'goes on in a new split')
 
-    def _write(self, topic, data, now):
+    def _write(self, topic, data, now, sent):
         # A full disk or a folder taken away must not stop the recording of what still
         # can be written: the message is counted and the bag goes on (a failed metadata
         # write is redone at the next split).
         try:
-            self.bag.write(topic, data, now)
+            self.bag.write(topic, data, now, sent)
         except OSError as exc:
             self.dropped.drop('unwritten', f'could not write a {topic} message: {exc}')
 

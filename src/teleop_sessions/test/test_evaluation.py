@@ -74,8 +74,8 @@ def test_variant_parsing():
         Variant.parse(':delta=0.1')
 
 
-def pose(t):
-    return ('pose', t, ((t, 0.0, 0.0, 0.0), 'map'))
+def pose(t, sent=None):
+    return ('pose', t, ((t, 0.0, 0.0, 0.0), 'map', sent))
 
 
 def test_late_clicks_move_before_the_pose_that_must_see_them():
@@ -96,12 +96,12 @@ def test_late_clicks_move_before_the_pose_that_must_see_them():
     assert late_clicks(early, 0.2) == []
     # A recorder that stalled: the click reaches it with poses stamped before the click,
     # but at 1.5 s, after the update it must join (1.25 s) went by live.
-    stalled = [pose(0.95), ('pose', 1.5, ((1.0, 0.0, 0.0, 0.0), 'map')),
+    stalled = [pose(0.95), ('pose', 1.5, ((1.0, 0.0, 0.0, 0.0), 'map', None)),
                ('click', 1.5, (4.0, 3.0, 1.0, 'map')), pose(1.25)]
     assert late_clicks(stalled, 0.2) == [(1.0, 1.5)]
     # A recorder whose poses lag 1.3 s: the click, received at once, comes before poses
     # stamped earlier; it moves after them, to the pose that must see it.
-    lagging = [('pose', 2.4 + 0.05 * k, ((1.1 + 0.05 * k, 0.0, 0.0, 0.0), 'map'))
+    lagging = [('pose', 2.4 + 0.05 * k, ((1.1 + 0.05 * k, 0.0, 0.0, 0.0), 'map', None))
                for k in range(36)]
     ahead = ('click', 2.51, (4.0, 3.0, 2.5, 'map'))
     lagging.insert(3, ahead)
@@ -117,6 +117,20 @@ def test_late_clicks_move_before_the_pose_that_must_see_them():
     # see it, as the live filter re-runs its updates from there.
     slow = ('click', 1.31, (4.0, 3.0, 0.04, 'map'))
     assert in_time_order([pose(1.25), pose(1.3), slow, pose(1.35)], 0.2)[0] == slow
+
+
+def test_an_loa_change_moves_before_the_first_pose_sent_after_it():
+    # Poses sent 10 ms apart; LOA 2 sent between the second and the third pose but received
+    # after the fourth (the recorder's order), LOA 1 received before a pose sent earlier.
+    poses = [pose(1.0 + 0.05 * k, sent=1_000_000_000 + 10_000_000 * k) for k in range(6)]
+    late = ('loa', 1.16, (2, 1_015_000_000))
+    early = ('loa', 1.17, (1, 1_045_000_000))
+    events = poses[:4] + [late, early] + poses[4:]
+    assert in_time_order(events, 0.2) == poses[:2] + [late] + poses[2:5] + [early, poses[5]]
+    # Without send times (a bag from an earlier recorder) the recorder's order stands.
+    unsent = [pose(1.0 + 0.05 * k) for k in range(6)]
+    events = unsent[:4] + [('loa', 1.16, (2, None))] + unsent[4:]
+    assert in_time_order(events, 0.2) == events
 
 
 def test_variant_rate_and_click_restarts():
@@ -163,7 +177,8 @@ def test_a_goal_set_changed_at_run_time_is_evaluated_per_goal_set():
     s = Session('two-sets', {}, SimpleNamespace(goals=goals))
     t = np.arange(0.0, 20.0, 0.05)
     s.poses = np.column_stack([t, 0.2 * t, np.zeros_like(t), np.zeros_like(t)])
-    s.events = [('pose', stamp, ((stamp, x, y, yaw), 'map')) for stamp, x, y, yaw in s.poses]
+    s.events = [('pose', stamp, ((stamp, x, y, yaw), 'map', None))
+                for stamp, x, y, yaw in s.poses]
     s.goal_sets = [[0.0, ('A', 'B', 'C'), np.array([g[1:] for g in goals])],
                    [10.0, ('B', 'A'), np.array([goals[1][1:], goals[0][1:]])]]
     s.truth = [(0.0, 0)]                                  # heading for A all along
