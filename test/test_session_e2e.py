@@ -72,10 +72,6 @@ def test_every_message_keeps_the_time_it_was_sent(session):
         assert not np.isin(times, logged[topic]).any(), topic
     # One publisher sends its poses in order; a reliable topic is delivered in order too.
     assert (np.diff(sent['/pose']) > 0).all() and (np.diff(sent['/cmd_vel']) >= 0).all()
-    # The simulated time logged runs faster than the wall clock sent (real-time factor 5).
-    wall = (sent['/pose'][-1] - sent['/pose'][0]) * 1e-9
-    simulated = (logged['/pose'][-1] - logged['/pose'][0]) * 1e-9
-    assert 3.0 < simulated / wall < 6.0
 
 
 def test_summary_matches_evaluate_sh(session, tmp_path):

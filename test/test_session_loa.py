@@ -1,7 +1,7 @@
 """A session in which the MI and the operator take control from each other (S3's conflict
 for control, MI serving the assigned goal): the live filter held its belief while
-autonomy drove, and the offline re-run reproduces every belief, LOA changes included,
-from the send times the bag keeps."""
+autonomy drove, and the offline re-run, and a new filter on the replayed session,
+reproduce its beliefs, LOA changes included, from the send times the bag keeps."""
 import json
 import os
 import subprocess
@@ -27,13 +27,27 @@ def session(tmp_path_factory):
 
 
 def test_live_beliefs_are_reproduced_across_the_changes_of_control(session):
+    from teleop_sessions.evaluation import live_run, replay_intent, Variant
+    from teleop_sessions.session_data import load_session
     with open(os.path.join(session, 'evaluation.json'), encoding='utf-8') as handle:
         report = json.load(handle)
     # The MI took control and the operator took it back, more than once.
     assert report['mi']['robot_switches'] >= 1 and report['mi']['operator_switches'] >= 1
     match = report['live_vs_offline']
     assert match['matched_updates'] > 200
-    assert match['max_abs_difference'] < 1e-6
+    # A change that reached the live filter after a pose sent later re-ran its updates
+    # from there (loa_replayed): only the one or two beliefs it published before the
+    # change arrived can differ, and only at a change.
+    assert match['differing_updates'] <= 2
+    s = load_session(session)
+    reference = replay_intent(s, Variant('progress', profile='progress'))
+    live, matched = live_run(s, reference)
+    differing = live.times[np.abs(live.beliefs - reference.beliefs[matched]).max(axis=1) > 1e-6]
+    changes = np.array([t for t, _ in s.loa[1:]])
+    assert len(differing) == match['differing_updates']
+    assert all(np.any((changes - 0.5 <= t) & (t <= changes + 0.6)) for t in differing)
+    with open(os.path.join(session, 'logs', 'intent_filter.log'), encoding='utf-8') as log:
+        assert not len(differing) or '(loa_replayed, ' in log.read()
 
 
 def test_the_belief_is_held_while_autonomy_drives_and_the_changes_keep_their_place(session):
@@ -54,3 +68,40 @@ def test_the_belief_is_held_while_autonomy_drives_and_the_changes_keep_their_pla
                 else (kind, t, payload) for kind, t, payload in s.events]
     shifted = replay_intent(s, variant)
     assert np.abs(shifted.beliefs - run.beliefs).max() > 1e-3
+
+
+def test_a_replayed_session_run_through_a_new_filter_gives_the_live_beliefs(session):
+    """scripts/replay.sh republishes the inputs in the order they were sent; an
+    intent_filter started on them publishes, update for update, what the live one did."""
+    from geometry_msgs.msg import PoseArray
+    from std_msgs.msg import Float32MultiArray
+    from ros_harness import LATCHED, NodeProcess, Probe, RELIABLE
+    from teleop_sessions.session_data import load_session
+    live = np.array([b for _, b in load_session(session).live_beliefs])
+    replay = os.path.join(SCRIPTS, 'replay.sh')
+    intent = NodeProcess('intent_inference', 'intent_filter', {
+        'scenario': os.path.join(session, 'scenario.yaml'), 'use_sim_time': True})
+    probe = Probe('replay_probe')
+    try:
+        beliefs = probe.subscribe('/intent/belief', Float32MultiArray, RELIABLE)
+        probe.subscribe('/intent/goals', PoseArray, LATCHED)
+        probe.wait_for(lambda: 'waiting for /map' in intent.output(), 30, 'the filter')
+        # The map first, so that the distance fields are built before the first pose.
+        subprocess.run([replay, session, '--topics', '/map'], check=True, timeout=60,
+                       capture_output=True)
+        probe.wait_for(lambda: 'path lengths for 3 goals' in intent.output(), 60,
+                       'the distance fields', logs=(intent,))
+        run = subprocess.run([replay, session, '--rate', '2', '--topics', '/clock', '/pose',
+                              '/mi/loa', '/clicked_point', '/goal_pose'],
+                             capture_output=True, text=True, timeout=300)
+        assert run.returncode == 0, run.stderr[-2000:]
+        probe.wait_for(lambda: len(beliefs) >= len(live) - 2, 10, 'the last beliefs')
+        again = np.array([m.data for m in beliefs.messages])
+    finally:
+        probe.close()
+        assert intent.stop() == 0, intent.output()[-3000:]
+    n = min(len(live), len(again))
+    assert n >= len(live) - 2
+    # Either filter may have got an LOA change after a pose sent later (see above).
+    differing = np.flatnonzero(np.abs(again[:n] - live[:n]).max(axis=1) > 1e-6)
+    assert len(differing) <= 2, differing

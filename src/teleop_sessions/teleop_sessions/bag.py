@@ -21,6 +21,7 @@ message objects itself, while the recorder receives messages already serialised.
 from collections import Counter
 import contextlib
 import fcntl
+import heapq
 import os
 import re
 
@@ -117,6 +118,34 @@ def write_metadata(directory, topics, files, counts):
     with open(path + '.tmp', 'w', encoding='utf-8') as handle:
         yaml.safe_dump({'rosbag2_bagfile_information': info}, handle, sort_keys=False)
     os.replace(path + '.tmp', path)
+
+
+# ns of log time: the recorder receives a message at most this long after others sent
+# later (its queues lag on a loaded machine: 2 s of simulated time has been seen at a
+# real-time factor of 6).
+SEND_ORDER_WINDOW = 10_000_000_000
+
+
+def send_order(records, window=SEND_ORDER_WINDOW):
+    """``records`` (tuples whose third and fourth items are the log and publish times, ns;
+    in log-time order) in the order they were sent, as far as ``window`` ns of log time
+    reaches; unchanged from the first record with no send time on (publish time = log
+    time: an earlier recorder's)."""
+    records = iter(records)
+    heap = []
+    for k, record in enumerate(records):
+        log_ns, publish_ns = record[2], record[3]
+        if publish_ns == log_ns:
+            while heap:
+                yield heapq.heappop(heap)[2]
+            yield record
+            yield from records
+            return
+        while heap and heap[0][2][2] < log_ns - window:
+            yield heapq.heappop(heap)[2]
+        heapq.heappush(heap, (publish_ns, k, record))
+    while heap:
+        yield heapq.heappop(heap)[2]
 
 
 LOCK_FILE = '.recording'

@@ -651,6 +651,7 @@ def evaluate(session, variants=DEFAULT_VARIANTS, mi_controller=None, mi_variants
             'clicks_received_late': len(late),
             'offline_updates': int(len(reference.times)),
             'max_abs_difference': float(diff.max()) if diff.size else 0.0,
+            'differing_updates': int(np.count_nonzero(diff > 1e-6)),
             'max_abs_difference_once_clicks_arrived':
                 float(diff[~blind].max()) if (~blind).any() else 0.0,
             'equal_estimates': int(np.count_nonzero(live.estimates

@@ -1,9 +1,13 @@
 """Republish a recorded session over DDS with its clock (scripts/replay.sh).
 
-Messages go out in log-time order with each topic's contract QoS, paced at ``--rate``
-times the recorded speed; /clock is republished as recorded (or generated from the log
-times every 10 ms if the bag has none), so nodes with use_sim_time run on the session's
-time. A live node (an intent filter with other parameters, say) can then be re-run.
+Messages go out in the order they were sent (their publish time, the DDS source
+timestamp the recorder keeps; log-time order for a bag from an earlier recorder, which
+kept none) with each topic's contract QoS, paced at ``--rate`` times the recorded speed;
+/clock is republished as recorded (or generated from the log times every 10 ms if the bag
+has none), so nodes with use_sim_time run on the session's time. A live node can then be
+re-run: the intent filter with the session's parameters publishes the beliefs it
+published live (it orders an LOA change among the poses by when each was sent), or, with
+other parameters, what they would have given.
 """
 import argparse
 import os
@@ -12,6 +16,7 @@ import time
 
 from mcap.reader import make_reader
 import rclpy
+from rclpy.duration import Duration
 from rclpy.executors import ExternalShutdownException
 from rosgraph_msgs.msg import Clock
 from teleop_common.ros_convert import to_stamp
@@ -19,8 +24,10 @@ import yaml
 
 from teleop_common.contract import message_class, TOPICS
 from teleop_common.contract import qos_profile
+from teleop_sessions.bag import send_order
 
 CLOCK_STEP = 0.01     # s of log time between generated /clock messages
+ACK_TIMEOUT = 5.0     # s the reliable subscribers get to acknowledge the last messages
 
 
 def bag_info(path):
@@ -29,12 +36,14 @@ def bag_info(path):
 
 
 def bag_records(path, topics=None):
-    """(topic, type name, log time ns, raw) in log-time order over the bag's files."""
+    """(topic, type name, log time ns, publish time ns, raw) in log-time order over the
+    bag's files."""
     for name in bag_info(path)['relative_file_paths']:
         with open(os.path.join(path, name), 'rb') as handle:
             for schema, channel, message in make_reader(handle).iter_messages(
                     topics=topics, log_time_order=True):
-                yield channel.topic, schema.name, message.log_time, message.data
+                yield (channel.topic, schema.name, message.log_time, message.publish_time,
+                       message.data)
 
 
 def main(argv=None):
@@ -50,22 +59,27 @@ def main(argv=None):
         parser.error(f'{args.bag} is not a bag folder (no metadata.yaml)')
     rclpy.init()
     node = rclpy.create_node('session_replay')
-    publishers = {}
     clock_pub = None if args.no_clock else node.create_publisher(
         Clock, '/clock', qos_profile(TOPICS['/clock'][1]))
-    recorded = {t['topic_metadata']['name']: t['message_count']
+    recorded = {t['topic_metadata']['name']: (t['topic_metadata']['type'], t['message_count'])
                 for t in bag_info(args.bag)['topics_with_message_count']}
-    generate_clock = clock_pub is not None and not recorded.get('/clock')
-    records = bag_records(args.bag, args.topics)
+    generate_clock = clock_pub is not None and not recorded.get('/clock', (None, 0))[1]
+    # Made before the first message goes out, so that subscribers match them meanwhile.
+    publishers = {
+        topic: node.create_publisher(message_class(type_name), topic, qos_profile(
+            TOPICS[topic][1] if topic in TOPICS else TOPICS['/intent/belief'][1]))
+        for topic, (type_name, n) in recorded.items()
+        if n and topic != '/clock' and (args.topics is None or topic in args.topics)}
+    records = send_order(bag_records(args.bag, args.topics))
     count, last_clock = 0, None
     wall0 = log0 = None
     try:
-        # Give subscribers a moment to match before the first (latched) messages go out.
         time.sleep(1.0)
-        for topic, type_name, log_ns, raw in records:
+        for topic, _, log_ns, _, raw in records:
             t = log_ns * 1e-9
             if wall0 is None:
                 wall0, log0 = time.monotonic(), t
+            # A message sent before others it was logged after goes out at once.
             delay = (t - log0) / args.rate - (time.monotonic() - wall0)
             if delay > 0:
                 time.sleep(delay)
@@ -77,13 +91,14 @@ def main(argv=None):
             if generate_clock and (last_clock is None or t - last_clock >= CLOCK_STEP):
                 clock_pub.publish(Clock(clock=to_stamp(t)))
                 last_clock = t
-            if topic not in publishers:
-                kind = TOPICS[topic][1] if topic in TOPICS else TOPICS['/intent/belief'][1]
-                publishers[topic] = node.create_publisher(message_class(type_name), topic,
-                                                          qos_profile(kind))
             publishers[topic].publish(raw)
             count += 1
-        node.get_logger().info(f'replayed {count} messages of {args.bag} at {args.rate}x')
+        # The last messages (a latched map, say) reach their subscribers before the
+        # publishers go.
+        unacked = [topic for topic, pub in publishers.items()
+                   if not pub.wait_for_all_acked(Duration(seconds=ACK_TIMEOUT))]
+        node.get_logger().info(f'replayed {count} messages of {args.bag} at {args.rate}x'
+                               + (f'; not acknowledged on {unacked}' if unacked else ''))
     except (KeyboardInterrupt, ExternalShutdownException):
         node.get_logger().info(f'stopped after {count} messages')
     finally:

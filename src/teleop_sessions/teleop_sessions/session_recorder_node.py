@@ -156,8 +156,8 @@ class SessionRecorderNode(Node):
 
     def close_bag(self):
         if self._early:
-            for topic, data in self._early:
-                self._write(topic, data, 0)
+            for topic, data, sent in self._early:
+                self._write(topic, data, 0, sent)
             self._early.clear()
         try:
             self.bag.close()

@@ -151,3 +151,16 @@ def test_the_evaluator_skips_a_session_still_being_recorded(tmp_path, capsys):
     assert 'skipped' in err and 'live is still being recorded' in err
     assert recording(os.path.join(str(tmp_path), 'live'))     # the recorder carries on
     bag.close()
+
+
+def test_records_are_put_back_in_the_order_they_were_sent():
+    from teleop_sessions.bag import send_order
+    # Logged in arrival order; the LOA change was sent between the first two poses.
+    logged = [('/pose', 't', 100, 1_000, 'p1'), ('/pose', 't', 150, 1_010, 'p2'),
+              ('/mi/loa', 't', 160, 1_005, 'loa'), ('/pose', 't', 200, 1_020, 'p3')]
+    assert [r[4] for r in send_order(logged)] == ['p1', 'loa', 'p2', 'p3']
+    # A window of log time shorter than the lag leaves the late record where it was.
+    assert [r[4] for r in send_order(logged, window=5)] == ['p1', 'p2', 'loa', 'p3']
+    # A bag without send times (publish = log time) stays in log-time order.
+    unsent = [(topic, kind, log, log, name) for topic, kind, log, _, name in logged]
+    assert list(send_order(unsent)) == unsent
