@@ -107,8 +107,10 @@ def node_callback_times(goals, paths, positions, markers):
             msg.header.stamp = to_stamp(0.02 * k)
             msg.pose.position.x, msg.pose.position.y = float(x), float(y)
             msg.pose.orientation = yaw_to_quaternion(float(yaw))
+            # The message info rclpy passes with each message: its DDS send time.
+            info = {'source_timestamp': time.time_ns()}
             start = time.perf_counter()
-            node._on_pose(msg)
+            node._on_pose(msg, info)
             times.append(time.perf_counter() - start)
         return times
     finally:
