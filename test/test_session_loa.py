@@ -73,35 +73,40 @@ def test_the_belief_is_held_while_autonomy_drives_and_the_changes_keep_their_pla
 def test_a_replayed_session_run_through_a_new_filter_gives_the_live_beliefs(session):
     """scripts/replay.sh republishes the inputs in the order they were sent; an
     intent_filter started on them publishes, update for update, what the live one did."""
-    from geometry_msgs.msg import PoseArray
+    from mcap.reader import make_reader
+    from nav_msgs.msg import OccupancyGrid
+    from rclpy.serialization import deserialize_message
     from std_msgs.msg import Float32MultiArray
     from ros_harness import LATCHED, NodeProcess, Probe, RELIABLE
     from teleop_sessions.session_data import load_session
     live = np.array([b for _, b in load_session(session).live_beliefs])
-    replay = os.path.join(SCRIPTS, 'replay.sh')
+    with open(os.path.join(session, 'loa_0.mcap'), 'rb') as handle:
+        raw = next(m.data for _, _, m in make_reader(handle).iter_messages(topics=['/map']))
     intent = NodeProcess('intent_inference', 'intent_filter', {
         'scenario': os.path.join(session, 'scenario.yaml'), 'use_sim_time': True})
     probe = Probe('replay_probe')
     try:
         beliefs = probe.subscribe('/intent/belief', Float32MultiArray, RELIABLE)
-        probe.subscribe('/intent/goals', PoseArray, LATCHED)
-        probe.wait_for(lambda: 'waiting for /map' in intent.output(), 30, 'the filter')
-        # The map first, so that the distance fields are built before the first pose.
-        subprocess.run([replay, session, '--topics', '/map'], check=True, timeout=60,
-                       capture_output=True)
+        # The map first, latched, so that the distance fields are built before the first
+        # pose, as they were live.
+        probe.publisher('/map', OccupancyGrid, LATCHED).publish(
+            deserialize_message(raw, OccupancyGrid))
         probe.wait_for(lambda: 'path lengths for 3 goals' in intent.output(), 60,
                        'the distance fields', logs=(intent,))
-        run = subprocess.run([replay, session, '--rate', '2', '--topics', '/clock', '/pose',
-                              '/mi/loa', '/clicked_point', '/goal_pose'],
+        # --delay: until the filter's subscriptions have matched (poses sent before are
+        # lost to it).
+        run = subprocess.run([os.path.join(SCRIPTS, 'replay.sh'), session, '--rate', '6',
+                              '--delay', '30', '--topics', '/clock', '/pose', '/mi/loa',
+                              '/clicked_point', '/goal_pose'],
                              capture_output=True, text=True, timeout=300)
         assert run.returncode == 0, run.stderr[-2000:]
-        probe.wait_for(lambda: len(beliefs) >= len(live) - 2, 10, 'the last beliefs')
+        probe.wait_for(lambda: len(beliefs) >= len(live) - 2, 10, 'the last beliefs',
+                       logs=(intent,))
         again = np.array([m.data for m in beliefs.messages])
     finally:
         probe.close()
         assert intent.stop() == 0, intent.output()[-3000:]
     n = min(len(live), len(again))
-    assert n >= len(live) - 2
     # Either filter may have got an LOA change after a pose sent later (see above).
     differing = np.flatnonzero(np.abs(again[:n] - live[:n]).max(axis=1) > 1e-6)
     assert len(differing) <= 2, differing

@@ -52,9 +52,14 @@ def main(argv=None):
     parser.add_argument('--rate', type=float, default=1.0, help='speed factor (default 1)')
     parser.add_argument('--topics', nargs='*', help='only these topics (default: all)')
     parser.add_argument('--no-clock', action='store_true', help='do not publish /clock')
+    parser.add_argument('--delay', type=float, default=1.0,
+                        help='seconds to wait for subscribers before the first message; '
+                        'the wait ends once every replayed topic has one (default 1)')
     args = parser.parse_args(argv)
     if not args.rate > 0:
         parser.error('--rate must be positive')
+    if not args.delay >= 0:
+        parser.error('--delay must be >= 0')
     if not os.path.exists(os.path.join(args.bag, 'metadata.yaml')):
         parser.error(f'{args.bag} is not a bag folder (no metadata.yaml)')
     rclpy.init()
@@ -74,7 +79,12 @@ def main(argv=None):
     count, last_clock = 0, None
     wall0 = log0 = None
     try:
-        time.sleep(1.0)
+        # Messages sent before a subscriber matches are lost to it (the poses, say).
+        deadline = time.monotonic() + args.delay
+        waiting = [*publishers.values(), *([clock_pub] if clock_pub else [])]
+        while time.monotonic() < deadline and \
+                any(pub.get_subscription_count() == 0 for pub in waiting):
+            time.sleep(0.05)
         for topic, _, log_ns, _, raw in records:
             t = log_ns * 1e-9
             if wall0 is None:
