@@ -37,6 +37,8 @@ def test_a_keyboard_session_is_told_its_task_and_scored(tmp_path):
         assert read_until(master, 'TASK: Leg 1/3: drive to A (click A first)', 120, screen), \
             screen[0][-3000:]
         assert '(goal keys: 1 A  2 B  3 C)' in screen[0]
+        assert read_until(master, 'ready: the robot is listening', 60, screen), \
+            screen[0][-3000:]
         for _ in range(10):
             os.write(master, b'w')
             time.sleep(0.2)

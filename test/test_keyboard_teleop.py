@@ -47,6 +47,7 @@ def test_keys_drive_click_request_and_quit():
         assert proc.wait(timeout=10) == 0
         screen = os.read(master, 65536).decode(errors='replace')
         assert 'no goal 9' in screen and 'clicked goal 2 B' in screen
+        assert screen.count('ready: the robot is listening') == 1
         assert screen.count('TASK: Leg 1/2: drive to B   (goal keys: 1 A  2 B  3 C)') == 1
     finally:
         if proc.poll() is None:

@@ -71,11 +71,20 @@ class KeyboardTeleopNode(Node):
                                  topic_qos('operator/task'))
         self.create_timer(1.0 / p['rate'], self._on_tick,
                           clock=Clock(clock_type=ClockType.STEADY_TIME))
+        self._ready_timer = self.create_timer(0.1, self._check_ready,
+                                              clock=Clock(clock_type=ClockType.STEADY_TIME))
         self._say(HELP)
 
     def _say(self, text):
         sys.stdout.write(text.replace('\n', '\r\n') + '\r\n')
         sys.stdout.flush()
+
+    def _check_ready(self):
+        # Keys pressed before the mixer listens, or while simulated time has not started,
+        # move nothing: the person is told when driving works.
+        if self.pub_cmd.get_subscription_count() > 0 and self.get_clock().now().nanoseconds > 0:
+            self._ready_timer.cancel()
+            self._say('ready: the robot is listening, drive')
 
     def _on_task(self, msg):
         keys = '  '.join(f'{k + 1} {name}' for k, name in enumerate(self.goal_names[:9]))
