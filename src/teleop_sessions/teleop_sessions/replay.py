@@ -69,23 +69,28 @@ def main(argv=None):
     recorded = {t['topic_metadata']['name']: (t['topic_metadata']['type'], t['message_count'])
                 for t in bag_info(args.bag)['topics_with_message_count']}
     generate_clock = clock_pub is not None and not recorded.get('/clock', (None, 0))[1]
+
+    def publisher(topic, type_name):
+        kind = TOPICS[topic][1] if topic in TOPICS else TOPICS['/intent/belief'][1]
+        return node.create_publisher(message_class(type_name), topic, qos_profile(kind))
+
     # Made before the first message goes out, so that subscribers match them meanwhile.
-    publishers = {
-        topic: node.create_publisher(message_class(type_name), topic, qos_profile(
-            TOPICS[topic][1] if topic in TOPICS else TOPICS['/intent/belief'][1]))
-        for topic, (type_name, n) in recorded.items()
-        if n and topic != '/clock' and (args.topics is None or topic in args.topics)}
+    publishers = {topic: publisher(topic, type_name)
+                  for topic, (type_name, n) in recorded.items()
+                  if n and topic != '/clock' and (args.topics is None or topic in args.topics)}
+    clock_used = clock_pub is not None and (generate_clock or args.topics is None
+                                            or '/clock' in args.topics)
     records = send_order(bag_records(args.bag, args.topics))
     count, last_clock = 0, None
     wall0 = log0 = None
     try:
         # Messages sent before a subscriber matches are lost to it (the poses, say).
         deadline = time.monotonic() + args.delay
-        waiting = [*publishers.values(), *([clock_pub] if clock_pub else [])]
+        waiting = [*publishers.values(), *([clock_pub] if clock_used else [])]
         while time.monotonic() < deadline and \
                 any(pub.get_subscription_count() == 0 for pub in waiting):
             time.sleep(0.05)
-        for topic, _, log_ns, _, raw in records:
+        for topic, type_name, log_ns, _, raw in records:
             t = log_ns * 1e-9
             if wall0 is None:
                 wall0, log0 = time.monotonic(), t
@@ -101,6 +106,9 @@ def main(argv=None):
             if generate_clock and (last_clock is None or t - last_clock >= CLOCK_STEP):
                 clock_pub.publish(Clock(clock=to_stamp(t)))
                 last_clock = t
+            if topic not in publishers:
+                # Listed with no messages in a metadata.yaml that is behind its files.
+                publishers[topic] = publisher(topic, type_name)
             publishers[topic].publish(raw)
             count += 1
         # The last messages (a latched map, say) reach their subscribers before the
