@@ -22,7 +22,7 @@ from teleop_common.node_runner import run_node
 from teleop_common.param_spec import Param
 from teleop_common.paths import resolve_config_path
 from teleop_common.ros_convert import from_stamp, msg_to_occupancy, quaternion_to_yaw, \
-    to_stamp, typed_array, yaw_to_quaternion
+    sent_time, to_stamp, typed_array, yaw_to_quaternion
 from teleop_common.ros_params import declare_parameters
 from std_msgs.msg import ColorRGBA, Float32MultiArray, Int32, Int8, MultiArrayDimension, \
     String
@@ -130,11 +130,6 @@ _ADJUSTED = {
     'loa_replayed': 'arrived after poses sent after it, the updates since re-run with it',
     'loa_late': 'sent before every update kept, applied from the oldest kept',
 }
-
-
-def _sent(info):
-    """The DDS source timestamp (ns) of a message, None where the middleware gives none."""
-    return info.get('source_timestamp') or None
 
 
 def _colour(p):
@@ -252,7 +247,7 @@ class IntentFilterNode(Node):
             return
         pos = msg.pose.position
         update = self.estimator.pose(pos.x, pos.y, quaternion_to_yaw(msg.pose.orientation),
-                                     from_stamp(msg.header.stamp), _sent(info))
+                                     from_stamp(msg.header.stamp), sent_time(info))
         if update is not None:
             self._publish(update)
 
@@ -264,7 +259,7 @@ class IntentFilterNode(Node):
         before = dict(self.estimator.adjusted)
         # /mi/loa has no header: the time it was sent orders it among the poses, as the
         # recorder's bag does offline.
-        self.estimator.loa(msg.data, now, _sent(info))
+        self.estimator.loa(msg.data, now, sent_time(info))
         for kind, count in self.estimator.adjusted.items():
             if count != before.get(kind, 0):
                 # A re-run is routine under load; only a change too old to place is not.

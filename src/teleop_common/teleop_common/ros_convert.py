@@ -89,3 +89,9 @@ def usable_pose(msg, frame_id, dropped):
 def now_seconds(node):
     """The node's clock (simulated time with use_sim_time) in seconds."""
     return node.get_clock().now().nanoseconds * 1e-9
+
+
+def sent_time(info):
+    """The DDS source timestamp (ns) in the message info rclpy passes to a two-argument
+    callback; None where the middleware gives none."""
+    return info.get('source_timestamp') or None

@@ -17,6 +17,7 @@ from teleop_common.contract import qos_profile
 from teleop_common.drops import Drops
 from teleop_common.node_runner import run_node
 from teleop_common.param_spec import Param, ParameterError
+from teleop_common.ros_convert import sent_time
 from teleop_common.ros_params import declare_parameters
 
 from .bag import BagInUse, BagWriter
@@ -116,7 +117,7 @@ class SessionRecorderNode(Node):
         # The publish time is the DDS source timestamp, as rosbag2 records it: the order in
         # which messages were sent, whatever order they arrived in (the intent filter
         # orders /mi/loa among the poses by it).
-        sent = info.get('source_timestamp') or None
+        sent = sent_time(info)
         now = self.get_clock().now().nanoseconds
         if now <= 0:
             self._early.append((topic, data, sent))
