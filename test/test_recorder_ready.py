@@ -86,3 +86,64 @@ def test_a_bag_folder_taken_away_is_counted_and_the_recorder_carries_on(tmp_path
         probe.close()
         code = recorder.stop()
     assert code == 0 and 'Traceback' not in recorder.output(), recorder.output()
+
+
+def test_fast_topics_are_recorded_whole_and_on_time(tmp_path):
+    # The simulator's topics at a real-time factor of 20 (3600 messages/s, /clock also
+    # setting the recorder's clock): rclpy's executor gives a callback one message per
+    # wait, and a recorder that took no more lost a quarter of /clock and logged it late.
+    # A slow reliable topic is the control.
+    from pathlib import Path
+    from geometry_msgs.msg import PoseStamped, Twist
+    from nav_msgs.msg import Odometry
+    from rosbags.highlevel import AnyReader
+    from rosgraph_msgs.msg import Clock
+    from ros_harness import Probe
+    from sensor_msgs.msg import LaserScan
+    from teleop_common.contract import topic_qos
+    every = {'/clock': (Clock, 1), '/odom': (Odometry, 2), '/pose': (PoseStamped, 5),
+             '/scan': (LaserScan, 10), '/cmd_vel': (Twist, 200)}
+    recorder = NodeProcess('teleop_sessions', 'session_recorder', {
+        'bag_dir': str(tmp_path), 'name': 'fast', 'use_sim_time': True,
+        'ready_topics': str(list(every))})
+    probe = Probe('fast_probe')
+    sent = dict.fromkeys(every, 0)
+    try:
+        publishers = {topic: probe.publisher(topic, kind, topic_qos(topic))
+                      for topic, (kind, _) in every.items()}
+        wait_output(recorder, READY, 30)
+        scan = LaserScan(ranges=[1.0] * 360)
+        start = time.monotonic()
+        for k in range(8000):
+            now = time.time()
+            for topic, (kind, period) in every.items():
+                if k % period:
+                    continue
+                message = scan if topic == '/scan' else kind()
+                stamp = message.clock if topic == '/clock' else getattr(message, 'header', None)
+                stamp = getattr(stamp, 'stamp', stamp)
+                if stamp is not None:
+                    stamp.sec, stamp.nanosec = int(now), int(now % 1 * 1e9)
+                publishers[topic].publish(message)
+                sent[topic] += 1
+            time.sleep(max(0.0, start + (k + 1) / 2000 - time.monotonic()))
+        time.sleep(2.0)
+    finally:
+        probe.close()
+        assert recorder.stop() == 0, recorder.output()
+    lags = {topic: [] for topic in every if topic != '/cmd_vel'}
+    counts = dict.fromkeys(every, 0)
+    with AnyReader([Path(tmp_path / 'fast')]) as reader:
+        for connection, log_time, raw in reader.messages():
+            counts[connection.topic] += 1
+            if connection.topic in lags:
+                message = reader.deserialize(raw, connection.msgtype)
+                stamp = message.clock if connection.topic == '/clock' else message.header.stamp
+                lags[connection.topic].append(log_time * 1e-9 - stamp.sec
+                                              - stamp.nanosec * 1e-9)
+    assert counts['/cmd_vel'] == sent['/cmd_vel']
+    for topic, lag in lags.items():
+        assert counts[topic] >= 0.99 * sent[topic], (topic, counts[topic], sent[topic])
+        lag.sort()
+        # Wall seconds: a full queue of 1000 /clock messages is 0.5 s behind.
+        assert lag[int(0.99 * len(lag))] < 0.2, (topic, lag[len(lag) // 2], lag[-1])

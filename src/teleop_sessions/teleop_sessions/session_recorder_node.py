@@ -114,6 +114,22 @@ class SessionRecorderNode(Node):
             self.get_logger().warning(f'still waiting for publishers on {missing}')
 
     def _on_message(self, topic, data, info):
+        self._record(topic, data, info)
+        # rclpy's executor hands a callback one message per subscription and wait, each
+        # wrapped in a task: at a real-time factor of 6 /clock (600 messages/s) and /odom
+        # (300/s) outgrew it, were logged seconds late and /clock lost its oldest messages
+        # (a queue that overflows drops them unseen). So what is queued already is taken
+        # here, through the subscription handle as rclpy's own wait_for_message takes it
+        # (rclpy has no public take()).
+        sub = self._subs[topic]
+        for _ in range(RECORD_DEPTH):
+            with sub.handle:
+                taken = sub.handle.take_message(sub.msg_type, True)
+            if taken is None:
+                break
+            self._record(topic, *taken)
+
+    def _record(self, topic, data, info):
         # The publish time is the DDS source timestamp, as rosbag2 records it: the order in
         # which messages were sent, whatever order they arrived in (the intent filter
         # orders /mi/loa among the poses by it).
