@@ -12,5 +12,6 @@ mi_controller:
     task_margin: 0.1
     goal_tolerance: 1.0
     input_timeout: 1.0
+    input_order: sent
     map_frame: map
     status_period: 10.0

@@ -213,33 +213,35 @@ class TaskClassifier:
 
 
 class _History:
-    """Values with the times they came (a stamp or an arrival time), read back as of a
-    time: what was known then, whatever arrived since."""
+    """Values with the time they came (a stamp or an arrival time) and the key they are
+    ordered by (that time, or when they were sent), read back as of a key: what was known
+    then, whatever arrived since. Keys of one history grow (one publisher each)."""
 
     def __init__(self, horizon):
         self.horizon = horizon
         self._items = deque()
 
-    def add(self, t, value):
-        self._items.append((t, value))
-        while len(self._items) > 2 and self._items[1][0] < t - self.horizon:
+    def add(self, key, t, value):
+        self._items.append((key, t, value))
+        while len(self._items) > 2 and self._items[1][1] < t - self.horizon:
             self._items.popleft()
 
-    def restart(self, t, keep):
-        """The clock went back to t: forget all, or (``keep``) all but the latest value."""
+    def restart(self, t, keep, rekey):
+        """The clock went back to t: forget all, or (``keep``) all but the latest value,
+        which then counts as come at t (and, with ``rekey``, is keyed so)."""
         last = self._items[-1] if self._items else None
         self._items.clear()
         if keep and last is not None:
-            self._items.append((t, last[1]))
+            self._items.append((t if rekey else last[0], t, last[2]))
 
-    def at(self, t):
-        """(time, value) of the latest entry at or before t, or None."""
+    def at(self, key):
+        """(time, value) of the latest entry keyed at or before ``key``, or None."""
         found = None
         for item in self._items:
-            if item[0] > t:
+            if item[0] > key:
                 break
             found = item
-        return found
+        return found[1:] if found is not None else None
 
 
 class MISampler:
@@ -248,16 +250,25 @@ class MISampler:
     Samples are driven by the stamps of /odom: the first odometry message stamped at or
     after each due time (every ``1 / rate`` s, at ``phase`` s past the period: half way
     between the expert's 10 Hz ticks) is a sample at its stamp ``t``, with its speed and,
-    of every other input, the latest that had come by ``t`` (poses by their stamps, the
-    unstamped expert suggestion, LOA, path, goals and belief by their arrival time), never
-    one that arrived later, even when the odometry itself arrives late. So the node, which
-    feeds it from its subscriptions, and the offline evaluator, which feeds it a session's
-    messages with their recorded times, take the same samples from the same inputs.
+    of every other input, the latest known by then: poses by their stamps; the unstamped
+    expert suggestion, LOA, path, goals and belief by the time they were sent (``order``
+    'sent': the DDS source timestamps, in ns, of the odometry message and of each input)
+    or by their arrival time (``order`` 'arrival', for bags without send times), never
+    one sent (or arrived) later, even when the odometry itself arrives late. Arrival
+    times differ between processes: on two cores at a real-time factor of 6 the
+    recorder and the node received the 10 Hz suggestions more than the 50 ms either side
+    of a sample apart, and the offline re-run took other values. Send times are the same
+    for the node, which feeds the sampler from its subscriptions, and for the offline
+    evaluator, which feeds it a session's messages in the order they were sent, so both
+    take the same samples from the same inputs, unless an input sent before an odometry
+    message reaches the node after it: those are counted in ``late``.
 
     A sample is judged while a navigation task is active (the expert has a path, the robot
     is not at its end, and the task has begun: the robot has moved or autonomy holds
-    control), the expert's suggestion is fresh, and the LOA is teleoperation or autonomy.
-    Inputs that are not finite are dropped and counted in ``dropped``.
+    control), the expert's suggestion is fresh (arrived within ``input_timeout`` of the
+    sample) and the LOA is teleoperation or autonomy. An LOA change holds samples off
+    from the first sample that knows it. Inputs that are not finite, or without a send
+    time when ordered by it, are dropped and counted in ``dropped``.
 
     Odometry stamped before the last is dropped (out of order), unless ``JUMP_BACK`` s or more
     before it: the clock went back, and sampling restarts on the new timeline (``clock_jumps``)
@@ -265,20 +276,26 @@ class MISampler:
     """
 
     JUMP_BACK = 1.0
+    ORDERS = ('sent', 'arrival')
 
     def __init__(self, mi, tasks, goal_tolerance=1.0, input_timeout=1.0, rate=5.0,
-                 phase=0.05):
+                 phase=0.05, order='arrival'):
         if not (math.isfinite(rate) and rate > 0):
             raise ValueError(f'rate must be positive, got {rate}')
+        if order not in self.ORDERS:
+            raise ValueError(f'order must be one of {self.ORDERS}, got {order!r}')
         self.mi = mi
         self.tasks = tasks
         self.goal_tolerance = goal_tolerance
         self.input_timeout = input_timeout
         self.period = 1.0 / rate
         self.phase = phase % self.period
+        self.by_sent = order == 'sent'
         self.status = TaskStatus.IDLE
         self.loa = None
         self.dropped = Counter()
+        self.late = Counter()
+        self._sampled = None
         keep = max(input_timeout, 1.0) + 5.0
         self._in = {k: _History(keep) for k in
                     ('expert', 'pose', 'path', 'goals', 'belief', 'loa')}
@@ -287,35 +304,43 @@ class MISampler:
         self._begun = False
         self.clock_jumps = 0
 
-    def _add(self, what, t, value, *numbers):
-        if all(map(math.isfinite, (t, *numbers))):
-            self._in[what].add(t, value)
-        else:
+    def _add(self, what, t, value, sent, *numbers):
+        if not all(map(math.isfinite, (t, *numbers))):
             self.dropped[what] += 1
+        elif self.by_sent and sent is None:
+            self.dropped[f'{what}_unsent'] += 1
+        else:
+            key = sent if self.by_sent else t
+            if self.by_sent and self._sampled is not None and key < self._sampled:
+                self.late[what] += 1
+            self._in[what].add(key, t, value)
 
-    def expert(self, t, speed):
-        """The expert's suggested speed, arrived at time t."""
-        self._add('expert', t, speed, speed)
+    def expert(self, t, speed, sent=None):
+        """The expert's suggested speed, arrived at time t (sent at ``sent`` ns)."""
+        self._add('expert', t, speed, sent, speed)
 
     def pose(self, stamp, x, y):
-        self._add('pose', stamp, (x, y), x, y)
+        if all(map(math.isfinite, (stamp, x, y))):
+            self._in['pose'].add(stamp, stamp, (x, y))
+        else:
+            self.dropped['pose'] += 1
 
-    def path_end(self, t, point):
+    def path_end(self, t, point, sent=None):
         """The end of the expert's path (the goal it serves), or None without a path."""
-        self._add('path', t, point, *(point or ()))
+        self._add('path', t, point, sent, *(point or ()))
 
-    def goals(self, t, xy):
+    def goals(self, t, xy, sent=None):
         xy = np.asarray(xy, dtype=float).reshape(-1, 2)
-        self._add('goals', t, xy, *xy.ravel())
+        self._add('goals', t, xy, sent, *xy.ravel())
 
-    def belief(self, t, values):
+    def belief(self, t, values, sent=None):
         values = np.asarray(values, dtype=float)
-        self._add('belief', t, values, *values.ravel())
+        self._add('belief', t, values, sent, *values.ravel())
 
-    def set_loa(self, t, level):
+    def set_loa(self, t, level, sent=None):
         """The LOA became ``level`` at time t; returns False for a value that is no LOA."""
         try:
-            self._add('loa', t, LOA(level))
+            self._add('loa', t, LOA(level), sent)
         except ValueError:
             self.dropped['loa'] += 1
             return False
@@ -324,15 +349,19 @@ class MISampler:
     def _clock_jumped(self, t):
         self.clock_jumps += 1
         for what, history in self._in.items():
-            history.restart(t, keep=what in ('path', 'goals', 'belief', 'loa'))
+            history.restart(t, what in ('path', 'goals', 'belief', 'loa'),
+                            not self.by_sent or what == 'pose')
         self._next_due = None
         self.mi.clock_jumped(t)
 
-    def odom(self, stamp, speed):
-        """An odometry message; returns a :class:`Sample` when one falls due and is judged,
-        else None (``status`` tells the task's state)."""
+    def odom(self, stamp, speed, sent=None):
+        """An odometry message (sent at ``sent`` ns); returns a :class:`Sample` when one
+        falls due and is judged, else None (``status`` tells the task's state)."""
         if not all(map(math.isfinite, (stamp, speed))):
             self.dropped['odom'] += 1
+            return None
+        if self.by_sent and sent is None:
+            self.dropped['odom_unsent'] += 1
             return None
         if self._last is not None and stamp < self._last - self.JUMP_BACK:
             self._clock_jumped(stamp)
@@ -348,32 +377,33 @@ class MISampler:
             return None
         self._next_due += self.period * (math.floor((stamp - self._next_due) / self.period +
                                                     1e-9) + 1)
-        return self._sample(stamp, speed)
+        return self._sample(stamp, speed, sent if self.by_sent else stamp)
 
-    def _value(self, what, t):
-        found = self._in[what].at(t)
+    def _value(self, what, key):
+        found = self._in[what].at(key)
         return found[1] if found is not None else None
 
-    def _sample(self, t, speed):
-        loa = self._in['loa'].at(t)
-        if loa is not None and loa[1] != self.loa:
+    def _sample(self, t, speed, key):
+        self._sampled = key
+        loa = self._value('loa', key)
+        if loa is not None and loa != self.loa:
             if self.loa is not None:
-                self.mi.loa_changed(loa[0])
-            self.loa = loa[1]
+                self.mi.loa_changed(t)
+            self.loa = loa
         if self.loa == LOA.AUTONOMY:
             self._begun = True
-        end, pose = self._value('path', t), self._value('pose', t)
+        end, pose = self._value('path', key), self._value('pose', t)
         if end is None or pose is None or not self._begun:
             self.status = TaskStatus.IDLE
         else:
             self.status = TaskStatus.REACHED if math.hypot(end[0] - pose[0], end[1] - pose[1]) \
                 <= self.goal_tolerance else TaskStatus.ACTIVE
-        expert = self._in['expert'].at(t)
+        expert = self._in['expert'].at(key)
         fresh = expert is not None and t - expert[0] <= self.input_timeout
         if self.status != TaskStatus.ACTIVE or not fresh or \
                 self.loa not in (LOA.TELEOP, LOA.AUTONOMY):
             return None
-        goals, belief = self._value('goals', t), self._value('belief', t)
+        goals, belief = self._value('goals', key), self._value('belief', key)
         if goals is not None:
             self.tasks.goals(goals)
         if belief is not None:

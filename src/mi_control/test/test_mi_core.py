@@ -153,14 +153,58 @@ def test_sampler_drops_inputs_that_are_not_finite_or_out_of_order():
                                'odom_out_of_order': 1}
 
 
-def test_sampler_counts_an_loa_change_from_when_it_came():
+def test_sampler_holds_off_from_the_first_sample_that_knows_an_loa_change():
+    # Not from its arrival: that differs between the node and the offline re-run.
     mi = MIController(ThresholdDecision(0.07), init_samples=1, holdoff=2.0)
     sampler = MISampler(mi, TaskClassifier())
     sampler.set_loa(0.0, 1)
     sampler.odom(0.05, 0.0)
     sampler.set_loa(1.0, 2)
     sampler.odom(1.05, 0.0)
-    assert mi.hold_until == pytest.approx(3.0)
+    assert mi.hold_until == pytest.approx(3.05)
+
+
+def _sent_sampler():
+    sampler = MISampler(MIController(ThresholdDecision(0.07), init_samples=1), TaskClassifier(),
+                        order='sent')
+    sampler.set_loa(0.0, 1, sent=0)
+    sampler.pose(0.0, 0.0, 0.0)
+    sampler.path_end(0.0, (8.0, 0.0), sent=0)
+    return sampler
+
+
+def test_sampler_ordered_by_send_time_takes_what_was_sent_before_the_odometry():
+    # A suggestion sent after the odometry message but arriving before it is not used:
+    # the offline re-run, which takes the messages in send order, does not have it either.
+    sampler = _sent_sampler()
+    sampler.expert(0.0, 0.32, sent=100)
+    sampler.odom(0.0, 0.3, sent=150)
+    sampler.expert(0.2, 0.0, sent=300)
+    assert sampler.odom(0.25, 0.3, sent=250).error == pytest.approx(0.02)   # 0.32 m/s
+    assert not sampler.late
+    sampler.expert(0.3, 0.5, sent=240)          # sent before that sample, arrived after it
+    assert sampler.late == {'expert': 1}
+
+
+def test_sampler_ordered_by_arrival_takes_what_had_come():
+    # The same inputs by arrival time (a bag without send times is re-run so).
+    sampler = MISampler(MIController(ThresholdDecision(0.07), init_samples=1), TaskClassifier())
+    sampler.set_loa(0.0, 1)
+    sampler.pose(0.0, 0.0, 0.0)
+    sampler.path_end(0.0, (8.0, 0.0))
+    sampler.expert(0.0, 0.32)
+    sampler.odom(0.0, 0.3)
+    sampler.expert(0.2, 0.0)
+    assert sampler.odom(0.25, 0.3).error == pytest.approx(0.1)    # 0.0 m/s, clipped
+
+
+def test_sampler_ordered_by_send_time_refuses_inputs_without_one():
+    sampler = _sent_sampler()
+    sampler.expert(0.0, 0.4)
+    assert sampler.odom(0.05, 0.3) is None
+    assert sampler.dropped == {'expert_unsent': 1, 'odom_unsent': 1}
+    with pytest.raises(ValueError, match='order'):
+        MISampler(MIController(ThresholdDecision(0.07)), TaskClassifier(), order='stamp')
 
 
 def test_sampler_restarts_on_a_clock_that_jumps_back():

@@ -349,25 +349,32 @@ def _loa_at(loa, t):
 def replay_mi(session, controller, rate=5.0, task_margin=0.1, goal_tolerance=1.0,
               input_timeout=1.0, **kwargs):
     """Re-run an MI controller open loop on the recorded inputs (expert suggestion,
-    odometry, pose, expert path, LOA, goal set, belief), in the order they were recorded,
-    through the sampling loop the node runs (:class:`~mi_control.mi_core.MISampler`,
-    samples on the odometry stamps): what it would have decided. ``kwargs`` go to
-    ``build_controller`` (rule_base, alpha, init_samples, threshold, holdoff). Returns a
-    list of :class:`~mi_control.mi_core.Sample`."""
+    odometry, pose, expert path, LOA, goal set, belief) through the sampling loop the node
+    runs (:class:`~mi_control.mi_core.MISampler`, samples on the odometry stamps): what it
+    would have decided. The inputs go in the order they were sent, as the node takes them,
+    when the bag has every send time (an earlier recorder's has none: then in the order
+    they were recorded, by their arrival). ``kwargs`` go to ``build_controller``
+    (rule_base, alpha, init_samples, threshold, holdoff). Returns a list of
+    :class:`~mi_control.mi_core.Sample`."""
+    inputs = session.mi_inputs
+    by_sent = bool(inputs) and all(sent is not None for *_, sent in inputs)
+    if by_sent:
+        inputs = sorted(inputs, key=lambda entry: entry[3])
     sampler = MISampler(build_controller(controller, **kwargs), TaskClassifier(task_margin),
-                        goal_tolerance, input_timeout, rate)
+                        goal_tolerance, input_timeout, rate,
+                        order='sent' if by_sent else 'arrival')
     feed = {'expert': sampler.expert, 'path': sampler.path_end, 'loa': sampler.set_loa,
             'goals': sampler.goals, 'belief': sampler.belief}
     samples = []
-    for kind, t, payload in session.mi_inputs:
+    for kind, t, payload, sent in inputs:
         if kind == 'odom':
-            sample = sampler.odom(*payload)
+            sample = sampler.odom(*payload, sent)
             if sample is not None:
                 samples.append(sample)
         elif kind == 'pose':
             sampler.pose(*payload)
         else:
-            feed[kind](t, payload)
+            feed[kind](t, payload, sent)
     return samples
 
 

@@ -107,7 +107,7 @@ class Session:
     scenario: object
     poses: np.ndarray = None            # (n, 4): stamp, x, y, yaw
     events: list = field(default_factory=list)   # (kind, log time, payload) in bag order
-    mi_inputs: list = field(default_factory=list)  # what the MI controller reads, same form
+    mi_inputs: list = field(default_factory=list)  # (kind, log time, payload, sent): MI inputs
     goal_sets: list = field(default_factory=list)   # (stamp, names, xy)
     live_beliefs: list = field(default_factory=list)  # (log time, belief array)
     live_goals: list = field(default_factory=list)    # (log time, goal index the node named)
@@ -219,12 +219,12 @@ def load_session(path):
             row, frame = pose_stamped(raw)
             poses.append(row)
             s.events.append(('pose', t, (row, frame, sent)))
-            s.mi_inputs.append(('pose', t, row[:3]))
+            s.mi_inputs.append(('pose', t, row[:3], sent))
             continue
         if topic == '/expert/cmd_vel':
             speed = twist_linear_x(raw)
             expert.append((t, speed))
-            s.mi_inputs.append(('expert', t, speed))
+            s.mi_inputs.append(('expert', t, speed, sent))
             continue
         if topic == '/teleop/cmd_vel':
             teleop.append((t, twist_linear_x(raw)))
@@ -232,10 +232,10 @@ def load_session(path):
         if topic == '/odom':
             row = odom_stamp_speed(raw)
             odom.append(row)
-            s.mi_inputs.append(('odom', t, row))
+            s.mi_inputs.append(('odom', t, row, sent))
             continue
         if topic == '/expert/path':
-            s.mi_inputs.append(('path', t, path_end(raw)))
+            s.mi_inputs.append(('path', t, path_end(raw), sent))
             continue
         msg = _TYPESTORE.deserialize_cdr(raw, msgtype)
         if topic in ('/clicked_point', '/goal_pose'):
@@ -245,12 +245,12 @@ def load_session(path):
         elif topic == '/intent/goals':
             xy = np.array([(p.position.x, p.position.y) for p in msg.poses])
             s.goal_sets.append([_seconds(msg.header.stamp), None, xy])
-            s.mi_inputs.append(('goals', t, xy))
+            s.mi_inputs.append(('goals', t, xy, sent))
         elif topic == '/intent/goal_names':
             names_by_time.append((t, tuple(msg.data.split('\n'))))
         elif topic == '/intent/belief':
             s.live_beliefs.append((t, np.asarray(msg.data, dtype=float)))
-            s.mi_inputs.append(('belief', t, s.live_beliefs[-1][1]))
+            s.mi_inputs.append(('belief', t, s.live_beliefs[-1][1], sent))
         elif topic == '/intent/goal':
             s.live_goals.append((t, int(msg.data)))
         elif topic == '/operator/true_goal':
@@ -258,7 +258,7 @@ def load_session(path):
         elif topic == '/mi/loa':
             s.loa.append((t, int(msg.data)))
             s.events.append(('loa', t, (int(msg.data), sent)))
-            s.mi_inputs.append(('loa', t, int(msg.data)))
+            s.mi_inputs.append(('loa', t, int(msg.data), sent))
         elif topic == '/mi/loa_request':
             s.loa_requests.append((t, int(msg.data)))
         elif topic == '/mi/loa_change':

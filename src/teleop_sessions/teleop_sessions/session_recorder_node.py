@@ -17,6 +17,7 @@ from teleop_common.contract import qos_profile
 from teleop_common.drops import Drops
 from teleop_common.node_runner import run_node
 from teleop_common.param_spec import Param, ParameterError
+from teleop_common.queued import queued
 from teleop_common.ros_convert import sent_time
 from teleop_common.ros_params import declare_parameters
 
@@ -24,7 +25,9 @@ from .bag import BagInUse, BagWriter
 
 NODE_NAME = 'session_recorder'
 # Queue depth of every recorded topic: a burst while a chunk is compressed must not drop
-# messages (a best-effort writer does not resend them).
+# messages (a best-effort writer does not resend them). Each callback takes the whole queue
+# (teleop_common.queued): with one message per wait, at a real-time factor of 6 with two
+# sessions on two cores, /odom was logged up to 13 s late and /clock lost messages.
 RECORD_DEPTH = 1000
 # Wall seconds between reports of topics still without a publisher at start.
 READY_REPORT = 10.0
@@ -115,19 +118,8 @@ class SessionRecorderNode(Node):
 
     def _on_message(self, topic, data, info):
         self._record(topic, data, info)
-        # rclpy's executor hands a callback one message per subscription and wait, each
-        # wrapped in a task: at a real-time factor of 6 /clock (600 messages/s) and /odom
-        # (300/s) outgrew it, were logged seconds late and /clock lost its oldest messages
-        # (a queue that overflows drops them unseen). So what is queued already is taken
-        # here, through the subscription handle as rclpy's own wait_for_message takes it
-        # (rclpy has no public take()).
-        sub = self._subs[topic]
-        for _ in range(RECORD_DEPTH):
-            with sub.handle:
-                taken = sub.handle.take_message(sub.msg_type, True)
-            if taken is None:
-                break
-            self._record(topic, *taken)
+        for data, info in queued(self._subs[topic], RECORD_DEPTH):
+            self._record(topic, data, info)
 
     def _record(self, topic, data, info):
         # The publish time is the DDS source timestamp, as rosbag2 records it: the order in
