@@ -129,7 +129,8 @@ def test_sampler_judges_only_an_active_task_with_fresh_inputs():
 
 
 def test_sampler_uses_what_had_come_by_the_odometry_stamp():
-    """Odometry that arrives late is judged with the inputs of its own time."""
+    """Odometry that arrives late is judged with the inputs of its own time (by arrival:
+    a bag without send times is re-run so)."""
     sampler = MISampler(MIController(ThresholdDecision(0.07), init_samples=1), TaskClassifier())
     sampler.set_loa(0.0, 1)
     sampler.pose(0.0, 0.0, 0.0)
@@ -184,18 +185,6 @@ def test_sampler_ordered_by_send_time_takes_what_was_sent_before_the_odometry():
     assert not sampler.late
     sampler.expert(0.3, 0.5, sent=240)          # sent before that sample, arrived after it
     assert sampler.late == {'expert': 1}
-
-
-def test_sampler_ordered_by_arrival_takes_what_had_come():
-    # The same inputs by arrival time (a bag without send times is re-run so).
-    sampler = MISampler(MIController(ThresholdDecision(0.07), init_samples=1), TaskClassifier())
-    sampler.set_loa(0.0, 1)
-    sampler.pose(0.0, 0.0, 0.0)
-    sampler.path_end(0.0, (8.0, 0.0))
-    sampler.expert(0.0, 0.32)
-    sampler.odom(0.0, 0.3)
-    sampler.expert(0.2, 0.0)
-    assert sampler.odom(0.25, 0.3).error == pytest.approx(0.1)    # 0.0 m/s, clipped
 
 
 def test_sampler_ordered_by_send_time_refuses_inputs_without_one():
