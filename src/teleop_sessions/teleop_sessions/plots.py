@@ -102,13 +102,14 @@ def mi_plot(path, session, title, onsets=()):
 
 
 def bars(path, rows, title, ylabel):
-    """Grouped bars with SD error bars: rows = [(group, {series: (mean, sd)})]."""
+    """Grouped bars with SD error bars: rows = [(group, {series: (mean, sd)})]; a group
+    without a series (a partial run) has no bar for it."""
     fig, ax = plt.subplots(figsize=(10, 4), dpi=110)
-    series = list(rows[0][1]) if rows else []
+    series = list(dict.fromkeys(name for _, cells in rows for name in cells))
     width = 0.8 / max(len(series), 1)
     for k, name in enumerate(series):
-        means = [r[1][name][0] for r in rows]
-        sds = [r[1][name][1] for r in rows]
+        means = [r[1].get(name, (np.nan, np.nan))[0] for r in rows]
+        sds = [r[1].get(name, (np.nan, np.nan))[1] for r in rows]
         x = np.arange(len(rows)) + (k - (len(series) - 1) / 2) * width
         ax.bar(x, means, width, yerr=sds, capsize=2, label=name, color=_COLOURS[k % 10])
     ax.set_xticks(np.arange(len(rows)))

@@ -20,7 +20,7 @@ import time
 import numpy as np
 
 from . import ablation
-from .evaluation import evaluate, intent_scores, mi_metrics, Variant
+from .evaluation import evaluate, intent_scores, mi_agreement, mi_metrics, replay_mi, Variant
 from .metrics import wilcoxon_text
 from .plots import bars
 from .session_data import load_session
@@ -323,9 +323,11 @@ def _pairs(cells, scenario, target, key, a='fuzzy', b='fuzzy_intent'):
 
 def mi_table(out_dir, names, results_dir):
     cells = {}
+    agreement = []
     for path in _session_paths(out_dir, names):
         session = load_session(path)
         m = mi_metrics(session)
+        agreement.append(mi_agreement(session, replay_mi(session, session.info['mi'])))
         m['_trial'] = (session.info['profile'], session.info['seed'])
         key = (session.info['scenario'], session.info['mi'], session.info.get('target'))
         cells.setdefault(key, []).append(m)
@@ -378,6 +380,13 @@ def mi_table(out_dir, names, results_dir):
             plot_rows.append((scenario.split('_')[0], row))
     lines += ['', 'The intent-aware rule (fuzzy against fuzzy_intent, same target, same '
               'operators and seeds):', ''] + tests
+    equal = sum(a['equal_decisions'] for a in agreement)
+    decided = sum(a['live_decisions'] for a in agreement)
+    same = sum(a['offline_switches'] == a['live_switches'] for a in agreement)
+    lines += ['', f'The offline re-run of each session\'s controller (the evaluator\'s, '
+              f'through the node\'s sampling loop, open loop) gives {equal} of the {decided} '
+              f'live decisions ({100 * equal / max(decided, 1):.1f} %, within 1e-9) and as '
+              f'many switches as the live run in {same} of {len(agreement)} sessions.']
     lines += ['', '![false switches per scenario](mi_false_switches.png)', '']
     with open(os.path.join(results_dir, 'mi_table.md'), 'w', encoding='utf-8') as handle:
         handle.write('\n'.join(lines))
