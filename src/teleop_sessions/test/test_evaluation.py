@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 
 from teleop_sessions.evaluation import align, in_time_order, IntentRun, late_clicks, \
-    live_run, live_variant, mi_metrics, parse_mi_variant, Variant
+    live_run, live_variant, mi_metrics, parse_mi_variant, replay_mi, Variant
 from teleop_sessions.session_data import Session
 from teleop_common.scenario import load_scenario
 
@@ -290,3 +290,27 @@ def test_a_set_of_sessions_is_tabled_per_scenario_beside_the_thesis():
                        '3.00 ± 1.41 | 91.0 ± 1.4 | 1.25 ± 0.35 |')
     assert len(rows) == 4                       # the session without a true goal is left out
     assert scenario_table([free]) == []
+
+
+def _mi_session(expert_logged_after_odom, sent):
+    """An MI session's inputs: a suggestion sent before the odometry message of a sample
+    but recorded after it (the recorder received it later)."""
+    s = Session('mi', {}, None)
+    ns = (lambda k: k) if sent else (lambda k: None)
+    s.mi_inputs = [('loa', 0.0, 1, ns(1)), ('path', 0.0, (8.0, 0.0), ns(2)),
+                   ('pose', 0.0, (0.0, 0.0, 0.0), ns(3)), ('expert', 0.0, 0.32, ns(4)),
+                   ('odom', 0.01, (0.0, 0.3), ns(5))]
+    late = [('expert', 0.3, 0.0, ns(6)), ('odom', 0.3, (0.25, 0.3), ns(7))]
+    s.mi_inputs += late[::-1] if expert_logged_after_odom else late
+    return s
+
+
+def test_the_mi_replay_takes_the_inputs_in_the_order_they_were_sent():
+    errors = [replay_mi(_mi_session(after, True), 'threshold', init_samples=1)[-1].error
+              for after in (False, True)]
+    assert errors == pytest.approx([0.1, 0.1])           # against 0.0 m/s, sent first
+    # Without send times (an earlier recorder), by arrival: the suggestion came at 0.3 s,
+    # after the sample stamped 0.25 s, which takes the one before (0.32 m/s).
+    errors = [replay_mi(_mi_session(after, False), 'threshold', init_samples=1)[-1].error
+              for after in (False, True)]
+    assert errors == pytest.approx([0.02, 0.02])
