@@ -3,6 +3,7 @@ threshold and fuzzy switching, the operator's task, the hold-off after a switch.
 
 No rclpy here: the mi_controller node and the offline evaluator share it (SPEC 4.3).
 """
+import bisect
 from collections import Counter, deque
 from dataclasses import dataclass
 from enum import Enum, IntEnum
@@ -235,13 +236,13 @@ class _History:
             self._items.append((t if rekey else last[0], t, last[2]))
 
     def at(self, key):
-        """(time, value) of the latest entry keyed at or before ``key``, or None."""
+        """(key, time, value) of the latest entry keyed at or before ``key``, or None."""
         found = None
         for item in self._items:
             if item[0] > key:
                 break
             found = item
-        return found[1:] if found is not None else None
+        return found
 
 
 class MISampler:
@@ -265,9 +266,11 @@ class MISampler:
 
     A sample is judged while a navigation task is active (the expert has a path, the robot
     is not at its end, and the task has begun: the robot has moved or autonomy holds
-    control), the expert's suggestion is fresh (arrived within ``input_timeout`` of the
-    sample) and the LOA is teleoperation or autonomy. An LOA change holds samples off
-    from the first sample that knows it. Inputs that are not finite, or without a send
+    control), the expert's suggestion is fresh (within ``input_timeout`` of the sample: by
+    the stamp of the last odometry message sent before it, when ordered by send time, as
+    arrival times differ between processes; by its arrival otherwise) and the LOA is
+    teleoperation or autonomy. An LOA change holds samples off from the first sample that
+    knows it. Inputs that are not finite, or without a send
     time when ordered by it, are dropped and counted in ``dropped``.
 
     Odometry stamped before the last is dropped (out of order), unless ``JUMP_BACK`` s or more
@@ -301,6 +304,7 @@ class MISampler:
                     ('expert', 'pose', 'path', 'goals', 'belief', 'loa')}
         self._next_due = None
         self._last = None
+        self._odom_sent = deque()       # (send time, stamp) of the recent odometry
         self._begun = False
         self.clock_jumps = 0
 
@@ -352,6 +356,7 @@ class MISampler:
             history.restart(t, what in ('path', 'goals', 'belief', 'loa'),
                             not self.by_sent or what == 'pose')
         self._next_due = None
+        self._odom_sent.clear()
         self.mi.clock_jumped(t)
 
     def odom(self, stamp, speed, sent=None):
@@ -369,6 +374,10 @@ class MISampler:
             self.dropped['odom_out_of_order'] += 1
             return None
         self._last = stamp
+        if self.by_sent:
+            self._odom_sent.append((sent, stamp))
+            while self._odom_sent[0][1] < stamp - self._in['expert'].horizon:
+                self._odom_sent.popleft()
         self._begun |= abs(speed) > BEGUN_SPEED
         if self._next_due is None:
             self._next_due = math.ceil((stamp - self.phase) / self.period) * self.period + \
@@ -379,9 +388,16 @@ class MISampler:
                                                     1e-9) + 1)
         return self._sample(stamp, speed, sent if self.by_sent else stamp)
 
+    def _came(self, entry):
+        """When an input (key, time, value) came, on the odometry's clock."""
+        if not self.by_sent:
+            return entry[1]
+        k = bisect.bisect_right(self._odom_sent, (entry[0], math.inf)) - 1
+        return self._odom_sent[k][1] if k >= 0 else -math.inf
+
     def _value(self, what, key):
         found = self._in[what].at(key)
-        return found[1] if found is not None else None
+        return found[2] if found is not None else None
 
     def _sample(self, t, speed, key):
         self._sampled = key
@@ -399,7 +415,7 @@ class MISampler:
             self.status = TaskStatus.REACHED if math.hypot(end[0] - pose[0], end[1] - pose[1]) \
                 <= self.goal_tolerance else TaskStatus.ACTIVE
         expert = self._in['expert'].at(key)
-        fresh = expert is not None and t - expert[0] <= self.input_timeout
+        fresh = expert is not None and t - self._came(expert) <= self.input_timeout
         if self.status != TaskStatus.ACTIVE or not fresh or \
                 self.loa not in (LOA.TELEOP, LOA.AUTONOMY):
             return None
@@ -409,7 +425,7 @@ class MISampler:
         if belief is not None:
             self.tasks.belief(belief)
         self.tasks.served(end)
-        return self.mi.sample(t, expert[1], speed, self.loa, self.tasks.task(t))
+        return self.mi.sample(t, expert[2], speed, self.loa, self.tasks.task(t))
 
 
 def build_controller(controller, rule_base='', alpha=0.06, init_samples=0, threshold=0.07,

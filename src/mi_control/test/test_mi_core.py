@@ -171,6 +171,7 @@ def _sent_sampler():
     sampler.set_loa(0.0, 1, sent=0)
     sampler.pose(0.0, 0.0, 0.0)
     sampler.path_end(0.0, (8.0, 0.0), sent=0)
+    sampler.odom(-0.1, 0.0, sent=1)
     return sampler
 
 
@@ -185,6 +186,17 @@ def test_sampler_ordered_by_send_time_takes_what_was_sent_before_the_odometry():
     assert not sampler.late
     sampler.expert(0.3, 0.5, sent=240)          # sent before that sample, arrived after it
     assert sampler.late == {'expert': 1}
+
+
+def test_sampler_ordered_by_send_time_judges_freshness_on_the_odometry_clock():
+    # A suggestion's arrival time differs between processes; the stamp of the last
+    # odometry message sent before it does not: stale 1 s after that, however it arrived.
+    for arrival in (0.3, 1.2):
+        sampler = _sent_sampler()
+        sampler.odom(0.0, 0.3, sent=90)
+        sampler.expert(arrival, 0.32, sent=100)
+        assert sampler.odom(0.85, 0.3, sent=200) is not None
+        assert sampler.odom(1.05, 0.3, sent=300) is None
 
 
 def test_sampler_ordered_by_send_time_refuses_inputs_without_one():

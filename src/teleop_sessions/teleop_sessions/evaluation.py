@@ -382,12 +382,20 @@ def mi_agreement(session, samples):
     """How the offline samples of the live controller compare with what the live node
     published: samples (also those within the stretch the live node sampled: at start-up
     it begins once its inputs have reached it, which under load can be later than they
-    reached the recorder), decisions equal (within 1e-9) and switches."""
+    reached the recorder), raw errors and decisions equal (within 1e-9) and switches."""
     live = session.mi.get('decision')
     errors = session.mi.get('error', np.empty((0, 2)))
     # Half a sample period either side: the live samples are logged when they arrived.
     during = sum(errors[0, 0] - 0.1 <= s.t <= errors[-1, 0] + 0.1 for s in samples) \
         if len(errors) else 0
+    # The raw error is what a sample is judged on: it depends on that sample's inputs only,
+    # where a decision carries the EMA's memory of every earlier one.
+    equal_errors = 0
+    if len(errors) and samples:
+        idx = align([s.t for s in samples], [s.error for s in samples], errors[:, 0],
+                    errors[:, 1], match=1e-9)
+        equal_errors = sum(abs(samples[j].error - value) <= 1e-9
+                           for j, value in zip(idx, errors[:, 1]) if j >= 0)
     decided = [s for s in samples if not math.isnan(s.decision)]
     equal = 0
     if live is not None and decided:
@@ -396,7 +404,7 @@ def mi_agreement(session, samples):
         equal = sum(abs(decided[j].decision - value) <= 1e-9
                     for j, value in zip(idx, live[:, 1]) if j >= 0)
     return {'live_samples': int(len(errors)), 'offline_samples': len(samples),
-            'offline_samples_while_live': int(during),
+            'offline_samples_while_live': int(during), 'equal_errors': int(equal_errors),
             'live_decisions': int(len(live)) if live is not
             None else 0, 'offline_decisions': len(decided), 'equal_decisions': int(equal),
             'live_switches': len(session.loa_changes),

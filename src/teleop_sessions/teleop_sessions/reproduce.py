@@ -380,13 +380,17 @@ def mi_table(out_dir, names, results_dir):
             plot_rows.append((scenario.split('_')[0], row))
     lines += ['', 'The intent-aware rule (fuzzy against fuzzy_intent, same target, same '
               'operators and seeds):', ''] + tests
-    equal = sum(a['equal_decisions'] for a in agreement)
-    decided = sum(a['live_decisions'] for a in agreement)
+
+    def share(key, of):
+        equal, total = (sum(a[k] for a in agreement) for k in (key, of))
+        return f'{equal} of the {total} ({100 * equal / max(total, 1):.1f} %)'
     same = sum(a['offline_switches'] == a['live_switches'] for a in agreement)
-    lines += ['', f'The offline re-run of each session\'s controller (the evaluator\'s, '
-              f'through the node\'s sampling loop, open loop) gives {equal} of the {decided} '
-              f'live decisions ({100 * equal / max(decided, 1):.1f} %, within 1e-9) and as '
-              f'many switches as the live run in {same} of {len(agreement)} sessions.']
+    lines += ['', 'The offline re-run of each session\'s controller (the evaluator\'s, '
+              'through the node\'s sampling loop, open loop), against the live node: the '
+              f'raw error of {share("equal_errors", "live_samples")} live samples and '
+              f'{share("equal_decisions", "live_decisions")} decisions equal within 1e-9 (a '
+              'decision carries the EMA\'s memory of every earlier error), and as many '
+              f'switches in {same} of {len(agreement)} sessions.']
     lines += ['', '![false switches per scenario](mi_false_switches.png)', '']
     with open(os.path.join(results_dir, 'mi_table.md'), 'w', encoding='utf-8') as handle:
         handle.write('\n'.join(lines))
