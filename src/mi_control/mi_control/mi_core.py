@@ -270,8 +270,8 @@ class MISampler:
     the stamp of the last odometry message sent before it, when ordered by send time, as
     arrival times differ between processes; by its arrival otherwise) and the LOA is
     teleoperation or autonomy. An LOA change holds samples off from the first sample that
-    knows it. Inputs that are not finite, or without a send
-    time when ordered by it, are dropped and counted in ``dropped``.
+    knows it. Inputs that are not finite, or without a send time when ordered by it, are
+    dropped and counted in ``dropped``.
 
     Odometry stamped before the last is dropped (out of order), unless ``JUMP_BACK`` s or more
     before it: the clock went back, and sampling restarts on the new timeline (``clock_jumps``)
