@@ -299,8 +299,8 @@ class MISampler:
         self.dropped = Counter()
         self.late = Counter()
         self._sampled = None
-        keep = max(input_timeout, 1.0) + 5.0
-        self._in = {k: _History(keep) for k in
+        self._horizon = max(input_timeout, 1.0) + 5.0
+        self._in = {k: _History(self._horizon) for k in
                     ('expert', 'pose', 'path', 'goals', 'belief', 'loa')}
         self._next_due = None
         self._last = None
@@ -353,8 +353,7 @@ class MISampler:
     def _clock_jumped(self, t):
         self.clock_jumps += 1
         for what, history in self._in.items():
-            history.restart(t, what in ('path', 'goals', 'belief', 'loa'),
-                            not self.by_sent or what == 'pose')
+            history.restart(t, what in ('path', 'goals', 'belief', 'loa'), not self.by_sent)
         self._next_due = None
         self._odom_sent.clear()
         self.mi.clock_jumped(t)
@@ -376,7 +375,7 @@ class MISampler:
         self._last = stamp
         if self.by_sent:
             self._odom_sent.append((sent, stamp))
-            while self._odom_sent[0][1] < stamp - self._in['expert'].horizon:
+            while self._odom_sent[0][1] < stamp - self._horizon:
                 self._odom_sent.popleft()
         self._begun |= abs(speed) > BEGUN_SPEED
         if self._next_due is None:
