@@ -33,6 +33,7 @@ from teleop_sessions.bag import repair_bag
 
 SCENARIO = os.path.join(WORKSPACE, 'test', 'scenarios', 'patrol.yaml')
 NAN, INF = math.nan, math.inf
+DISCOVERY_SETTLE = 1.0    # s
 
 # Who subscribes to what (the recorder takes every topic, as serialized bytes).
 SUBSCRIBERS = {
@@ -155,10 +156,8 @@ def _array(values):
     return Float32MultiArray(data=[float(v) for v in values])
 
 
-def malformed(topic, t):
-    """[(fault class, [messages])] for ``topic`` at simulated time t: what a buggy or hostile
-    publisher might send."""
-    stamped_pose = {
+def _stamped_pose_faults(t):
+    return {
         'non-finite': [_pose_stamped(t, NAN, INF)],
         'wrong frame': [_pose_stamped(t, frame='odom'), _pose_stamped(t, frame='')],
         'zero stamp': [_pose_stamped(0.0)],
@@ -168,48 +167,87 @@ def malformed(topic, t):
         'out of order': [_pose_stamped(t + 0.2), _pose_stamped(t + 0.1)],
         'bad value': [_pose_stamped(t, w=0.0)],                  # a zero quaternion
     }
-    twist = {'non-finite': [_twist(NAN), _twist(0.1, INF)], 'bad value': [_twist(1e308, -1e308)],
-             'duplicate': [_twist(0.0)] * 3}
-    point = {'non-finite': [_stamp(PointStamped(), t)], 'wrong frame': [_stamp(PointStamped(), t,
-                                                                               'odom')],
-             'zero stamp': [_stamp(PointStamped(), 0.0)],
-             'future stamp': [_stamp(PointStamped(), t + 1e6)],
-             'duplicate': [_stamp(PointStamped(), t)] * 3}
-    point['non-finite'][0].point.x = NAN
-    pose_array = {'empty': [_stamp(PoseArray(), t)],
-                  'huge': [_stamp(PoseArray(poses=_poses(20000)), t)],
-                  'non-finite': [_stamp(PoseArray(poses=_poses(3, NAN)), t)],
-                  'wrong frame': [_stamp(PoseArray(poses=_poses(3)), t, 'odom')]}
-    loa = {'bad value': [Int8(data=7), Int8(data=-1)], 'duplicate': [Int8(data=1)] * 3}
-    table = {
-        '/cmd_vel': twist, '/teleop/cmd_vel': twist, '/nav/cmd_vel': twist,
-        '/expert/cmd_vel': twist,
-        '/pose': stamped_pose, '/goal_pose': stamped_pose, '/intent/goal_pose': stamped_pose,
-        '/clicked_point': point,
-        '/intent/set_goals': pose_array, '/intent/goals': pose_array,
-        '/mi/loa': loa, '/mi/loa_request': loa,
-        '/mi/loa_change': {'duplicate': [Bool(data=False)] * 3},
-        '/intent/belief': {'empty': [_array([])], 'huge': [_array([0.001] * 100000)],
-                           'non-finite': [_array([NAN, INF, 0.0])],
-                           'bad value': [_array([-1.0, 2.0, 0.5])]},
-        '/expert/path': {'empty': [_path(t, 0)], 'huge': [_path(t, 50000)],
-                         'non-finite': [_path(t, 5, NAN)], 'wrong frame': [_path(t, 5, 1.0,
-                                                                                 'odom')]},
-        '/odom': {'non-finite': [_odom(t, NAN)], 'future stamp': [_odom(t + 1e6, 0.1)],
-                  'backward stamp': [_odom(max(0.0, t - 100.0), 0.1)],
-                  'out of order': [_odom(t + 0.2, 0.1), _odom(t + 0.1, 0.1)],
-                  'zero stamp': [_odom(0.0, 0.1)]},
-        '/scan': {'empty': [_scan(t, [])], 'huge': [_scan(t, [5.0] * 200000, increment=1e-5)],
-                  'non-finite': [_scan(t, [NAN] * 360), _scan(t, [5.0] * 360, angle_min=NAN)],
-                  'bad value': [_scan(t, [5.0] * 360, increment=0.0)],
-                  'wrong frame': [_scan(t, [5.0] * 360, frame='base_link')],
-                  'future stamp': [_scan(t + 1e6, [5.0] * 360)]},
-        '/map': {'empty': [_grid(t, 0, 0)], 'bad value': [_grid(t, 100, 100, cells=7),
-                                                          _grid(t, 100, 100, yaw=True)],
-                 'huge': [_grid(t, 3000, 3000, cells=10)],
-                 'wrong frame': [_grid(t, 100, 100, frame='odom')]},
-    }
-    return list(table[topic].items())
+
+
+def _twist_faults(t):
+    return {'non-finite': [_twist(NAN), _twist(0.1, INF)], 'bad value': [_twist(1e308, -1e308)],
+            'duplicate': [_twist(0.0)] * 3}
+
+
+def _point_faults(t):
+    bad = _stamp(PointStamped(), t)
+    bad.point.x = NAN
+    return {'non-finite': [bad], 'wrong frame': [_stamp(PointStamped(), t, 'odom')],
+            'zero stamp': [_stamp(PointStamped(), 0.0)],
+            'future stamp': [_stamp(PointStamped(), t + 1e6)],
+            'duplicate': [_stamp(PointStamped(), t)] * 3}
+
+
+def _pose_array_faults(t):
+    return {'empty': [_stamp(PoseArray(), t)],
+            'huge': [_stamp(PoseArray(poses=_poses(20000)), t)],
+            'non-finite': [_stamp(PoseArray(poses=_poses(3, NAN)), t)],
+            'wrong frame': [_stamp(PoseArray(poses=_poses(3)), t, 'odom')]}
+
+
+def _loa_faults(t):
+    return {'bad value': [Int8(data=7), Int8(data=-1)], 'duplicate': [Int8(data=1)] * 3}
+
+
+def _loa_change_faults(t):
+    return {'duplicate': [Bool(data=False)] * 3}
+
+
+def _belief_faults(t):
+    return {'empty': [_array([])], 'huge': [_array([0.001] * 100000)],
+            'non-finite': [_array([NAN, INF, 0.0])], 'bad value': [_array([-1.0, 2.0, 0.5])]}
+
+
+def _path_faults(t):
+    return {'empty': [_path(t, 0)], 'huge': [_path(t, 50000)],
+            'non-finite': [_path(t, 5, NAN)], 'wrong frame': [_path(t, 5, 1.0, 'odom')]}
+
+
+def _odom_faults(t):
+    return {'non-finite': [_odom(t, NAN)], 'future stamp': [_odom(t + 1e6, 0.1)],
+            'backward stamp': [_odom(max(0.0, t - 100.0), 0.1)],
+            'out of order': [_odom(t + 0.2, 0.1), _odom(t + 0.1, 0.1)],
+            'zero stamp': [_odom(0.0, 0.1)]}
+
+
+def _scan_faults(t):
+    return {'empty': [_scan(t, [])], 'huge': [_scan(t, [5.0] * 200000, increment=1e-5)],
+            'non-finite': [_scan(t, [NAN] * 360), _scan(t, [5.0] * 360, angle_min=NAN)],
+            'bad value': [_scan(t, [5.0] * 360, increment=0.0)],
+            'wrong frame': [_scan(t, [5.0] * 360, frame='base_link')],
+            'future stamp': [_scan(t + 1e6, [5.0] * 360)]}
+
+
+def _map_faults(t):
+    return {'empty': [_grid(t, 0, 0)],
+            'bad value': [_grid(t, 100, 100, cells=7), _grid(t, 100, 100, yaw=True)],
+            'huge': [_grid(t, 3000, 3000, cells=10)],
+            'wrong frame': [_grid(t, 100, 100, frame='odom')]}
+
+
+# Built per topic when it is injected: the huge messages take seconds to build.
+FAULTS = {
+    '/cmd_vel': _twist_faults, '/teleop/cmd_vel': _twist_faults, '/nav/cmd_vel': _twist_faults,
+    '/expert/cmd_vel': _twist_faults,
+    '/pose': _stamped_pose_faults, '/goal_pose': _stamped_pose_faults,
+    '/intent/goal_pose': _stamped_pose_faults,
+    '/clicked_point': _point_faults,
+    '/intent/set_goals': _pose_array_faults, '/intent/goals': _pose_array_faults,
+    '/mi/loa': _loa_faults, '/mi/loa_request': _loa_faults, '/mi/loa_change': _loa_change_faults,
+    '/intent/belief': _belief_faults, '/expert/path': _path_faults, '/odom': _odom_faults,
+    '/scan': _scan_faults, '/map': _map_faults,
+}
+
+
+def malformed(topic, t):
+    """[(fault class, [messages])] for ``topic`` at simulated time t: what a buggy or hostile
+    publisher might send."""
+    return list(FAULTS[topic](t).items())
 
 
 class Graph:
@@ -290,14 +328,16 @@ def inject(graph, settle):
         pub = graph.probe.publisher(topic, kind, contract.qos_profile(contract.TOPICS[topic][1]))
         graph.probe.wait_for(lambda: pub.get_subscription_count() >= len(nodes), 20,
                              f'the subscribers of {topic}')
-        time.sleep(max(0.0, 2.1 - settle))   # past the warning throttle of the last topic
+        # The publisher sees a subscriber before that subscriber has matched it; a sample sent
+        # in between is lost on a best-effort topic (no log line, no row to read).
+        time.sleep(DISCOVERY_SETTLE)
         for fault, messages in malformed(topic, graph.now()):
             marks = {n: len(graph.log(n)) for n in nodes}
             sent = graph.now()
             for msg in messages:
                 pub.publish(msg)
             time.sleep(settle)
-            # The nodes rate-limit warnings on their (simulated) clock: let it pass too.
+            # Simulated time must pass as well: the nodes' timers (and their timeouts) run on it.
             deadline = time.monotonic() + 10.0
             while graph.now() < sent + settle and time.monotonic() < deadline:
                 time.sleep(0.05)
@@ -308,7 +348,9 @@ def inject(graph, settle):
                              'log': _short(seen[0]) if seen else ''})
         # A latched sample of the probe would reach nodes that start later: gone with it.
         graph.probe.destroy_publisher(pub)
-        working = graph.wait_outputs(nodes, 5.0)
+        # rclpy takes seconds to deserialize a huge message (a 50 000-pose path: 2 s on an
+        # idle core), during which the node publishes nothing: working means it resumes.
+        working = graph.wait_outputs(nodes, 20.0)
         for row in rows:
             if row['topic'] == topic:
                 row['working'] = working and graph.alive(row['node'])

@@ -17,6 +17,7 @@ from rclpy.clock import Clock, ClockType
 from rclpy.node import Node
 from rcl_interfaces.msg import SetParametersResult
 from teleop_common.contract import LOA, topic_qos
+from teleop_common.drops import Throttle
 from teleop_common.field_cache import builder_pool
 from teleop_common.node_runner import run_node
 from teleop_common.param_spec import Param
@@ -144,6 +145,7 @@ class IntentFilterNode(Node):
         super().__init__(NODE_NAME, context=context)
         p = declare_parameters(self, PARAMS)
         self.params = p
+        self._throttle = Throttle(self.get_logger())
         params, rate, self._l_norm_auto = filter_settings(p)
         self.estimator = IntentEstimator(params, rate, on_reject=self._log_rejection,
                                          click_latency=p['click_latency'])
@@ -215,7 +217,7 @@ class IntentFilterNode(Node):
 
     def _reject(self, reason, detail):
         self.estimator.rejected[reason] += 1
-        self.get_logger().warning(f'{detail} ({reason})', throttle_duration_sec=2.0)
+        self._throttle.warn(reason, f'{detail} ({reason})')
 
     def _frame_ok(self, frame_id, what):
         if frame_id == self.params['map_frame']:

@@ -13,6 +13,7 @@ from geometry_msgs.msg import Twist
 from rclpy.duration import Duration
 from rclpy.node import Node
 from teleop_common.crash_state import CrashState, default_path
+from teleop_common.drops import Throttle
 from teleop_common.node_runner import run_node
 from teleop_common.param_spec import Param
 from teleop_common.ros_convert import now_seconds
@@ -57,6 +58,8 @@ class ControlMixerNode(Node):
         self.mixer = ControlMixer((Source('teleop', LOA.TELEOP, timeout),
                                    Source('nav', LOA.AUTONOMY, timeout)),
                                   start, p['max_linear'], p['max_angular'])
+        self._drops_seen = {}
+        self._throttle = Throttle(self.get_logger())
         self.state.save({'loa': int(start)})
         self.pub_cmd = self.create_publisher(Twist, 'cmd_vel', topic_qos('cmd_vel'))
         self.pub_loa = self.create_publisher(Int8, 'mi/loa', topic_qos('mi/loa'))
@@ -86,13 +89,11 @@ class ControlMixerNode(Node):
             self.pub_cmd.publish(_twist(*command))
 
     def _on_command(self, source, msg):
-        before = sum(self.mixer.dropped.values())
         self._send(self.mixer.command(source, msg.linear.x, msg.angular.z, now_seconds(self)))
-        if sum(self.mixer.dropped.values()) != before:
-            self.get_logger().warning(
-                f'dropped a {source} command (linear.x={msg.linear.x}, angular.z='
-                f'{msg.angular.z}): non-finite or beyond the limits; dropped so far: '
-                f'{dict(self.mixer.dropped)}', throttle_duration_sec=2.0)
+        self._throttle.new(self.mixer.dropped, self._drops_seen,
+                           f'dropped a {source} command (linear.x={msg.linear.x}, angular.z='
+                           f'{msg.angular.z}): non-finite or beyond the limits; dropped so far: '
+                           f'{dict(self.mixer.dropped)}')
 
     def _changed(self, zero, who):
         if zero is None:

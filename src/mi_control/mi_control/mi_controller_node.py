@@ -17,6 +17,7 @@ from rclpy.clock import Clock, ClockType
 from rclpy.node import Node
 from std_msgs.msg import Bool, Float32MultiArray, Float64, Int8
 from teleop_common.contract import topic_qos
+from teleop_common.drops import Throttle
 from teleop_common.node_runner import run_node
 from teleop_common.param_spec import Param
 from teleop_common.queued import queued
@@ -66,7 +67,8 @@ class MIControllerNode(Node):
         super().__init__(NODE_NAME, context=context)
         p = declare_parameters(self, PARAMS)
         self.params = p
-        self._drops_seen = 0
+        self._drops_seen = {}
+        self._throttle = Throttle(self.get_logger())
         mi = build_controller(p['controller'], p['rule_base'], p['alpha'], p['init_samples'],
                               p['threshold'], p['holdoff'])
         self.sampler = MISampler(mi, TaskClassifier(p['task_margin']), p['goal_tolerance'],
@@ -100,13 +102,9 @@ class MIControllerNode(Node):
         return False
 
     def _check_drops(self, what):
-        total = sum(self.sampler.dropped.values())
-        if total > self._drops_seen:
-            self._drops_seen = total
-            self.get_logger().warning(f'dropped {what} (not finite, another frame, not an LOA, '
-                                      f'out of order or without a send time): '
-                                      f'{dict(self.sampler.dropped)}',
-                                      throttle_duration_sec=2.0)
+        self._throttle.new(self.sampler.dropped, self._drops_seen,
+                           f'dropped {what} (not finite, another frame, not an LOA, out of '
+                           f'order or without a send time): {dict(self.sampler.dropped)}')
 
     def _on_expert(self, msg, info):
         self.sampler.expert(now_seconds(self), msg.linear.x, sent_time(info))

@@ -1,5 +1,5 @@
 """The numpy Mamdani engine: memberships at breakpoints, hand-worked decisions, and the
-same output as pyfuzzylite (the reference) on a dense grid."""
+same output as pyfuzzylite (the reference) on a grid through every breakpoint."""
 import math
 import os
 
@@ -86,8 +86,19 @@ def reference(path, inputs):
     return out
 
 
+def breakpoints(path, name, low, high, count):
+    """An even grid over [low, high] with each of the variable's term breakpoints and a point
+    just past it: where a membership function's edge is off by one, the outputs differ."""
+    engine = fl.FllImporter().from_file(path)
+    edges = {float(v) for term in engine.input_variable(name).terms
+             for v in term.parameters().split()}
+    values = set(np.linspace(low, high, count)) | edges | {v + 1e-4 for v in edges}
+    return np.array(sorted(v for v in values if low <= v <= high))
+
+
 def test_dense_grid_equals_pyfuzzylite(plain):
-    error, speed = np.meshgrid(np.linspace(0.0, 0.1, 101), np.linspace(-0.4, 0.4, 61))
+    error, speed = np.meshgrid(breakpoints(PLAIN, 'error', 0.0, 0.1, 26),
+                               breakpoints(PLAIN, 'speed', -0.4, 0.4, 21))
     ours = plain.evaluate(error=error, speed=speed)
     ref = reference(PLAIN, {'error': error, 'speed': speed})
     both = ~np.isnan(ours) & ~np.isnan(ref)

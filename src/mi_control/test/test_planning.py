@@ -82,6 +82,20 @@ def test_lookahead_point():
     assert lookahead_point(path, 10.0) == (2, 1)
 
 
+def test_lookahead_point_checks_each_repeated_point_once():
+    checked = []
+
+    def clear(a, b):
+        checked.append(b)
+        return True
+    path = [(0.0, 0.0)] + [(1.0, 1.0)] * 50000 + [(1.0, 2.0)]
+    assert lookahead_point(path, 10.0, clear) == (1.0, 2.0)
+    assert checked == [(1.0, 1.0), (1.0, 2.0)]
+    # A blocked repeat still stops the search at the last point in sight.
+    assert lookahead_point([(0.0, 0.0), (1.0, 0.0), (1.0, 0.0), (2.0, 0.0)], 10.0,
+                           lambda a, b: b[0] < 2.0) == (1.0, 0.0)
+
+
 HALF, FRONT, MOUNT = 0.385, 0.495, 0.25      # the Husky's footprint, 5 cm side margin
 BEAMS = np.linspace(-3 * math.pi / 4, 3 * math.pi / 4, 360)   # 270 degrees, as /scan
 STEP = BEAMS[1] - BEAMS[0]

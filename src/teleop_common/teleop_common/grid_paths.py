@@ -33,6 +33,10 @@ def lookahead_point(path, distance, clear=None):
     travelled = 0.0
     chosen = path[0]
     for (x0, y0), (x1, y1) in zip(path, path[1:]):
+        if (x1, y1) == (x0, y0):
+            # A repeated point has been checked already: a path of thousands of copies
+            # (a faulty publisher) would otherwise stall the caller's control loop.
+            continue
         if clear is not None and not clear(path[0], (x1, y1)):
             return chosen if chosen is not path[0] else (x1, y1)
         chosen = (x1, y1)
