@@ -90,10 +90,11 @@ def test_a_console_session_ends_when_the_task_is_complete_and_free_driving_has_n
     scenario = tmp_path / 'short.yaml'
     scenario.write_text(yaml.safe_dump(spec))
     runs = {}
+    # The task ends 3 s in; without it the session runs its whole duration.
     for name, extra in (('task', []), ('free', ['--free'])):
         began = time.monotonic()
         run = subprocess.run([os.path.join(WORKSPACE, 'scripts', 'run_session.sh'), '--console',
-                              '--port', '0', '--duration', '25', '--scenario', str(scenario),
+                              '--port', '0', '--duration', '12', '--scenario', str(scenario),
                               '--mi', 'off', '--camera', 'off', '--out', str(tmp_path),
                               '--name', name] + extra,
                              stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True,
@@ -105,7 +106,7 @@ def test_a_console_session_ends_when_the_task_is_complete_and_free_driving_has_n
     assert 'task complete at t=3.' in output
     free_output, free_took = runs['free']
     assert 'task_script' not in free_output
-    assert free_took >= 25
+    assert free_took >= 12
     with open(tmp_path / 'task' / 'evaluation.json', encoding='utf-8') as handle:
         scored = json.load(handle)
     with open(tmp_path / 'free' / 'evaluation.json', encoding='utf-8') as handle:
