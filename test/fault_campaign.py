@@ -320,8 +320,10 @@ def _short(line, width=110):
     return line if len(line) <= width else line[:width - 3] + '...'
 
 
-def inject(graph, settle):
-    """Malformed input on every subscribed topic; one row per (topic, fault, node)."""
+def inject(graph, settle, each=False):
+    """Malformed input on every subscribed topic; one row per (topic, fault, node). With
+    ``each``, every fault's rows wait for the nodes to publish again (slower, but a warning
+    a huge message delayed is not read as the next fault's)."""
     rows = []
     for topic, nodes in SUBSCRIBERS.items():
         kind = contract.message_class(contract.TOPICS[topic][0])
@@ -341,6 +343,10 @@ def inject(graph, settle):
             deadline = time.monotonic() + 10.0
             while graph.now() < sent + settle and time.monotonic() < deadline:
                 time.sleep(0.05)
+            # rclpy takes seconds to deserialize a huge message (a 50 000-pose path: 2 s on an
+            # idle core), during which the node publishes nothing and says nothing.
+            if each:
+                graph.wait_outputs(nodes, 20.0)
             for node in nodes:
                 seen = _new_warnings(graph.log(node), marks[node])
                 rows.append({'node': node, 'topic': topic, 'fault': fault,
@@ -348,8 +354,6 @@ def inject(graph, settle):
                              'log': _short(seen[0]) if seen else ''})
         # A latched sample of the probe would reach nodes that start later: gone with it.
         graph.probe.destroy_publisher(pub)
-        # rclpy takes seconds to deserialize a huge message (a 50 000-pose path: 2 s on an
-        # idle core), during which the node publishes nothing: working means it resumes.
         working = graph.wait_outputs(nodes, 20.0)
         for row in rows:
             if row['topic'] == topic:
@@ -422,7 +426,7 @@ def run(tmp, full=False):
                 n for n in graph.procs if graph.output_count(n) == 0))
         # Full: longer than the nodes' 2 s warning throttle (and the time a huge message
         # takes to arrive), so that each fault shows its own line.
-        results['injections'] = inject(graph, 3.0 if full else 0.3)
+        results['injections'] = inject(graph, 3.0 if full else 0.3, each=full)
         results['restarts'] = [kill_and_restart(graph, name) for name in graph.procs
                                if name != 'husky_sim']
         results['clock_jump'] = clock_jump(graph)
