@@ -8,3 +8,4 @@ keyboard_teleop:
     rate: 20.0
     key_timeout: 0.6
     map_frame: map
+    end_with_task: true

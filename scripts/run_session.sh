@@ -26,7 +26,8 @@
 #   --loa N             initial LOA: 0, 1 teleoperation, 2 autonomy (default 1)
 #   --rtf X             simulator real-time factor (default 4; 1 with --keyboard or --console)
 #   --camera on|off     render the camera (default on)
-#   --keyboard          drive yourself with the keyboard instead of the simulated operator
+#   --keyboard          drive yourself with the keyboard instead of the simulated operator;
+#                       the session ends at Q or when the task is complete
 #   --console           drive yourself from the browser console instead: open the address
 #                       it prints; the page shows the scenario's task leg by leg, and the
 #                       session ends when the task is complete (or at Ctrl-C, or
@@ -229,10 +230,16 @@ if [ $console = 1 ]; then
   done
   trap 'stop_all; exit 130' INT TERM
 elif [ $keyboard = 1 ]; then
-  echo "[session] keyboard operator: drive in this terminal, Q (shift+q) ends the session"
+  echo "[session] keyboard operator: drive in this terminal, Q (shift+q) ends the session" \
+    "$( [ $task = 1 ] && echo '(so does the end of the task)' )"
   "$root/install/teleop_operator/lib/teleop_operator/keyboard_teleop" --ros-args \
     --params-file "$root/config/keyboard_teleop.yaml" "${extra_params[@]}" "${sim_time[@]}" \
     -p "scenario:=$scenario" || status=$?
+  if [ $task = 1 ] && ! kill -0 "$(pid_of task_script)" 2>/dev/null && \
+      ! wait "$(pid_of task_script)"; then
+    echo "[session] task_script stopped unexpectedly; see $log_dir/task_script.log" >&2
+    status=1
+  fi
 else
   operator=$(pid_of sim_operator)
   deadline=$((SECONDS + timeout))

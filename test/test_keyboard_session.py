@@ -1,5 +1,6 @@
 """A person's session at the keyboard: run_session.sh --keyboard in a real terminal (a pty),
-told the task, driven, clicked, ended with Q, then recorded and scored like the others."""
+told the task, driven, clicked, ended with Q (or by the end of its task), then recorded and
+scored like the others."""
 import json
 import os
 import pty
@@ -9,6 +10,7 @@ import time
 
 from rosbags.rosbag2 import Reader
 from rosbags.typesys import get_typestore, Stores
+import yaml
 
 from ros_harness import WORKSPACE
 
@@ -66,3 +68,31 @@ def test_a_keyboard_session_is_told_its_task_and_scored(tmp_path):
     assert evaluation['session']['profile'] == 'human'
     assert evaluation['intent']['live']['accuracy'] is not None
     assert 'intent live      accuracy' in screen[0]
+
+
+def test_a_keyboard_session_ends_by_itself_when_the_task_is_complete(tmp_path):
+    spec = yaml.safe_load(open(os.path.join(WORKSPACE, 'config', 'scenarios', 's1b.yaml'),
+                               encoding='utf-8'))
+    spec['task'] = {'legs': [{'goal': 'C', 'until': {'time': 3.0}}]}
+    scenario = tmp_path / 'short.yaml'
+    scenario.write_text(yaml.safe_dump(spec))
+    master, slave = pty.openpty()
+    run = subprocess.Popen([os.path.join(WORKSPACE, 'scripts', 'run_session.sh'), '--keyboard',
+                            '--scenario', str(scenario), '--mi', 'off', '--camera', 'off',
+                            '--out', str(tmp_path), '--name', 'short'],
+                           stdin=slave, stdout=slave, stderr=slave, start_new_session=True)
+    os.close(slave)
+    screen = ['']
+    try:
+        # No key pressed: the task's one leg ends at 3 s, the script lingers and stops.
+        assert read_until(master, 'TASK: Task complete (1 legs)', 120, screen), \
+            screen[0][-3000:]
+        assert read_until(master, 'the session ends', 60, screen), screen[0][-3000:]
+        assert read_until(master, 'results:', 120, screen), screen[0][-3000:]
+        assert run.wait(timeout=60) == 0
+    finally:
+        if run.poll() is None:
+            run.kill()
+        os.close(master)
+    assert 'Q (shift+q) ends the session (so does the end of the task)' in screen[0]
+    assert (tmp_path / 'short' / 'evaluation.json').exists()

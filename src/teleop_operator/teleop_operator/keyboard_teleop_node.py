@@ -2,8 +2,9 @@
 
 Publishes /teleop/cmd_vel while a drive key is held (key repeat), clicks goals on
 /clicked_point (digits; goals from the scenario or /intent/goals), and asks for LOA changes
-on /mi/loa_request; prints the task the operator is given (/operator/task). Needs a
-terminal; stops the robot when it quits.
+on /mi/loa_request; prints the task the operator is given (/operator/task) and, once the
+task script has said the task is complete and stopped, ends as Q does. Needs a terminal;
+stops the robot when it quits.
 """
 import os
 import select
@@ -25,6 +26,7 @@ from teleop_common.contract import topic_qos
 
 from .keyboard import HELP, KeyMap, split_keys
 from .publishers import operator_publishers
+from .task_script import is_complete
 
 NODE_NAME = 'keyboard_teleop'
 
@@ -37,6 +39,8 @@ PARAMS = (
     Param('key_timeout', float, 'A drive key holds this long (wall s); covers the delay '
           'before key repeat starts.', 0.05, 5.0),
     Param('map_frame', str, 'Frame of the clicks.'),
+    Param('end_with_task', bool, 'End once the task script has said the task is complete '
+          'and stopped (false: only Q ends).'),
 )
 
 
@@ -57,6 +61,7 @@ class KeyboardTeleopNode(Node):
             self.goals = [(x, y) for _, x, y in scenario.goals]
             self.goal_names = [n for n, _, _ in scenario.goals]
         self.finished = False
+        self._task_complete = False
         self._command = (0.0, 0.0)
         self._held_until = 0.0
         self._saved = termios.tcgetattr(self.stream.fileno())
@@ -87,6 +92,7 @@ class KeyboardTeleopNode(Node):
             self._say('ready: the robot is listening, drive')
 
     def _on_task(self, msg):
+        self._task_complete = is_complete(msg.data)
         keys = '  '.join(f'{k + 1} {name}' for k, name in enumerate(self.goal_names[:9]))
         self._say(f'TASK: {msg.data}' + (f'   (goal keys: {keys})' if keys else ''))
 
@@ -108,6 +114,11 @@ class KeyboardTeleopNode(Node):
 
     def _on_tick(self):
         now = time.monotonic()
+        if self._task_complete and self.params['end_with_task'] and \
+                self.count_publishers('operator/task') == 0:
+            self._say('the task script has stopped after the task: the session ends')
+            self.finished = True
+            return
         for key in self._read_keys():
             self._handle(self.keys.action(key), now)
         if now > self._held_until:

@@ -33,6 +33,15 @@ def resumable(state, warn, scenario, seed):
     return found
 
 
+# How the instruction of a finished task begins (the keyboard ends its session on it).
+COMPLETE = 'Task complete'
+
+
+def is_complete(text):
+    """True for the instruction of a finished task."""
+    return text.startswith(COMPLETE)
+
+
 @dataclass(frozen=True)
 class TaskStep:
     """Where the task is after one pose: the leg and its goal (index), whether this pose
@@ -62,7 +71,7 @@ class TaskScript:
     def instruction(self, t=None):
         """What the operator is asked to do now (at time t: a scripted pause)."""
         if self.done:
-            return f'Task complete ({len(self.legs)} legs): stop the robot'
+            return f'{COMPLETE} ({len(self.legs)} legs): stop the robot'
         if self.leg < 0:
             return 'Waiting for the task to start'
         goal, _, click = self.legs[self.leg]
