@@ -1,6 +1,7 @@
 """A person's session at the keyboard: run_session.sh --keyboard in a real terminal (a pty),
 told the task, driven, clicked, ended with Q (or by the end of its task), then recorded and
 scored like the others."""
+import contextlib
 import json
 import os
 import pty
@@ -27,15 +28,27 @@ def read_until(master, text, timeout, screen):
     return text in screen[0]
 
 
-def test_a_keyboard_session_is_told_its_task_and_scored(tmp_path):
+@contextlib.contextmanager
+def keyboard_session(tmp_path, scenario, name):
+    """run_session.sh --keyboard in a pty: yields (the terminal's master side, the process);
+    the process is killed if it is still running at the end."""
     master, slave = pty.openpty()
     run = subprocess.Popen([os.path.join(WORKSPACE, 'scripts', 'run_session.sh'), '--keyboard',
-                            '--scenario', 's3b', '--mi', 'off', '--camera', 'off',
-                            '--out', str(tmp_path), '--name', 'keys'],
+                            '--scenario', scenario, '--mi', 'off', '--camera', 'off',
+                            '--out', str(tmp_path), '--name', name],
                            stdin=slave, stdout=slave, stderr=slave, start_new_session=True)
     os.close(slave)
-    screen = ['']
     try:
+        yield master, run
+    finally:
+        if run.poll() is None:
+            run.kill()
+        os.close(master)
+
+
+def test_a_keyboard_session_is_told_its_task_and_scored(tmp_path):
+    screen = ['']
+    with keyboard_session(tmp_path, 's3b', 'keys') as (master, run):
         assert read_until(master, 'TASK: Leg 1/3: drive to A (click A first)', 120, screen), \
             screen[0][-3000:]
         assert '(goal keys: 1 A  2 B  3 C)' in screen[0]
@@ -49,10 +62,6 @@ def test_a_keyboard_session_is_told_its_task_and_scored(tmp_path):
         os.write(master, b'Q')
         assert read_until(master, 'results:', 120, screen), screen[0][-3000:]
         assert run.wait(timeout=60) == 0
-    finally:
-        if run.poll() is None:
-            run.kill()
-        os.close(master)
     session = tmp_path / 'keys'
     typestore = get_typestore(Stores.ROS2_JAZZY)
     with Reader(session) as reader:
@@ -76,23 +85,13 @@ def test_a_keyboard_session_ends_by_itself_when_the_task_is_complete(tmp_path):
     spec['task'] = {'legs': [{'goal': 'C', 'until': {'time': 3.0}}]}
     scenario = tmp_path / 'short.yaml'
     scenario.write_text(yaml.safe_dump(spec))
-    master, slave = pty.openpty()
-    run = subprocess.Popen([os.path.join(WORKSPACE, 'scripts', 'run_session.sh'), '--keyboard',
-                            '--scenario', str(scenario), '--mi', 'off', '--camera', 'off',
-                            '--out', str(tmp_path), '--name', 'short'],
-                           stdin=slave, stdout=slave, stderr=slave, start_new_session=True)
-    os.close(slave)
     screen = ['']
-    try:
+    with keyboard_session(tmp_path, str(scenario), 'short') as (master, run):
         # No key pressed: the task's one leg ends at 3 s, the script lingers and stops.
         assert read_until(master, 'TASK: Task complete (1 legs)', 120, screen), \
             screen[0][-3000:]
         assert read_until(master, 'the session ends', 60, screen), screen[0][-3000:]
         assert read_until(master, 'results:', 120, screen), screen[0][-3000:]
         assert run.wait(timeout=60) == 0
-    finally:
-        if run.poll() is None:
-            run.kill()
-        os.close(master)
     assert 'Q (shift+q) ends the session (so does the end of the task)' in screen[0]
     assert (tmp_path / 'short' / 'evaluation.json').exists()
