@@ -108,10 +108,9 @@ def table(scores, entries, tuning_seeds=TUNING_SEEDS):
         values = [r[k][what] for _, r in rows if np.isfinite(r[k][what])]
         return f'{np.mean(values):.{digits}f}' if values else '-'
 
-    lines = ['| change | tuning acc. (%) | held-out acc. (%) | '
-             + ' | '.join(s.upper() for s in scenarios)
-             + ' | held-out delay (s) | held-out log-loss | p (held-out) |',
-             '|---|---:|---:|' + '---:|' * len(scenarios) + '---:|---:|---:|']
+    columns = (['change', 'tuning acc. (%)', 'held-out acc. (%)'] + [s.upper() for s in scenarios]
+               + ['held-out delay (s)', 'held-out log-loss', 'p (held-out)'])
+    lines = ['| ' + ' | '.join(columns) + ' |', '|---|' + '---:|' * (len(columns) - 1)]
     for k, entry in enumerate(entries):
         cells = [mean(held, k)]
         cells += [mean([r for r in held if r[0] == s], k) for s in scenarios]

@@ -81,6 +81,14 @@ def test_table_splits_tuning_from_held_out_and_averages_per_scenario(tmp_path):
                for line in lines)
 
 
+def test_table_of_tuning_trials_only_has_as_many_cells_in_every_row(tmp_path):
+    lines = table({'s1a-expert-s1': [(50.0, 0.5, 1.0), (10.0, 0.9, 9.0)]}, two_entries(tmp_path))
+    rows = [line for line in lines if line.startswith('|')]
+    assert len(rows) == 4
+    assert len({row.count('|') for row in rows}) == 1, rows
+    assert rows[2].split(' | ')[1:3] == ['50.0', '-']
+
+
 def test_table_refuses_a_name_that_is_not_an_intent_trial(tmp_path):
     with pytest.raises(ValueError, match='not an intent trial'):
         table({'m1_operator_distraction-fuzzy-fixed-expert-s3': [(1.0, 0.1, 1.0)] * 2},
