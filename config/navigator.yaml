@@ -17,6 +17,7 @@ navigator:
     input_timeout: 0.5
     map_frame: map
     scan_frame: laser
+    max_path_poses: 20000
     v_max: 0.4
     w_max: 1.0
     lookahead: 1.0

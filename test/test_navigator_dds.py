@@ -23,6 +23,18 @@ def scan(kind):
     return msg
 
 
+def straight_path(n):
+    """n poses 0.25 m apart along +x, in the map frame."""
+    path = Path()
+    path.header.frame_id = 'map'
+    for k in range(n):
+        p = PoseStamped()
+        p.header.frame_id = 'map'
+        p.pose.position.x = 0.25 * k
+        path.poses.append(p)
+    return path
+
+
 @pytest.fixture(scope='module')
 def navigator():
     node = NodeProcess('mi_control', 'navigator', {})
@@ -45,18 +57,11 @@ def navigator():
             scan_pub.publish(scan(feed['scan']))
             time.sleep(0.05)
 
-    path = Path()
-    path.header.frame_id = 'map'
-    for k in range(40):
-        p = PoseStamped()
-        p.header.frame_id = 'map'
-        p.pose.position.x = 0.25 * k
-        path.poses.append(p)
     probe.wait_matched(path_pub)
-    path_pub.publish(path)
+    path_pub.publish(straight_path(40))
     thread = threading.Thread(target=publish, daemon=True)
     thread.start()
-    yield node, probe, out, feed
+    yield node, probe, out, feed, path_pub
     stop.set()
     thread.join(2)
     probe.close()
@@ -74,7 +79,7 @@ def settle(probe, out, seconds=0.8):
 @pytest.mark.parametrize('kind, reason', [('empty', 'scan_empty'), ('frame', 'scan_frame'),
                                           ('nan', None)])
 def test_autonomy_drives_only_on_a_scan_it_can_use(navigator, kind, reason):
-    node, probe, out, feed = navigator
+    node, probe, out, feed, _ = navigator
     feed.update(scan='ok', turn=False)
     assert all(m.linear.x > 0.1 for m in settle(probe, out)), 'no motion on a clear scan'
     feed['scan'] = kind
@@ -87,3 +92,15 @@ def test_autonomy_drives_only_on_a_scan_it_can_use(navigator, kind, reason):
     assert commands and all(m.angular.z == 0.0 for m in commands)
     feed['scan'] = 'ok'
     assert any(abs(m.angular.z) > 0.1 for m in settle(probe, out)), 'no turn on a clear scan'
+
+
+def test_a_path_longer_than_max_path_poses_is_refused_unread(navigator):
+    node, probe, out, feed, path_pub = navigator
+    feed.update(scan='ok', turn=False)
+    assert all(m.linear.x > 0.1 for m in settle(probe, out)), 'no motion on a clear scan'
+    path_pub.publish(straight_path(20001))     # the default max_path_poses is 20 000
+    probe.wait_for(lambda: 'ignored an /expert/path of 20001 poses' in node.output(), 10.0,
+                   'the refusal')
+    # It drives on along the path it had.
+    assert all(m.linear.x > 0.1 for m in settle(probe, out))
+    path_pub.publish(straight_path(40))

@@ -6,7 +6,8 @@ reads NaN, down to a standstill (no turning either) at ``blind_stop``; it turns 
 where the footprint's corners clear what the laser shows (backing off a little to make room
 first); no usable scan
 (none, older than ``scan_timeout``, empty, ill-formed or in another frame) is blind.
-Refused inputs are counted and logged.
+Refused inputs are counted and logged; a path longer than ``max_path_poses`` is refused
+before it is deserialized.
 """
 import math
 import sys
@@ -14,7 +15,9 @@ import sys
 from geometry_msgs.msg import PoseStamped, Twist
 from nav_msgs.msg import Path
 from rclpy.node import Node
+from rclpy.serialization import deserialize_message
 from sensor_msgs.msg import LaserScan
+from teleop_common.cdr import path_pose_count
 from teleop_common.contract import topic_qos
 from teleop_common.grid_paths import lookahead_point
 from teleop_common.laser import scan_problem
@@ -56,6 +59,9 @@ PARAMS = (
     Param('input_timeout', float, 'Seconds without /pose before it stops.', 0.05, 10.0),
     Param('map_frame', str, 'Frame of the path and poses.'),
     Param('scan_frame', str, 'Frame of /scan; a scan in another frame is refused.'),
+    Param('max_path_poses', int, 'A longer /expert/path is refused unread: rclpy takes '
+          'seconds to deserialize tens of thousands of poses, and autonomy would stand '
+          'still meanwhile.', 2, 10 ** 7),
 ) + PURSUIT_PARAMS
 
 
@@ -79,12 +85,29 @@ class NavigatorNode(Node):
         self._half_width = robot.width / 2 + p['side_margin']
         self._front = robot.length / 2
         self.pub = self.create_publisher(Twist, 'nav/cmd_vel', topic_qos('nav/cmd_vel'))
-        self.create_subscription(Path, 'expert/path', self._on_path, topic_qos('expert/path'))
+        # Raw, to count the poses before deserializing them.
+        self.create_subscription(Path, 'expert/path', self._on_path_bytes,
+                                 topic_qos('expert/path'), raw=True)
         self.create_subscription(PoseStamped, 'pose', self._on_pose, topic_qos('pose'))
         self.create_subscription(LaserScan, 'scan', self._on_scan, topic_qos('scan'))
         self.create_timer(1.0 / p['rate'], self._on_tick)
         self.get_logger().info(f"following /expert/path at up to {self._pursuit.v_max} m/s, "
                                f"stopping {p['stop_distance']} m from laser obstacles")
+
+    def _on_path_bytes(self, raw):
+        try:
+            count = path_pose_count(raw)
+            if count <= self.params['max_path_poses']:
+                msg = deserialize_message(raw, Path)
+        except (ValueError, RuntimeError) as exc:       # rclpy: RMWError, a RuntimeError
+            self.dropped.drop('path_invalid', f'ignored an /expert/path that does not '
+                              f'deserialize ({len(raw)} bytes): {exc}')
+            return
+        if count > self.params['max_path_poses']:
+            self.dropped.drop('path_too_long', f'ignored an /expert/path of {count} poses '
+                              f"(max_path_poses {self.params['max_path_poses']})")
+            return
+        self._on_path(msg)
 
     def _on_path(self, msg):
         if msg.header.frame_id != self.params['map_frame'] and msg.poses:

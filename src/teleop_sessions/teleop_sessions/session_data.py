@@ -7,7 +7,6 @@ rosbags' CDR typestore (except the few fields read of /pose, /odom, the commands
 /expert/path, below): nothing of the writer's code is used to read. No rclpy here.
 """
 from dataclasses import dataclass, field
-import math
 import os
 import struct
 
@@ -19,6 +18,7 @@ from mcap.stream_reader import get_chunk_data_stream
 from rosbags.typesys import get_typestore, Stores
 import yaml
 
+from teleop_common.cdr import odom_stamp_speed, path_end, pose_stamped, twist_linear_x
 from teleop_common.map_io import OccupancyMap
 from teleop_common.scenario import load_scenario
 
@@ -31,67 +31,6 @@ NEEDED = ('/pose', '/clicked_point', '/goal_pose', '/intent/goals', '/intent/goa
           '/map')
 _TYPESTORE = get_typestore(Stores.ROS2_JAZZY)
 _LOADER = getattr(yaml, 'CSafeLoader', yaml.SafeLoader)
-
-
-# rosbags deserialises a whole message into Python objects: for the messages the
-# evaluator reads at length (/pose and /odom at 50 Hz, commands, /expert/path with every
-# pose) that is most of a session's load time, and the evaluator wants a few numbers of
-# each. These read just those from the CDR bytes (little-endian, offsets aligned from the
-# byte after the 4-byte encapsulation header); test_session_data checks them against
-# rosbags.
-_ALIGN_BASE = 4
-
-
-def _string_end(raw, pos):
-    """Offset after the CDR string at ``pos`` (4-aligned uint32 length, then the bytes)."""
-    pos = _aligned(pos, 4)
-    return pos + 4 + struct.unpack_from('<I', raw, pos)[0]
-
-
-def _aligned(pos, size):
-    return pos + (-(pos - _ALIGN_BASE) % size)
-
-
-def odom_stamp_speed(raw):
-    """(header stamp in s, twist.twist.linear.x) of a CDR nav_msgs/Odometry."""
-    sec, nanosec = struct.unpack_from('<iI', raw, _ALIGN_BASE)
-    pos = _string_end(raw, _string_end(raw, _ALIGN_BASE + 8))   # frame_id, child_frame_id
-    pos = _aligned(pos, 8) + 7 * 8 + 36 * 8                      # pose, its covariance
-    return sec + nanosec * 1e-9, struct.unpack_from('<d', raw, pos)[0]
-
-
-def pose_stamped(raw):
-    """((stamp in s, x, y, yaw), frame_id) of a CDR geometry_msgs/PoseStamped."""
-    sec, nanosec = struct.unpack_from('<iI', raw, _ALIGN_BASE)
-    start = _aligned(_ALIGN_BASE + 8, 4) + 4
-    pos = _string_end(raw, _ALIGN_BASE + 8)
-    frame = raw[start:pos - 1].decode()                         # without the NUL
-    x, y, _, qx, qy, qz, qw = struct.unpack_from('<7d', raw, _aligned(pos, 8))
-    yaw = math.atan2(2.0 * (qw * qz + qx * qy), 1.0 - 2.0 * (qy * qy + qz * qz))
-    return (sec + nanosec * 1e-9, x, y, yaw), frame
-
-
-def twist_linear_x(raw):
-    """linear.x of a CDR geometry_msgs/Twist."""
-    return struct.unpack_from('<d', raw, _ALIGN_BASE)[0]
-
-
-def path_end(raw):
-    """(x, y) of the last pose of a CDR nav_msgs/Path, None for an empty path."""
-    pos = _aligned(_string_end(raw, _ALIGN_BASE + 8), 4)
-    count = struct.unpack_from('<I', raw, pos)[0]
-    pos += 4
-    end = None
-    unpack = struct.unpack_from
-    for _ in range(count):
-        # Each pose: 4-aligned stamp (8 bytes) and frame_id length, then 8-aligned doubles
-        # (aligned from byte 4, as _aligned; for 4 that is the same as from 0). Inlined:
-        # this runs for every pose of every path.
-        pos += -pos % 4 + 8
-        pos += 4 + unpack('<I', raw, pos)[0]
-        end = pos + (-(pos - _ALIGN_BASE) % 8)
-        pos = end + 7 * 8
-    return None if end is None else unpack('<2d', raw, end)
 
 
 def _seconds(stamp):

@@ -1,11 +1,12 @@
-"""The session reader's direct CDR field reads agree with rosbags' full deserialisation."""
+"""The direct CDR field reads (teleop_common.cdr: the session reader's, the navigator's path
+check) agree with rosbags' full deserialisation."""
 import math
 
 import numpy as np
 import pytest
 from rosbags.typesys import get_typestore, Stores
 
-from teleop_sessions.session_data import odom_stamp_speed, path_end, pose_stamped, \
+from teleop_common.cdr import odom_stamp_speed, path_end, path_pose_count, pose_stamped, \
     twist_linear_x
 
 TS = get_typestore(Stores.ROS2_JAZZY)
@@ -59,6 +60,7 @@ def test_the_last_pose_of_a_path_matches_rosbags():
         raw = bytes(TS.serialize_cdr(Path(header=header(rng, k), poses=poses),
                                      'nav_msgs/msg/Path'))
         end = path_end(raw)
+        assert path_pose_count(raw) == k
         if not poses:
             assert end is None
             continue
@@ -83,3 +85,11 @@ def test_pose_and_twist_match_rosbags():
                       angular=Vector3(x=3.0, y=4.0, z=rng.normal()))
         assert twist_linear_x(bytes(TS.serialize_cdr(twist, 'geometry_msgs/msg/Twist'))) == \
             twist.linear.x
+
+
+def test_a_truncated_path_is_refused_by_the_count():
+    Path = TS.types['nav_msgs/msg/Path']
+    raw = bytes(TS.serialize_cdr(Path(header=header(np.random.default_rng(4), 5), poses=[]),
+                                 'nav_msgs/msg/Path'))
+    with pytest.raises(ValueError, match='not a CDR nav_msgs/Path'):
+        path_pose_count(raw[:-4])
