@@ -16,6 +16,7 @@ from nav_msgs.msg import Odometry, Path
 from rclpy.clock import Clock, ClockType
 from rclpy.node import Node
 from std_msgs.msg import Bool, Float32MultiArray, Float64, Int8
+from teleop_common.cdr import path_frame_end
 from teleop_common.contract import topic_qos
 from teleop_common.drops import Throttle
 from teleop_common.node_runner import run_node
@@ -77,8 +78,11 @@ class MIControllerNode(Node):
         self.pub = {name: self.create_publisher(Float64, f'mi/{name}', topic_qos(f'mi/{name}'))
                     for name in ('error', 'error_ema', 'decision')}
         self.pub_change = self.create_publisher(Bool, 'mi/loa_change', topic_qos('mi/loa_change'))
+        # The path raw: its end is read from its bytes, so that a path of any length costs
+        # no deserializing (rclpy: seconds for 50 000 poses), as the offline re-run reads it.
         self._inputs = [
-            (self.create_subscription(msg_type, topic, callback, topic_qos(topic)), callback)
+            (self.create_subscription(msg_type, topic, callback, topic_qos(topic),
+                                      raw=msg_type is Path), callback)
             for msg_type, topic, callback in (
                 (Twist, 'expert/cmd_vel', self._on_expert), (PoseStamped, 'pose', self._on_pose),
                 (Path, 'expert/path', self._on_path), (Int8, 'mi/loa', self._on_loa),
@@ -116,11 +120,16 @@ class MIControllerNode(Node):
                               msg.pose.position.y)
         self._check_drops('a /pose')
 
-    def _on_path(self, msg, info):
-        if not msg.poses or self._framed(msg, 'path'):
-            end = msg.poses[-1].pose.position if msg.poses else None
-            self.sampler.path_end(now_seconds(self), (end.x, end.y) if end is not None else None,
-                                  sent_time(info))
+    def _on_path(self, raw, info):
+        try:
+            frame, end = path_frame_end(raw)
+        except ValueError:
+            self.sampler.dropped['path_invalid'] += 1
+        else:
+            if end is None or frame == self.params['map_frame']:
+                self.sampler.path_end(now_seconds(self), end, sent_time(info))
+            else:
+                self.sampler.dropped['path_frame'] += 1
         self._check_drops('an /expert/path')
 
     def _on_goals(self, msg, info):

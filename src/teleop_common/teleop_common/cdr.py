@@ -30,12 +30,17 @@ def odom_stamp_speed(raw):
     return sec + nanosec * 1e-9, struct.unpack_from('<d', raw, pos)[0]
 
 
+def header_frame(raw):
+    """(frame_id, the offset after it) of a CDR message that begins with a std_msgs/Header."""
+    start = aligned(ALIGN_BASE + 8, 4) + 4
+    pos = string_end(raw, ALIGN_BASE + 8)
+    return bytes(raw[start:pos - 1]).decode(), pos               # without the NUL
+
+
 def pose_stamped(raw):
     """((stamp in s, x, y, yaw), frame_id) of a CDR geometry_msgs/PoseStamped."""
     sec, nanosec = struct.unpack_from('<iI', raw, ALIGN_BASE)
-    start = aligned(ALIGN_BASE + 8, 4) + 4
-    pos = string_end(raw, ALIGN_BASE + 8)
-    frame = raw[start:pos - 1].decode()                         # without the NUL
+    frame, pos = header_frame(raw)
     x, y, _, qx, qy, qz, qw = struct.unpack_from('<7d', raw, aligned(pos, 8))
     yaw = math.atan2(2.0 * (qw * qz + qx * qy), 1.0 - 2.0 * (qy * qy + qz * qz))
     return (sec + nanosec * 1e-9, x, y, yaw), frame
@@ -71,4 +76,13 @@ def path_pose_count(raw):
     try:
         return struct.unpack_from('<I', raw, aligned(string_end(raw, ALIGN_BASE + 8), 4))[0]
     except struct.error as exc:
+        raise ValueError(f'not a CDR nav_msgs/Path ({len(raw)} bytes): {exc}') from None
+
+
+def path_frame_end(raw):
+    """(frame_id, (x, y) of the last pose or None) of a CDR nav_msgs/Path, whatever its
+    length, without deserializing it; ``ValueError`` for bytes that do not hold one."""
+    try:
+        return header_frame(raw)[0], path_end(raw)
+    except (struct.error, UnicodeDecodeError) as exc:
         raise ValueError(f'not a CDR nav_msgs/Path ({len(raw)} bytes): {exc}') from None

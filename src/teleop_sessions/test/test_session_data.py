@@ -6,8 +6,8 @@ import numpy as np
 import pytest
 from rosbags.typesys import get_typestore, Stores
 
-from teleop_common.cdr import odom_stamp_speed, path_end, path_pose_count, pose_stamped, \
-    twist_linear_x
+from teleop_common.cdr import odom_stamp_speed, path_end, path_frame_end, path_pose_count, \
+    pose_stamped, twist_linear_x
 
 TS = get_typestore(Stores.ROS2_JAZZY)
 Header = TS.types['std_msgs/msg/Header']
@@ -61,6 +61,7 @@ def test_the_last_pose_of_a_path_matches_rosbags():
                                      'nav_msgs/msg/Path'))
         end = path_end(raw)
         assert path_pose_count(raw) == k
+        assert path_frame_end(raw) == ('f' * k, end)
         if not poses:
             assert end is None
             continue
@@ -93,3 +94,5 @@ def test_a_truncated_path_is_refused_by_the_count():
                                  'nav_msgs/msg/Path'))
     with pytest.raises(ValueError, match='not a CDR nav_msgs/Path'):
         path_pose_count(raw[:-4])
+    with pytest.raises(ValueError, match='not a CDR nav_msgs/Path'):
+        path_frame_end(raw[:10])
