@@ -34,7 +34,7 @@ def header_frame(raw):
     """(frame_id, the offset after it) of a CDR message that begins with a std_msgs/Header."""
     start = aligned(ALIGN_BASE + 8, 4) + 4
     pos = string_end(raw, ALIGN_BASE + 8)
-    return bytes(raw[start:pos - 1]).decode(), pos               # without the NUL
+    return raw[start:pos - 1].decode(), pos                      # without the NUL
 
 
 def pose_stamped(raw):
