@@ -78,8 +78,7 @@ class MIControllerNode(Node):
         self.pub = {name: self.create_publisher(Float64, f'mi/{name}', topic_qos(f'mi/{name}'))
                     for name in ('error', 'error_ema', 'decision')}
         self.pub_change = self.create_publisher(Bool, 'mi/loa_change', topic_qos('mi/loa_change'))
-        # The path raw: its end is read from its bytes, so that a path of any length costs
-        # no deserializing (rclpy: seconds for 50 000 poses), as the offline re-run reads it.
+        # The path raw: its end read from its bytes, as offline (no deserializing 50 000 poses).
         self._inputs = [
             (self.create_subscription(msg_type, topic, callback, topic_qos(topic),
                                       raw=msg_type is Path), callback)

@@ -6,8 +6,7 @@ reads NaN, down to a standstill (no turning either) at ``blind_stop``; it turns 
 where the footprint's corners clear what the laser shows (backing off a little to make room
 first); no usable scan
 (none, older than ``scan_timeout``, empty, ill-formed or in another frame) is blind.
-Refused inputs are counted and logged; a path longer than ``max_path_poses`` is refused
-before it is deserialized.
+Refused inputs are counted and logged (a path above ``max_path_poses`` before it is read).
 """
 import math
 import sys
@@ -85,8 +84,7 @@ class NavigatorNode(Node):
         self._half_width = robot.width / 2 + p['side_margin']
         self._front = robot.length / 2
         self.pub = self.create_publisher(Twist, 'nav/cmd_vel', topic_qos('nav/cmd_vel'))
-        # Raw, to count the poses before deserializing them.
-        self.create_subscription(Path, 'expert/path', self._on_path_bytes,
+        self.create_subscription(Path, 'expert/path', self._on_path_bytes,   # counted, then read
                                  topic_qos('expert/path'), raw=True)
         self.create_subscription(PoseStamped, 'pose', self._on_pose, topic_qos('pose'))
         self.create_subscription(LaserScan, 'scan', self._on_scan, topic_qos('scan'))
@@ -95,18 +93,16 @@ class NavigatorNode(Node):
                                f"stopping {p['stop_distance']} m from laser obstacles")
 
     def _on_path_bytes(self, raw):
+        limit = self.params['max_path_poses']
         try:
             count = path_pose_count(raw)
-            if count <= self.params['max_path_poses']:
-                msg = deserialize_message(raw, Path)
+            msg = deserialize_message(raw, Path) if count <= limit else None
         except (ValueError, RuntimeError) as exc:       # rclpy: RMWError, a RuntimeError
-            self.dropped.drop('path_invalid', f'ignored an /expert/path that does not '
-                              f'deserialize ({len(raw)} bytes): {exc}')
-            return
-        if count > self.params['max_path_poses']:
-            self.dropped.drop('path_too_long', f'ignored an /expert/path of {count} poses '
-                              f"(max_path_poses {self.params['max_path_poses']})")
-            return
+            return self.dropped.drop('path_invalid', f'ignored an /expert/path that does not '
+                                     f'deserialize ({len(raw)} bytes): {exc}')
+        if msg is None:
+            return self.dropped.drop('path_too_long', f'ignored an /expert/path of {count} '
+                                     f'poses (max_path_poses {limit})')
         self._on_path(msg)
 
     def _on_path(self, msg):
