@@ -6,9 +6,10 @@ import struct
 # rosbags deserialises a whole message into Python objects: for the messages the
 # evaluator reads at length (/pose and /odom at 50 Hz, commands, /expert/path with every
 # pose) that is most of a session's load time, and the evaluator wants a few numbers of
-# each. These read just those from the CDR bytes (little-endian, offsets aligned from the
-# byte after the 4-byte encapsulation header); teleop_sessions' test_session_data checks
-# them against rosbags.
+# each; rclpy's deserializing of a long path is what the navigator and the MI spare. These
+# read just those from the CDR bytes (little-endian, offsets aligned from the byte after
+# the 4-byte encapsulation header); teleop_sessions' test_session_data checks them against
+# rosbags.
 ALIGN_BASE = 4
 
 
@@ -51,11 +52,15 @@ def twist_linear_x(raw):
     return struct.unpack_from('<d', raw, ALIGN_BASE)[0]
 
 
+def _path_poses(raw):
+    """(number of poses, offset after that number) of a CDR nav_msgs/Path."""
+    pos = aligned(string_end(raw, ALIGN_BASE + 8), 4)
+    return struct.unpack_from('<I', raw, pos)[0], pos + 4
+
+
 def path_end(raw):
     """(x, y) of the last pose of a CDR nav_msgs/Path, None for an empty path."""
-    pos = aligned(string_end(raw, ALIGN_BASE + 8), 4)
-    count = struct.unpack_from('<I', raw, pos)[0]
-    pos += 4
+    count, pos = _path_poses(raw)
     end = None
     unpack = struct.unpack_from
     for _ in range(count):
@@ -74,7 +79,7 @@ def path_pose_count(raw):
     checks before it lets rclpy deserialize a path of any length (seconds for 50 000
     poses). ``ValueError`` for bytes too short to hold it."""
     try:
-        return struct.unpack_from('<I', raw, aligned(string_end(raw, ALIGN_BASE + 8), 4))[0]
+        return _path_poses(raw)[0]
     except struct.error as exc:
         raise ValueError(f'not a CDR nav_msgs/Path ({len(raw)} bytes): {exc}') from None
 
