@@ -19,10 +19,16 @@ def test_no_node_dies_of_malformed_input_and_every_one_keeps_working(results):
     assert len(rows) > 100
     assert [r for r in rows if not r['survived']] == []
     assert [r for r in rows if not r['working']] == []
-    # The node names the refused input: non-finite poses are never taken silently.
+    # The node names the refused input: non-finite poses are never taken silently, and a
+    # huge goal set or path is refused by its count, before it is deserialized.
+    refusal = {('intent_filter', '/intent/set_goals'): 'a goal set of 20000 goals',
+               ('expert_planner', '/intent/goals'): 'a goal set of 20000 goals',
+               ('navigator', '/expert/path'): 'an /expert/path of 50000 poses'}
     for row in rows:
         if row['topic'] == '/pose' and row['fault'] == 'non-finite':
             assert row['log'], row
+        if row['fault'] == 'huge' and (row['node'], row['topic']) in refusal:
+            assert 'ignored ' + refusal[row['node'], row['topic']] in row['log'], row
 
 
 def test_every_node_comes_back_after_sigkill(results):

@@ -1,11 +1,13 @@
 """intent_filter and husky_sim as processes over real DDS: driving and clicking."""
 import os
+import struct
 import time
 
 from geometry_msgs.msg import PointStamped, Pose, PoseArray, PoseStamped, Twist
 from nav_msgs.msg import OccupancyGrid
 import numpy as np
 import pytest
+from rclpy.serialization import serialize_message
 from rosgraph_msgs.msg import Clock
 from std_msgs.msg import Float32MultiArray, Int32, String
 
@@ -172,6 +174,23 @@ def test_new_goal_set_replaces_the_old_and_resets(graph):
     probe.wait_for(lambda: names(topics) == ['G1', 'G2'], 20, 'the new goal names')
     probe.wait_for(lambda: len(topics['belief'].last.data) == 2, 10, 'a belief over 2 goals')
     assert len(topics['goals'].last.poses) == 2
+
+
+def test_a_goal_set_larger_than_max_goals_is_refused_unread_and_the_goals_stay(graph):
+    probe, topics, pubs, intent = graph
+    before = names(topics)
+    msg = PoseArray()
+    msg.header.frame_id = 'map'
+    # An empty set whose count says a million goals (max_goals is 200): only a node that
+    # reads the count before deserializing can name it (the poses are not there to read).
+    raw = serialize_message(msg)
+    pubs['set_goals'].publish(raw[:-4] + struct.pack('<I', 10 ** 6))
+    probe.wait_for(lambda: 'ignored a goal set of 1000000 goals' in intent.output(), 10,
+                   'the refusal')
+    count = len(topics['belief'])
+    probe.wait_for(lambda: len(topics['belief']) > count + 4, 10, 'beliefs to keep coming')
+    assert names(topics) == before
+    assert len(topics['belief'].last.data) == len(before)
 
 
 def test_unusable_input_is_logged_and_the_node_keeps_going(graph):

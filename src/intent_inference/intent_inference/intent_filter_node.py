@@ -16,6 +16,7 @@ from nav_msgs.msg import OccupancyGrid
 from rclpy.clock import Clock, ClockType
 from rclpy.node import Node
 from rcl_interfaces.msg import SetParametersResult
+from teleop_common.cdr import read_poses
 from teleop_common.contract import LOA, topic_qos
 from teleop_common.drops import Throttle
 from teleop_common.field_cache import builder_pool
@@ -180,8 +181,9 @@ class IntentFilterNode(Node):
         inputs = ((PointStamped, 'clicked_point', self._on_click),
                   (PoseStamped, 'goal_pose', self._on_goal_pose),
                   (PoseArray, 'intent/set_goals', self._on_set_goals))
-        for kind, topic, callback in inputs:
-            self.create_subscription(kind, topic, callback, topic_qos(topic))
+        for kind, topic, callback in inputs:      # a goal set counted before it is read
+            self.create_subscription(kind, topic, callback, topic_qos(topic),
+                                     raw=kind is PoseArray)
         self.add_on_set_parameters_callback(self._on_set_parameters)
         # Built path models are taken in on the executor's thread, on wall time, so that
         # they are ready before simulated time starts (and between poses).
@@ -300,12 +302,17 @@ class IntentFilterNode(Node):
     def _on_goal_pose(self, msg):
         self._click(msg.pose.position.x, msg.pose.position.y, msg.header, 'goal_pose')
 
-    def _on_set_goals(self, msg):
-        if not self._frame_ok(msg.header.frame_id, 'goal_set'):
+    def _on_set_goals(self, raw):
+        try:
+            msg, count = read_poses(raw, PoseArray, self.params['max_goals'])
+        except ValueError as exc:
+            self._reject('goal_set_invalid', f'ignored a goal set on intent/set_goals: {exc}')
             return
-        if len(msg.poses) > self.params['max_goals']:
-            self._reject('goal_set_too_large', f'ignored a goal set of {len(msg.poses)} goals on '
+        if msg is None:
+            self._reject('goal_set_too_large', f'ignored a goal set of {count} goals on '
                          f"intent/set_goals (max_goals {self.params['max_goals']})")
+            return
+        if not self._frame_ok(msg.header.frame_id, 'goal_set'):
             return
         try:
             goals = GoalSet.from_points([(p.position.x, p.position.y) for p in msg.poses])

@@ -18,6 +18,7 @@ from geometry_msgs.msg import PoseArray, PoseStamped, Twist
 from nav_msgs.msg import OccupancyGrid, Path
 from rclpy.clock import Clock, ClockType
 from rclpy.node import Node
+from teleop_common.cdr import read_poses
 from teleop_common.contract import topic_qos
 from teleop_common.distance_field import FieldConfig
 from teleop_common.field_cache import builder_pool, cached_fields
@@ -120,8 +121,8 @@ class ExpertPlannerNode(Node):
         if p['target_source'] == 'intent':
             self.create_subscription(PoseStamped, 'intent/goal_pose', self._on_target,
                                      topic_qos('intent/goal_pose'))
-            self.create_subscription(PoseArray, 'intent/goals', self._on_goals,
-                                     topic_qos('intent/goals'))
+            self.create_subscription(PoseArray, 'intent/goals', self._on_goals,   # counted first
+                                     topic_qos('intent/goals'), raw=True)
         self.create_timer(1.0 / p['rate'], self._on_tick)
         # Built fields are taken in on wall time, so that they arrive before simulated
         # time starts (and between ticks).
@@ -147,20 +148,23 @@ class ExpertPlannerNode(Node):
         self._request(self._goal_set)
         self._request([self.target] if self.target else None)
 
-    def _on_goals(self, msg):
+    def _on_goals(self, raw):
+        try:
+            msg, count = read_poses(raw, PoseArray, self.params['max_goals'])
+        except ValueError as exc:
+            return self.dropped.drop('goals', f'ignored a goal set: {exc}')
+        if msg is None:
+            return self.dropped.drop('goals', f'ignored a goal set of {count} goals '
+                                     f"(max_goals {self.params['max_goals']})")
         if msg.poses and msg.header.frame_id != self.params['map_frame']:
-            self.dropped.drop('goals', f'ignored a goal set in frame {msg.header.frame_id!r}')
-            return
-        if not msg.poses:
-            return
+            return self.dropped.drop('goals', f'ignored a goal set in frame '
+                                     f'{msg.header.frame_id!r}')
         goal_set = [(p.position.x, p.position.y) for p in msg.poses]
-        if len(goal_set) > self.params['max_goals'] or \
-                not all(math.isfinite(v) for xy in goal_set for v in xy):
-            self.dropped.drop('goals', f'ignored a goal set of {len(goal_set)} goals: more than '
-                              f"max_goals ({self.params['max_goals']}) or not finite")
-            return
-        self._goal_set = goal_set
-        self._request(self._goal_set)
+        if not all(math.isfinite(v) for xy in goal_set for v in xy):
+            return self.dropped.drop('goals', 'ignored a goal set with a non-finite goal')
+        if goal_set:
+            self._goal_set = goal_set
+            self._request(self._goal_set)
 
     def _request(self, goals):
         """Build the fields of ``goals`` in the worker, unless each was asked for already

@@ -14,9 +14,8 @@ import sys
 from geometry_msgs.msg import PoseStamped, Twist
 from nav_msgs.msg import Path
 from rclpy.node import Node
-from rclpy.serialization import deserialize_message
 from sensor_msgs.msg import LaserScan
-from teleop_common.cdr import path_pose_count
+from teleop_common.cdr import read_poses
 from teleop_common.contract import topic_qos
 from teleop_common.grid_paths import lookahead_point
 from teleop_common.laser import scan_problem
@@ -95,11 +94,9 @@ class NavigatorNode(Node):
     def _on_path_bytes(self, raw):
         limit = self.params['max_path_poses']
         try:
-            count = path_pose_count(raw)
-            msg = deserialize_message(raw, Path) if count <= limit else None
-        except (ValueError, RuntimeError) as exc:       # rclpy: RMWError, a RuntimeError
-            return self.dropped.drop('path_invalid', f'ignored an /expert/path that does not '
-                                     f'deserialize ({len(raw)} bytes): {exc}')
+            msg, count = read_poses(raw, Path, limit)
+        except ValueError as exc:
+            return self.dropped.drop('path_invalid', f'ignored an /expert/path: {exc}')
         if msg is None:
             return self.dropped.drop('path_too_long', f'ignored an /expert/path of {count} '
                                      f'poses (max_path_poses {limit})')

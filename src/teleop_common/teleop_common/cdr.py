@@ -1,15 +1,15 @@
 """A few fields read straight from CDR-serialized messages, without deserializing the rest.
-No rclpy here."""
+rclpy is imported only by :func:`read_poses`."""
 import math
 import struct
 
 # rosbags deserialises a whole message into Python objects: for the messages the
 # evaluator reads at length (/pose and /odom at 50 Hz, commands, /expert/path with every
 # pose) that is most of a session's load time, and the evaluator wants a few numbers of
-# each; rclpy's deserializing of a long path is what the navigator and the MI spare. These
-# read just those from the CDR bytes (little-endian, offsets aligned from the byte after
-# the 4-byte encapsulation header); teleop_sessions' test_session_data checks them against
-# rosbags.
+# each; rclpy's deserializing of a long path or goal set is what the navigator, the MI, the
+# expert and the intent filter spare. These read just those from the CDR bytes
+# (little-endian, offsets aligned from the byte after the 4-byte encapsulation header);
+# teleop_sessions' test_session_data checks them against rosbags.
 ALIGN_BASE = 4
 
 
@@ -52,15 +52,16 @@ def twist_linear_x(raw):
     return struct.unpack_from('<d', raw, ALIGN_BASE)[0]
 
 
-def _path_poses(raw):
-    """(number of poses, offset after that number) of a CDR nav_msgs/Path."""
+def _poses(raw):
+    """(number of poses, offset after that number) of a CDR nav_msgs/Path or
+    geometry_msgs/PoseArray (each a Header, then its pose sequence)."""
     pos = aligned(string_end(raw, ALIGN_BASE + 8), 4)
     return struct.unpack_from('<I', raw, pos)[0], pos + 4
 
 
 def path_end(raw):
     """(x, y) of the last pose of a CDR nav_msgs/Path, None for an empty path."""
-    count, pos = _path_poses(raw)
+    count, pos = _poses(raw)
     end = None
     unpack = struct.unpack_from
     for _ in range(count):
@@ -74,14 +75,28 @@ def path_end(raw):
     return None if end is None else unpack('<2d', raw, end)
 
 
-def path_pose_count(raw):
-    """Number of poses of a CDR nav_msgs/Path, read from before its first pose: what a node
-    checks before it lets rclpy deserialize a path of any length (seconds for 50 000
-    poses). ``ValueError`` for bytes too short to hold it."""
+def pose_count(raw):
+    """Number of poses of a CDR nav_msgs/Path or geometry_msgs/PoseArray, read from before
+    the first pose; ``ValueError`` for bytes too short to hold it."""
     try:
-        return _path_poses(raw)[0]
+        return _poses(raw)[0]
     except struct.error as exc:
-        raise ValueError(f'not a CDR nav_msgs/Path ({len(raw)} bytes): {exc}') from None
+        raise ValueError(f'not a CDR Path or PoseArray ({len(raw)} bytes): {exc}') from None
+
+
+def read_poses(raw, msg_type, limit):
+    """(message, number of poses) of a CDR nav_msgs/Path or geometry_msgs/PoseArray
+    (``msg_type``); the message is None, and is not deserialized, when it holds more than
+    ``limit`` poses: rclpy takes seconds for tens of thousands, and a node's callbacks
+    wait meanwhile. ``ValueError`` for bytes that do not deserialize. Imports rclpy."""
+    from rclpy.serialization import deserialize_message
+    count = pose_count(raw)
+    if count > limit:
+        return None, count
+    try:
+        return deserialize_message(raw, msg_type), count
+    except RuntimeError as exc:                 # rclpy's RMWError is a RuntimeError
+        raise ValueError(f'does not deserialize ({len(raw)} bytes): {exc}') from None
 
 
 def path_frame_end(raw):

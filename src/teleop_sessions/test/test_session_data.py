@@ -1,13 +1,13 @@
-"""The direct CDR field reads (teleop_common.cdr: the session reader's, the navigator's path
-check) agree with rosbags' full deserialisation."""
+"""The direct CDR field reads (teleop_common.cdr: the session reader's, the nodes' pose
+counts) agree with rosbags' full deserialisation."""
 import math
 
 import numpy as np
 import pytest
 from rosbags.typesys import get_typestore, Stores
 
-from teleop_common.cdr import odom_stamp_speed, path_end, path_frame_end, path_pose_count, \
-    pose_stamped, twist_linear_x
+from teleop_common.cdr import odom_stamp_speed, path_end, path_frame_end, pose_count, \
+    pose_stamped, read_poses, twist_linear_x
 
 TS = get_typestore(Stores.ROS2_JAZZY)
 Header = TS.types['std_msgs/msg/Header']
@@ -60,7 +60,7 @@ def test_the_last_pose_of_a_path_matches_rosbags():
         raw = bytes(TS.serialize_cdr(Path(header=header(rng, k), poses=poses),
                                      'nav_msgs/msg/Path'))
         end = path_end(raw)
-        assert path_pose_count(raw) == k
+        assert pose_count(raw) == k
         assert path_frame_end(raw) == ('f' * k, end)
         if not poses:
             assert end is None
@@ -92,7 +92,31 @@ def test_a_truncated_path_is_refused_by_the_count():
     Path = TS.types['nav_msgs/msg/Path']
     raw = bytes(TS.serialize_cdr(Path(header=header(np.random.default_rng(4), 5), poses=[]),
                                  'nav_msgs/msg/Path'))
-    with pytest.raises(ValueError, match='not a CDR nav_msgs/Path'):
-        path_pose_count(raw[:-4])
+    with pytest.raises(ValueError, match='not a CDR Path or PoseArray'):
+        pose_count(raw[:-4])
     with pytest.raises(ValueError, match='not a CDR nav_msgs/Path'):
         path_frame_end(raw[:10])
+
+
+def test_a_goal_set_is_counted_and_read_only_within_the_limit():
+    from geometry_msgs.msg import PoseArray as RclpyPoseArray
+    PoseArray = TS.types['geometry_msgs/msg/PoseArray']
+    rng = np.random.default_rng(5)
+    for k in range(10):
+        poses = [pose(rng) for _ in range(k)]
+        raw = bytes(TS.serialize_cdr(PoseArray(header=header(rng, k), poses=poses),
+                                     'geometry_msgs/msg/PoseArray'))
+        assert pose_count(raw) == k
+        msg, count = read_poses(raw, RclpyPoseArray, k)
+        assert count == k and msg.header.frame_id == 'f' * k
+        assert [(p.position.x, p.position.y) for p in msg.poses] == \
+            [(p.position.x, p.position.y) for p in poses]
+        if k:
+            assert read_poses(raw, RclpyPoseArray, k - 1) == (None, k)
+    with pytest.raises(ValueError, match='does not deserialize'):
+        read_poses(raw[:-8], RclpyPoseArray, 100)
+    # Over the limit, the poses are not read: here they are not even there.
+    empty = bytes(TS.serialize_cdr(PoseArray(header=header(rng, 3), poses=[]),
+                                   'geometry_msgs/msg/PoseArray'))
+    assert read_poses(empty[:-4] + (10 ** 6).to_bytes(4, 'little'), RclpyPoseArray, 200) == \
+        (None, 10 ** 6)
