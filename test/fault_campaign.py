@@ -1,5 +1,6 @@
-"""Fault injection in a running graph: the eight nodes of a session (simulator, intent
-filter, expert, navigator, MI, mixer, simulated operator, recorder) over real DDS, then
+"""Fault injection in a running graph: the nine nodes of a session (simulator, intent
+filter, expert, navigator, MI, mixer, simulated operator, a person's task script, recorder)
+over real DDS, then
 
 - malformed input on every topic they subscribe to (non-finite fields, empty and huge
   arrays, wrong frames, zero, future and backward stamps, duplicates, out of order, values
@@ -39,7 +40,8 @@ DISCOVERY_SETTLE = 1.0    # s
 SUBSCRIBERS = {
     '/cmd_vel': ['husky_sim'],
     '/map': ['intent_filter', 'expert_planner', 'sim_operator'],
-    '/pose': ['intent_filter', 'expert_planner', 'navigator', 'mi_controller', 'sim_operator'],
+    '/pose': ['intent_filter', 'expert_planner', 'navigator', 'mi_controller', 'sim_operator',
+              'task_script'],
     '/clicked_point': ['intent_filter'],
     '/goal_pose': ['intent_filter'],
     '/intent/set_goals': ['intent_filter'],
@@ -60,7 +62,7 @@ SUBSCRIBERS = {
 OUTPUT = {'husky_sim': '/clock', 'intent_filter': '/intent/belief',
           'expert_planner': '/expert/cmd_vel', 'navigator': '/nav/cmd_vel',
           'mi_controller': None, 'control_mixer': '/cmd_vel', 'sim_operator': '/teleop/cmd_vel',
-          'session_recorder': None}
+          'task_script': None, 'session_recorder': None}
 OUTPUT_TYPES = {'/clock': Clock, '/intent/belief': Float32MultiArray, '/expert/cmd_vel': Twist,
                 '/nav/cmd_vel': Twist, '/cmd_vel': Twist, '/teleop/cmd_vel': Twist}
 
@@ -82,6 +84,10 @@ def graph_spec(tmp):
         'sim_operator': ('teleop_operator', {**sim_time, 'scenario': SCENARIO,
                                              'profile': 'novice', 'seed': 1,
                                              'state_file': os.path.join(tmp, 'operator.json')}),
+        # What a person would be told, leg by leg (it exits `linger` s after the last leg).
+        'task_script': ('teleop_operator', {**sim_time, 'scenario': SCENARIO, 'seed': 1,
+                                            'linger': 600.0,
+                                            'state_file': os.path.join(tmp, 'task.json')}),
     }
 
 
@@ -251,7 +257,7 @@ def malformed(topic, t):
 
 
 class Graph:
-    """The eight nodes as processes, a probe watching their outputs."""
+    """The nine nodes as processes, a probe watching their outputs."""
 
     def __init__(self, tmp):
         self.tmp = tmp
@@ -445,7 +451,7 @@ def markdown(results):
     crashed = [r for r in inj if not r['survived']]
     lines = ['# Reliability: faults in a running graph', '',
              'Written by `scripts/fault_campaign.sh` (`test/fault_campaign.py`; CI runs the '
-             'same campaign, with shorter waits, in `test/test_faults.py`). The eight nodes of a '
+             'same campaign, with shorter waits, in `test/test_faults.py`). The nine nodes of a '
              'session run as processes over real DDS on simulated time (scenario '
              '`test/scenarios/patrol.yaml`, a novice simulated operator, the intent-aware fuzzy '
              'MI, the expert serving the inferred goal); a probe publishes malformed messages on '

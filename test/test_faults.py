@@ -33,7 +33,7 @@ def test_no_node_dies_of_malformed_input_and_every_one_keeps_working(results):
 
 def test_every_node_comes_back_after_sigkill(results):
     restarts = {r['node']: r for r in results['restarts']}
-    assert len(restarts) == 7
+    assert len(restarts) == 8
     for name, row in restarts.items():
         assert row['survived'] and row['gap'] is not None and row['gap'] < 30, row
         assert row['left_behind'] == 0, row
