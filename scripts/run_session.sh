@@ -208,7 +208,7 @@ wait_logged 60 session_recorder 'publishers matched on every recorded topic'
 [ $human = 1 ] || wait_logged 60 sim_operator 'task:'
 [ $task = 0 ] || wait_logged 60 task_script 'task for scenario'
 [ $console = 1 ] && wait_logged 30 operator_console 'console: http'
-python -m teleop_sessions.session_tool resume
+python -m teleop_sessions.session_tool resume "${names[@]}"
 if [ $console = 1 ]; then
   echo "[session] console operator: open $(cat "$session/console.url") in a browser;" \
     "$( [ $task = 1 ] && echo 'the session ends when the task is complete, or at' )" \

@@ -8,8 +8,9 @@ from geometry_msgs.msg import Twist
 import pytest
 from rosgraph_msgs.msg import Clock
 from std_msgs.msg import Bool, Int8
+from std_srvs.srv import Trigger
 
-from ros_harness import CLOCK, LATCHED, NodeProcess, Probe, RELIABLE
+from ros_harness import CLOCK, LATCHED, NodeProcess, Probe, RELIABLE, SENSOR
 
 
 def twist(v, w=0.0):
@@ -169,3 +170,33 @@ def test_a_clock_jumping_back_does_not_disable_the_deadman():
         ticker.join(2)
         probe.close()
         node.stop()
+
+
+def answer(probe, client):
+    """The mixer's endpoints_matched answer (node_runner serves it in every node)."""
+    future = client.call_async(Trigger.Request())
+    probe.wait_for(future.done, 10, 'the endpoints_matched answer')
+    return future.result()
+
+
+def answer_until(probe, client, success, what):
+    deadline = time.monotonic() + 20
+    while (reply := answer(probe, client)).success != success:
+        assert time.monotonic() < deadline, f'{what}: {reply.message}'
+        time.sleep(0.1)
+    return reply
+
+
+def test_it_says_when_a_publisher_in_the_graph_is_not_matched_yet(mixer):
+    node, probe, out, loa, pubs = mixer
+    client = probe._between_spins(
+        lambda: probe.node.create_client(Trigger, '/control_mixer/endpoints_matched'))
+    probe.wait_for(client.service_is_ready, 20, 'the endpoints_matched service')
+    answer_until(probe, client, True, 'every endpoint matched')
+    # A best-effort publisher never matches the mixer's reliable subscription, but the
+    # graph shows it: the answer names it until it is gone.
+    odd = probe.publisher('/nav/cmd_vel', Twist, SENSOR)
+    reply = answer_until(probe, client, False, 'the unmatched publisher named')
+    assert '/nav/cmd_vel: 1 of 2 publishers' in reply.message
+    probe.destroy_publisher(odd)
+    answer_until(probe, client, True, 'every endpoint matched again')

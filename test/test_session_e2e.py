@@ -74,6 +74,27 @@ def test_every_message_keeps_the_time_it_was_sent(session):
     assert (np.diff(sent['/pose']) > 0).all() and (np.diff(sent['/cmd_vel']) >= 0).all()
 
 
+def test_the_operator_drives_from_the_first_command(session):
+    """Simulated time starts only once every node's endpoints are matched: the mixer
+    forwards the operator's first command (before, in 3 of 105 recorded trials, 7-11 s of
+    an operator's commands were lost while the mixer had not matched its publisher)."""
+    path, _ = session
+    typestore = get_typestore(Stores.ROS2_JAZZY)
+    first, now = {}, 0.0
+    with Reader(path) as reader:
+        conns = [c for c in reader.connections
+                 if c.topic in ('/clock', '/teleop/cmd_vel', '/cmd_vel')]
+        for connection, _, raw in reader.messages(connections=conns):
+            msg = typestore.deserialize_cdr(raw, connection.msgtype)
+            if connection.topic == '/clock':
+                now = msg.clock.sec + msg.clock.nanosec * 1e-9
+            elif msg.linear.x != 0.0:
+                first.setdefault(connection.topic, now)
+            if len(first) == 2:
+                break
+    assert first['/cmd_vel'] - first['/teleop/cmd_vel'] <= 0.2, first
+
+
 def test_summary_matches_evaluate_sh(session, tmp_path):
     path, stdout = session
     out = subprocess.run([os.path.join(SCRIPTS, 'evaluate.sh'), path, '--out', str(tmp_path),

@@ -8,6 +8,8 @@ message conversion comes out of pybind11 as a RuntimeError and would kill the no
 A start-up error (bad parameter, bad file) is logged as fatal and gives exit code 1.
 Once ``on_shutdown`` has run (a bag closed, a last command sent), the DDS teardown gets
 ``TEARDOWN_TIMEOUT`` seconds: the process then exits with its code, saying which step hung.
+Every node serves ``~/endpoints_matched`` (std_srvs/Trigger), which a session asks before
+simulated time starts (:func:`unmatched_endpoints`).
 """
 import os
 import signal
@@ -17,6 +19,7 @@ import threading
 import rclpy
 from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
 from rclpy.signals import SignalHandlerOptions
+from std_srvs.srv import Trigger
 
 # The executor's wait returns at least this often (s), so that the interpreter gets to run
 # the Python signal handler even when no timer or message would wake it.
@@ -24,6 +27,36 @@ _WAKE_PERIOD = 0.1
 # s: destroying the node and shutting rclpy down can block in the middleware (Fast DDS can,
 # after a peer was killed); a user's Ctrl-C must still end the process.
 TEARDOWN_TIMEOUT = 5.0
+MATCHED_SERVICE = 'endpoints_matched'
+# Every node has these; nothing in a session depends on their first messages.
+_UNCHECKED = ('/rosout', '/parameter_events')
+
+
+def unmatched_endpoints(node):
+    """The node's publishers and subscriptions that DDS has not yet matched with every peer
+    the ROS graph shows on their topic. The graph can show a peer before the two are
+    matched, and a message sent in between is lost: a session whose operator's first
+    commands do not reach the mixer drives another way than its seed says."""
+    out = []
+    for pub in node.publishers:
+        expected = node.count_subscribers(pub.topic_name)
+        if pub.topic_name not in _UNCHECKED and pub.get_subscription_count() < expected:
+            out.append(f'{pub.topic_name}: {pub.get_subscription_count()} of {expected} '
+                       'subscribers')
+    for sub in node.subscriptions:
+        expected = node.count_publishers(sub.topic_name)
+        if sub.topic_name not in _UNCHECKED and sub.get_publisher_count() < expected:
+            out.append(f'{sub.topic_name}: {sub.get_publisher_count()} of {expected} '
+                       'publishers')
+    return out
+
+
+def _serve_matching(node):
+    def answer(_request, response):
+        missing = unmatched_endpoints(node)
+        response.success, response.message = not missing, '; '.join(missing)
+        return response
+    node.create_service(Trigger, '~/' + MATCHED_SERVICE, answer)
 
 
 def run_node(factory, name, args=None, spin=None):
@@ -41,6 +74,7 @@ def run_node(factory, name, args=None, spin=None):
     code = 0
     try:
         node = factory()
+        _serve_matching(node)
         if spin is None:
             executor = SingleThreadedExecutor(context=node.context)
             executor.add_node(node)

@@ -2,6 +2,7 @@
 import os
 import shutil
 import sys
+import time
 
 import yaml
 
@@ -78,13 +79,37 @@ def add_params(directory, paths):
     return [os.path.join(directory, c) for c in copies]
 
 
-def resume(timeout=20.0):
-    """Resume a paused husky_sim (its sim/pause service)."""
+def resume(nodes=(), timeout=20.0):
+    """Resume a paused husky_sim (its sim/pause service) once each of ``nodes`` says DDS
+    has matched its endpoints with every peer (node_runner's ``endpoints_matched``): a
+    message sent before would be lost. After ``timeout`` s it resumes anyway, saying which
+    are not matched."""
     import rclpy
-    from std_srvs.srv import SetBool
+    from std_srvs.srv import SetBool, Trigger
+    from teleop_common.node_runner import MATCHED_SERVICE
     rclpy.init()
     node = rclpy.create_node('session_resume')
     try:
+        deadline = time.monotonic() + timeout
+        waiting = {name: node.create_client(Trigger, f'/{name}/{MATCHED_SERVICE}')
+                   for name in nodes}
+        said = {}
+        while waiting and time.monotonic() < deadline:
+            for name, client in list(waiting.items()):
+                if not client.service_is_ready():
+                    said[name] = 'no endpoints_matched service'
+                    continue
+                future = client.call_async(Trigger.Request())
+                rclpy.spin_until_future_complete(node, future, timeout_sec=2.0)
+                if future.done() and future.result().success:
+                    del waiting[name]
+                elif future.done():
+                    said[name] = future.result().message
+            rclpy.spin_once(node, timeout_sec=0.1)
+        if waiting:
+            print('[session] resuming with endpoints not matched after '
+                  f"{timeout:g} s: {'; '.join(f'{n}: {said.get(n)}' for n in waiting)}",
+                  file=sys.stderr)
         client = node.create_client(SetBool, 'sim/pause')
         if not client.wait_for_service(timeout_sec=timeout):
             raise OSError(f'no sim/pause service after {timeout} s')
@@ -136,14 +161,15 @@ def main(argv=None):
         elif argv[:2] == ['scenario', 'legs'] and len(argv) == 4:
             # scenario legs FILE SEED: the goals of the task's legs (nothing: no task).
             print(' '.join(task_legs(argv[2], argv[3])))
-        elif argv == ['resume']:
-            resume()
+        elif argv[:1] == ['resume']:
+            # resume [NODE ...]: start simulated time once those nodes' endpoints match.
+            resume(argv[1:])
         elif argv[:2] == ['params', 'check'] and len(argv) > 2:
             check_params(argv[2:])
         elif argv[:2] == ['params', 'add'] and len(argv) > 3:
             print('\n'.join(add_params(argv[2], argv[3:])))
         else:
-            print('usage: session_tool prepare SCENARIO SEED DIR [k=v ...] | resume | '
+            print('usage: session_tool prepare SCENARIO SEED DIR [k=v ...] | resume [NODE ...] | '
                   'scenario check FILE | scenario legs FILE SEED | params check FILE... | '
                   'params add DIR FILE...',
                   file=sys.stderr)
