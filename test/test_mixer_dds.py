@@ -1,5 +1,6 @@
 """control_mixer as a process over DDS: forwarding by LOA, zero on change, deadman,
 dropped commands, zero at shutdown, restart after a kill, a clock that jumps back."""
+import json
 import signal
 import threading
 import time
@@ -173,30 +174,32 @@ def test_a_clock_jumping_back_does_not_disable_the_deadman():
 
 
 def answer(probe, client):
-    """The mixer's endpoints_matched answer (node_runner serves it in every node)."""
+    """The mixer's endpoints_matched counts (node_runner serves them in every node)."""
     future = client.call_async(Trigger.Request())
     probe.wait_for(future.done, 10, 'the endpoints_matched answer')
-    return future.result()
+    return json.loads(future.result().message)
 
 
-def answer_until(probe, client, success, what):
-    deadline = time.monotonic() + 20
-    while (reply := answer(probe, client)).success != success:
-        assert time.monotonic() < deadline, f'{what}: {reply.message}'
-        time.sleep(0.1)
-    return reply
-
-
-def test_it_says_when_a_publisher_in_the_graph_is_not_matched_yet(mixer):
+def test_it_counts_the_peers_dds_has_matched_with_each_endpoint(mixer):
     node, probe, out, loa, pubs = mixer
     client = probe._between_spins(
         lambda: probe.node.create_client(Trigger, '/control_mixer/endpoints_matched'))
     probe.wait_for(client.service_is_ready, 20, 'the endpoints_matched service')
-    answer_until(probe, client, True, 'every endpoint matched')
-    # A best-effort publisher never matches the mixer's reliable subscription, but the
-    # graph shows it: the answer names it until it is gone.
+    counts = answer(probe, client)
+    assert counts['subscriptions']['/nav/cmd_vel'] == 1     # the probe's
+    assert counts['publishers']['/cmd_vel'] == 1
+    assert '/rosout' not in counts['publishers']
+    # A best-effort publisher never matches the mixer's reliable subscription, though the
+    # graph shows it: a session would wait for it (session_tool.unmatched).
     odd = probe.publisher('/nav/cmd_vel', Twist, SENSOR)
-    reply = answer_until(probe, client, False, 'the unmatched publisher named')
-    assert '/nav/cmd_vel: 1 of 2 publishers' in reply.message
-    probe.destroy_publisher(odd)
-    answer_until(probe, client, True, 'every endpoint matched again')
+    probe.wait_for(lambda: probe.node.count_publishers('/nav/cmd_vel') == 2, 20,
+                   'the graph to show the second publisher')
+    time.sleep(1.0)
+    assert answer(probe, client)['subscriptions']['/nav/cmd_vel'] == 1
+    second = probe.publisher('/nav/cmd_vel', Twist)
+    deadline = time.monotonic() + 20
+    while answer(probe, client)['subscriptions']['/nav/cmd_vel'] < 2:
+        assert time.monotonic() < deadline, 'a compatible second publisher was not matched'
+        time.sleep(0.1)
+    for pub in (odd, second):
+        probe.destroy_publisher(pub)

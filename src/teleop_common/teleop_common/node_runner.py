@@ -8,9 +8,10 @@ message conversion comes out of pybind11 as a RuntimeError and would kill the no
 A start-up error (bad parameter, bad file) is logged as fatal and gives exit code 1.
 Once ``on_shutdown`` has run (a bag closed, a last command sent), the DDS teardown gets
 ``TEARDOWN_TIMEOUT`` seconds: the process then exits with its code, saying which step hung.
-Every node serves ``~/endpoints_matched`` (std_srvs/Trigger), which a session asks before
-simulated time starts (:func:`unmatched_endpoints`).
+Every node serves ``~/endpoints_matched`` (std_srvs/Trigger: :func:`matched_counts`), which
+a session asks before simulated time starts.
 """
+import json
 import os
 import signal
 import sys
@@ -29,32 +30,28 @@ _WAKE_PERIOD = 0.1
 TEARDOWN_TIMEOUT = 5.0
 MATCHED_SERVICE = 'endpoints_matched'
 # Every node has these; nothing in a session depends on their first messages.
-_UNCHECKED = ('/rosout', '/parameter_events')
+UNCHECKED = ('/rosout', '/parameter_events')
 
 
-def unmatched_endpoints(node):
-    """The node's publishers and subscriptions that DDS has not yet matched with every peer
-    the ROS graph shows on their topic. The graph can show a peer before the two are
-    matched, and a message sent in between is lost: a session whose operator's first
-    commands do not reach the mixer drives another way than its seed says."""
-    out = []
-    for pub in node.publishers:
-        expected = node.count_subscribers(pub.topic_name)
-        if pub.topic_name not in _UNCHECKED and pub.get_subscription_count() < expected:
-            out.append(f'{pub.topic_name}: {pub.get_subscription_count()} of {expected} '
-                       'subscribers')
-    for sub in node.subscriptions:
-        expected = node.count_publishers(sub.topic_name)
-        if sub.topic_name not in _UNCHECKED and sub.get_publisher_count() < expected:
-            out.append(f'{sub.topic_name}: {sub.get_publisher_count()} of {expected} '
-                       'publishers')
+def matched_counts(node):
+    """{'publishers': {topic: subscriptions matched}, 'subscriptions': {topic: publishers
+    matched}} of the node's own endpoints (the fewest, for two on one topic), as DDS has
+    matched them; what the node's ``~/endpoints_matched`` service answers, as JSON."""
+    out = {'publishers': {}, 'subscriptions': {}}
+    for kind, endpoints, count in (
+            ('publishers', node.publishers, lambda e: e.get_subscription_count()),
+            ('subscriptions', node.subscriptions, lambda e: e.get_publisher_count())):
+        for endpoint in endpoints:
+            if endpoint.topic_name not in UNCHECKED:
+                seen = out[kind].get(endpoint.topic_name)
+                out[kind][endpoint.topic_name] = count(endpoint) if seen is None else \
+                    min(seen, count(endpoint))
     return out
 
 
 def _serve_matching(node):
     def answer(_request, response):
-        missing = unmatched_endpoints(node)
-        response.success, response.message = not missing, '; '.join(missing)
+        response.success, response.message = True, json.dumps(matched_counts(node))
         return response
     node.create_service(Trigger, '~/' + MATCHED_SERVICE, answer)
 

@@ -1,4 +1,6 @@
 """Small helpers for scripts/run_session.sh (python -m teleop_sessions.session_tool ...)."""
+from collections import Counter
+import json
 import os
 import shutil
 import sys
@@ -79,11 +81,50 @@ def add_params(directory, paths):
     return [os.path.join(directory, c) for c in copies]
 
 
+def unmatched(endpoints, answers):
+    """What DDS has not matched yet: ``endpoints`` {node: {'publishers': [topic],
+    'subscriptions': [topic]}} as the ROS graph shows the session's nodes, ``answers``
+    {node: its endpoints_matched counts (node_runner.matched_counts)}. An endpoint is
+    matched once it has as many peers as the graph shows nodes at the other end."""
+    publishers, subscribers = Counter(), Counter()
+    for seen in endpoints.values():
+        publishers.update(set(seen['publishers']))
+        subscribers.update(set(seen['subscriptions']))
+    out = [f'{name}: not in the graph yet' for name in answers if name not in endpoints]
+    for name, counts in answers.items():
+        if counts is None:
+            out.append(f'{name}: no endpoints_matched answer')
+            continue
+        for kind, peers in (('publishers', subscribers), ('subscriptions', publishers)):
+            for topic, matched in counts[kind].items():
+                if matched < peers[topic]:
+                    out.append(f'{name}: {topic} {kind[:-1]} matched with {matched} of '
+                               f'{peers[topic]}')
+    return out
+
+
+def _graph_endpoints(node, names):
+    """{name: its publishers' and subscriptions' topics} of those of ``names`` in the graph."""
+    out = {}
+    for name, namespace in node.get_node_names_and_namespaces():
+        if name in names:
+            try:
+                out[name] = {
+                    'publishers': [t for t, _ in node.get_publisher_names_and_types_by_node(
+                        name, namespace)],
+                    'subscriptions': [t for t, _ in node.get_subscriber_names_and_types_by_node(
+                        name, namespace)]}
+            except RuntimeError:     # rclpy's NodeNameNonExistentError: gone meanwhile
+                continue
+    return out
+
+
 def resume(nodes=(), timeout=20.0):
-    """Resume a paused husky_sim (its sim/pause service) once each of ``nodes`` says DDS
-    has matched its endpoints with every peer (node_runner's ``endpoints_matched``): a
-    message sent before would be lost. After ``timeout`` s it resumes anyway, saying which
-    are not matched."""
+    """Resume a paused husky_sim (its sim/pause service) once DDS has matched every
+    endpoint of ``nodes`` with every peer the graph shows among them: a message sent before
+    would be lost. The expected peers come from this tool's own view of the graph, since a
+    node's own view can lag behind its peers'. After ``timeout`` s it resumes anyway,
+    saying what is not matched."""
     import rclpy
     from std_srvs.srv import SetBool, Trigger
     from teleop_common.node_runner import MATCHED_SERVICE
@@ -91,25 +132,17 @@ def resume(nodes=(), timeout=20.0):
     node = rclpy.create_node('session_resume')
     try:
         deadline = time.monotonic() + timeout
-        waiting = {name: node.create_client(Trigger, f'/{name}/{MATCHED_SERVICE}')
+        clients = {name: node.create_client(Trigger, f'/{name}/{MATCHED_SERVICE}')
                    for name in nodes}
-        said = {}
-        while waiting and time.monotonic() < deadline:
-            for name, client in list(waiting.items()):
-                if not client.service_is_ready():
-                    said[name] = 'no endpoints_matched service'
-                    continue
-                future = client.call_async(Trigger.Request())
-                rclpy.spin_until_future_complete(node, future, timeout_sec=2.0)
-                if future.done() and future.result().success:
-                    del waiting[name]
-                elif future.done():
-                    said[name] = future.result().message
-            rclpy.spin_once(node, timeout_sec=0.1)
-        if waiting:
-            print('[session] resuming with endpoints not matched after '
-                  f"{timeout:g} s: {'; '.join(f'{n}: {said.get(n)}' for n in waiting)}",
-                  file=sys.stderr)
+        missing = list(clients)
+        while missing and time.monotonic() < deadline:
+            answers = {name: _ask(node, client) for name, client in clients.items()}
+            missing = unmatched(_graph_endpoints(node, set(clients)), answers)
+            if missing:
+                time.sleep(0.1)
+        if missing:
+            print(f'[session] resuming after {timeout:g} s with endpoints DDS has not matched: '
+                  + '; '.join(missing), file=sys.stderr)
         client = node.create_client(SetBool, 'sim/pause')
         if not client.wait_for_service(timeout_sec=timeout):
             raise OSError(f'no sim/pause service after {timeout} s')
@@ -120,6 +153,17 @@ def resume(nodes=(), timeout=20.0):
     finally:
         node.destroy_node()
         rclpy.try_shutdown()
+
+
+def _ask(node, client):
+    """A node's endpoints_matched counts, or None (no service yet, no answer in 2 s)."""
+    import rclpy
+    from std_srvs.srv import Trigger
+    if not client.service_is_ready():
+        return None
+    future = client.call_async(Trigger.Request())
+    rclpy.spin_until_future_complete(node, future, timeout_sec=2.0)
+    return json.loads(future.result().message) if future.done() else None
 
 
 def _typed(value):

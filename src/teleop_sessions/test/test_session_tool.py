@@ -1,10 +1,11 @@
 """session.yaml values keep their meaning: 'off' stays a word, numbers become numbers; the
-legs a session's task has, as run_session.sh asks for them."""
+legs a session's task has, as run_session.sh asks for them; what a session waits for DDS
+to match before simulated time starts."""
 import os
 
 import yaml
 
-from teleop_sessions.session_tool import main, task_legs, write_info
+from teleop_sessions.session_tool import main, task_legs, unmatched, write_info
 
 SCENARIOS = os.path.join(os.path.dirname(__file__), '..', '..', '..', 'config', 'scenarios')
 
@@ -30,3 +31,25 @@ def test_the_legs_of_a_task_and_none_without_one(tmp_path, capsys):
     assert task_legs(str(free), 1) == []
     assert main(['scenario', 'legs', s1b, '1']) == 0
     assert capsys.readouterr().out == 'B A\n'
+
+
+def test_an_endpoint_is_matched_once_it_has_every_peer_the_graph_shows():
+    graph = {'operator': {'publishers': ['/teleop/cmd_vel'], 'subscriptions': ['/pose']},
+             'mixer': {'publishers': ['/cmd_vel'], 'subscriptions': ['/teleop/cmd_vel']},
+             'recorder': {'publishers': [], 'subscriptions': ['/teleop/cmd_vel', '/cmd_vel']},
+             'sim': {'publishers': ['/pose'], 'subscriptions': ['/cmd_vel']}}
+    answers = {'operator': {'publishers': {'/teleop/cmd_vel': 2}, 'subscriptions': {'/pose': 1}},
+               'mixer': {'publishers': {'/cmd_vel': 2}, 'subscriptions': {'/teleop/cmd_vel': 1}},
+               'recorder': {'publishers': {}, 'subscriptions': {'/teleop/cmd_vel': 1,
+                                                                '/cmd_vel': 1}},
+               'sim': {'publishers': {'/pose': 1}, 'subscriptions': {'/cmd_vel': 1}}}
+    assert unmatched(graph, answers) == []
+    # The operator's side has matched the mixer, the mixer's side not yet the operator: a
+    # command sent now is lost.
+    answers['mixer']['subscriptions']['/teleop/cmd_vel'] = 0
+    assert unmatched(graph, answers) == ['mixer: /teleop/cmd_vel subscription matched with 0 '
+                                         'of 1']
+    answers['mixer'] = None
+    del graph['sim']
+    assert unmatched(graph, answers) == ['sim: not in the graph yet',
+                                         'mixer: no endpoints_matched answer']
