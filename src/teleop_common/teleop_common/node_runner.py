@@ -42,10 +42,9 @@ def matched_counts(node):
             ('publishers', node.publishers, lambda e: e.get_subscription_count()),
             ('subscriptions', node.subscriptions, lambda e: e.get_publisher_count())):
         for endpoint in endpoints:
-            if endpoint.topic_name not in UNCHECKED:
-                seen = out[kind].get(endpoint.topic_name)
-                out[kind][endpoint.topic_name] = count(endpoint) if seen is None else \
-                    min(seen, count(endpoint))
+            topic, matched = endpoint.topic_name, count(endpoint)
+            if topic not in UNCHECKED:
+                out[kind][topic] = min(matched, out[kind].get(topic, matched))
     return out
 
 
