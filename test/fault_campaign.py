@@ -63,6 +63,13 @@ OUTPUT = {'husky_sim': '/clock', 'intent_filter': '/intent/belief',
           'expert_planner': '/expert/cmd_vel', 'navigator': '/nav/cmd_vel',
           'mi_controller': None, 'control_mixer': '/cmd_vel', 'sim_operator': '/teleop/cmd_vel',
           'task_script': None, 'session_recorder': None}
+# What a node must say about a fault (test_faults.py checks it): a huge goal set or path is
+# refused by its count, before it is read. Such a message can take seconds to arrive on a
+# loaded machine, so the campaign waits for these lines rather than a fixed settle time.
+REFUSALS = {('intent_filter', '/intent/set_goals', 'huge'): 'ignored a goal set of 20000 goals',
+            ('expert_planner', '/intent/goals', 'huge'): 'ignored a goal set of 20000 goals',
+            ('navigator', '/expert/path', 'huge'): 'ignored an /expert/path of 50000 poses'}
+REFUSAL_WAIT = 20.0       # s
 OUTPUT_TYPES = {'/clock': Clock, '/intent/belief': Float32MultiArray, '/expert/cmd_vel': Twist,
                 '/nav/cmd_vel': Twist, '/cmd_vel': Twist, '/teleop/cmd_vel': Twist}
 
@@ -353,8 +360,14 @@ def inject(graph, settle, each=False):
             # idle core), during which the node publishes nothing and says nothing.
             if each:
                 graph.wait_outputs(nodes, 20.0)
+            deadline = time.monotonic() + REFUSAL_WAIT
             for node in nodes:
+                said = REFUSALS.get((node, topic, fault))
+                while (said and said not in graph.log(node)[marks[node]:] and
+                       time.monotonic() < deadline):
+                    time.sleep(0.05)
                 seen = _new_warnings(graph.log(node), marks[node])
+                seen = [line for line in seen if said and said in line] or seen
                 rows.append({'node': node, 'topic': topic, 'fault': fault,
                              'messages': len(messages), 'survived': graph.alive(node),
                              'log': _short(seen[0]) if seen else ''})

@@ -2,7 +2,7 @@
 subscribed topic of a running graph, SIGKILL and restart of every node, a clock jump."""
 import pytest
 
-from fault_campaign import run, SUBSCRIBERS
+from fault_campaign import REFUSALS, run, SUBSCRIBERS
 
 # The campaign runs once, in the module's fixture: about 2 minutes, more on a loaded machine.
 pytestmark = pytest.mark.timeout(900)
@@ -21,14 +21,13 @@ def test_no_node_dies_of_malformed_input_and_every_one_keeps_working(results):
     assert [r for r in rows if not r['working']] == []
     # The node names the refused input: non-finite poses are never taken silently, and a
     # huge goal set or path is refused by its count, before it is deserialized.
-    refusal = {('intent_filter', '/intent/set_goals'): 'a goal set of 20000 goals',
-               ('expert_planner', '/intent/goals'): 'a goal set of 20000 goals',
-               ('navigator', '/expert/path'): 'an /expert/path of 50000 poses'}
     for row in rows:
         if row['topic'] == '/pose' and row['fault'] == 'non-finite':
             assert row['log'], row
-        if row['fault'] == 'huge' and (row['node'], row['topic']) in refusal:
-            assert 'ignored ' + refusal[row['node'], row['topic']] in row['log'], row
+        said = REFUSALS.get((row['node'], row['topic'], row['fault']))
+        if said:
+            assert said in row['log'], row
+    assert len([r for r in rows if (r['node'], r['topic'], r['fault']) in REFUSALS]) == 3
 
 
 def test_every_node_comes_back_after_sigkill(results):
