@@ -104,6 +104,9 @@ class Probe:
     def publisher(self, topic, msg_type, qos=RELIABLE):
         return self._between_spins(lambda: self.node.create_publisher(msg_type, topic, qos))
 
+    def client(self, srv_type, name):
+        return self._between_spins(lambda: self.node.create_client(srv_type, name))
+
     def destroy_publisher(self, publisher):
         self._between_spins(lambda: self.node.destroy_publisher(publisher))
 

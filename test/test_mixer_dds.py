@@ -182,8 +182,7 @@ def answer(probe, client):
 
 def test_it_counts_the_peers_dds_has_matched_with_each_endpoint(mixer):
     node, probe, out, loa, pubs = mixer
-    client = probe._between_spins(
-        lambda: probe.node.create_client(Trigger, '/control_mixer/endpoints_matched'))
+    client = probe.client(Trigger, '/control_mixer/endpoints_matched')
     probe.wait_for(client.service_is_ready, 20, 'the endpoints_matched service')
     counts = answer(probe, client)
     assert counts['subscriptions']['/nav/cmd_vel'] == 1     # the probe's

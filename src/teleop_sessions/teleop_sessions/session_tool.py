@@ -158,10 +158,9 @@ def resume(nodes=(), timeout=20.0):
 def _ask(node, client):
     """A node's endpoints_matched counts, or None (no service yet, no answer in 2 s)."""
     import rclpy
-    from std_srvs.srv import Trigger
     if not client.service_is_ready():
         return None
-    future = client.call_async(Trigger.Request())
+    future = client.call_async(client.srv_type.Request())
     rclpy.spin_until_future_complete(node, future, timeout_sec=2.0)
     return json.loads(future.result().message) if future.done() else None
 
