@@ -8,4 +8,5 @@ keyboard_teleop:
     rate: 20.0
     key_timeout: 0.6
     map_frame: map
+    listener: control_mixer
     end_with_task: true

@@ -67,11 +67,12 @@ def test_a_keyboard_session_is_told_its_task_and_scored(tmp_path):
     with Reader(session) as reader:
         truth = [typestore.deserialize_cdr(raw, c.msgtype).data
                  for c, _, raw in reader.messages() if c.topic == '/operator/true_goal']
-        forward = [m for m in (typestore.deserialize_cdr(raw, c.msgtype)
-                               for c, _, raw in reader.messages() if c.topic == '/cmd_vel')
-                   if m.linear.x > 0]
+        forward = {topic: [m for m in (typestore.deserialize_cdr(raw, c.msgtype)
+                                       for c, _, raw in reader.messages() if c.topic == topic)
+                           if m.linear.x > 0] for topic in ('/teleop/cmd_vel', '/cmd_vel')}
     assert truth == [0]                           # A, the first leg: told, not reached
-    assert len(forward) >= 20, f'{len(forward)} forward commands reached the robot'
+    counts = {topic: len(commands) for topic, commands in forward.items()}
+    assert counts['/cmd_vel'] >= 20, f'forward commands (sent, reached the robot): {counts}'
     with open(session / 'evaluation.json', encoding='utf-8') as handle:
         evaluation = json.load(handle)
     assert evaluation['session']['profile'] == 'human'

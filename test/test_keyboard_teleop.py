@@ -2,6 +2,7 @@
 task the operator is given is printed."""
 import os
 import pty
+import select
 import subprocess
 import time
 
@@ -13,6 +14,25 @@ from ros_harness import executable, LATCHED, Probe, RELIABLE, WORKSPACE
 SCENARIO = os.path.join(WORKSPACE, 'config', 'scenarios', 's1b.yaml')
 
 
+def keyboard(slave, listener):
+    """keyboard_teleop on the terminal ``slave``, waiting for ``listener`` to subscribe."""
+    proc = subprocess.Popen([executable('teleop_operator', 'keyboard_teleop'), '--ros-args',
+                             '-p', f'scenario:={SCENARIO}', '-p', f'listener:={listener}'],
+                            stdin=slave, stdout=slave, stderr=subprocess.PIPE,
+                            start_new_session=True)
+    os.close(slave)
+    return proc
+
+
+def read_for(master, seconds):
+    """What the terminal printed within ``seconds``."""
+    text, deadline = '', time.monotonic() + seconds
+    while time.monotonic() < deadline:
+        if select.select([master], [], [], 0.1)[0]:
+            text += os.read(master, 65536).decode(errors='replace')
+    return text
+
+
 def test_keys_drive_click_request_and_quit():
     probe = Probe()
     cmd = probe.subscribe('/teleop/cmd_vel', Twist, RELIABLE)
@@ -21,10 +41,7 @@ def test_keys_drive_click_request_and_quit():
     task = probe.publisher('/operator/task', String, LATCHED)
     task.publish(String(data='Leg 1/2: drive to B'))
     master, slave = pty.openpty()
-    proc = subprocess.Popen([executable('teleop_operator', 'keyboard_teleop'), '--ros-args', '-p',
-                             f'scenario:={SCENARIO}'], stdin=slave, stdout=slave,
-                            stderr=subprocess.PIPE, start_new_session=True)
-    os.close(slave)
+    proc = keyboard(slave, 'test_probe')
     try:
         probe.wait_for(lambda: len(cmd) > 0, 20, 'idle commands')
         assert cmd.last.linear.x == 0.0
@@ -60,3 +77,28 @@ def test_refuses_to_run_without_a_terminal():
     proc = subprocess.run([executable('teleop_operator', 'keyboard_teleop')],
                           stdin=subprocess.PIPE, capture_output=True, text=True, timeout=30)
     assert proc.returncode != 0 and 'needs a terminal' in proc.stdout + proc.stderr
+
+
+def test_ready_waits_for_the_listener_not_for_any_subscriber():
+    recorder = Probe('recorder_like')
+    cmd = recorder.subscribe('/teleop/cmd_vel', Twist, RELIABLE)
+    master, slave = pty.openpty()
+    proc = keyboard(slave, 'mixer_like')
+    mixer = None
+    try:
+        recorder.wait_for(lambda: len(cmd) > 0, 20, 'idle commands at the recorder')
+        screen = read_for(master, 2.0)
+        assert 'keyboard' in screen.lower() and 'ready: the robot is listening' not in screen
+        mixer = Probe('mixer_like')
+        mixer.subscribe('/teleop/cmd_vel', Twist, RELIABLE)
+        deadline = time.monotonic() + 20
+        while 'ready: the robot is listening' not in screen and time.monotonic() < deadline:
+            screen += read_for(master, 0.2)
+        assert 'ready: the robot is listening' in screen, screen[-2000:]
+    finally:
+        if proc.poll() is None:
+            proc.kill()
+        os.close(master)
+        recorder.close()
+        if mixer is not None:
+            mixer.close()

@@ -39,6 +39,8 @@ PARAMS = (
     Param('key_timeout', float, 'A drive key holds this long (wall s); covers the delay '
           'before key repeat starts.', 0.05, 5.0),
     Param('map_frame', str, 'Frame of the clicks.'),
+    Param('listener', str, 'Node whose subscription to /teleop/cmd_vel means the robot '
+          'listens (the mixer); empty: any subscriber.'),
     Param('end_with_task', bool, 'End once the task script has said the task is complete '
           'and stopped (false: only Q ends).'),
 )
@@ -84,10 +86,18 @@ class KeyboardTeleopNode(Node):
         sys.stdout.write(text.replace('\n', '\r\n') + '\r\n')
         sys.stdout.flush()
 
+    def _listened(self):
+        """True once the listener subscribes and every subscriber seen has matched."""
+        seen = self.get_subscriptions_info_by_topic(self.pub_cmd.topic_name)
+        wanted = self.params['listener']
+        return bool(seen) and (not wanted or any(s.node_name == wanted for s in seen)) and \
+            self.pub_cmd.get_subscription_count() >= len(seen)
+
     def _check_ready(self):
         # Keys pressed before the mixer listens, or while simulated time has not started,
-        # move nothing: the person is told when driving works.
-        if self.pub_cmd.get_subscription_count() > 0 and self.get_clock().now().nanoseconds > 0:
+        # move nothing: the person is told when driving works. The recorder subscribes
+        # too, and often matches first: its subscription alone moves nothing.
+        if self._listened() and self.get_clock().now().nanoseconds > 0:
             self._ready_timer.cancel()
             self._say('ready: the robot is listening, drive')
 
