@@ -68,12 +68,22 @@ def navigator():
     assert node.stop() == 0
 
 
-def settle(probe, out, seconds=0.8):
-    """The commands of the next ``seconds``, once the last input change has been seen."""
-    time.sleep(0.5)
+def steady(probe, out, ok, what, seconds=0.8):
+    """Waits for a command that is ``ok`` (after an input change), then asserts that every
+    command of the next ``seconds`` is."""
+    probe.wait_for(lambda: out.messages and ok(out.last), 10.0, what)
     start = len(out)
     time.sleep(seconds)
-    return out.messages[start:]
+    commands = out.messages[start:]
+    assert commands and all(ok(m) for m in commands), f'{what}: not steady: {commands}'
+
+
+def moving(m):
+    return m.linear.x > 0.1
+
+
+def stopped(m):
+    return m.linear.x == 0.0 and m.angular.z == 0.0
 
 
 @pytest.mark.parametrize('kind, reason', [('empty', 'scan_empty'), ('frame', 'scan_frame'),
@@ -81,26 +91,26 @@ def settle(probe, out, seconds=0.8):
 def test_autonomy_drives_only_on_a_scan_it_can_use(navigator, kind, reason):
     node, probe, out, feed, _ = navigator
     feed.update(scan='ok', turn=False)
-    assert all(m.linear.x > 0.1 for m in settle(probe, out)), 'no motion on a clear scan'
+    steady(probe, out, moving, 'motion on a clear scan')
     feed['scan'] = kind
-    commands = settle(probe, out)
-    assert commands and all(m.linear.x == 0.0 and m.angular.z == 0.0 for m in commands)
+    steady(probe, out, stopped, f'a stop on a {kind} scan')
     if reason:
         assert reason in node.output()
     feed['turn'] = True                    # facing away: it would turn on the spot
-    commands = settle(probe, out)
-    assert commands and all(m.angular.z == 0.0 for m in commands)
+    time.sleep(0.5)                        # a turn would show within a few commands
+    steady(probe, out, stopped, f'no turn on a {kind} scan')
     feed['scan'] = 'ok'
-    assert any(abs(m.angular.z) > 0.1 for m in settle(probe, out)), 'no turn on a clear scan'
+    probe.wait_for(lambda: out.messages and abs(out.last.angular.z) > 0.1, 10.0,
+                   'a turn on a clear scan')
 
 
 def test_a_path_longer_than_max_path_poses_is_refused_unread(navigator):
     node, probe, out, feed, path_pub = navigator
     feed.update(scan='ok', turn=False)
-    assert all(m.linear.x > 0.1 for m in settle(probe, out)), 'no motion on a clear scan'
+    steady(probe, out, moving, 'motion on a clear scan')
     path_pub.publish(straight_path(20001))     # the default max_path_poses is 20 000
     probe.wait_for(lambda: 'ignored an /expert/path of 20001 poses' in node.output(), 10.0,
                    'the refusal')
     # It drives on along the path it had.
-    assert all(m.linear.x > 0.1 for m in settle(probe, out))
+    steady(probe, out, moving, 'motion along the path it had')
     path_pub.publish(straight_path(40))
