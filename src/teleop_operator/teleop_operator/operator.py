@@ -14,6 +14,7 @@ import numpy as np
 
 from teleop_common.grid_paths import descend, lookahead_point, visible, wrap
 from teleop_common.scenario import leg_over, leg_plan
+from teleop_common.timeline import Timeline
 
 _ROUTE, _NOISE, _PAUSE, _LOOK, _CLICK = 1, 2, 3, 4, 6
 WALL_COMFORT = 0.6    # m of clearance beyond the inflation below which it slows its route
@@ -88,7 +89,8 @@ class SimOperator:
 
     Like a person who cannot get there, it gives a leg up after ``give_up`` seconds of
     driving without getting GIVE_UP_GAIN closer to its goal (a goal walled in, a gap too
-    narrow for the robot) and goes on with the next leg.
+    narrow for the robot) and goes on with the next leg. It keeps its time on a
+    :class:`Timeline`: a clock that goes back neither stretches a leg nor replays a pause.
     """
 
     def __init__(self, scenario, planning, profile, seed, step=0.05, give_up=120.0):
@@ -106,6 +108,7 @@ class SimOperator:
         self.goals = np.array([(g[1], g[2]) for g in scenario.goals])
         self.task = task
         self.legs = leg_plan(scenario, self.seed)
+        self.timeline = Timeline()
         self._rng = {k: np.random.default_rng([self.seed, k])
                      for k in (_ROUTE, _NOISE, _PAUSE, _LOOK, _CLICK)}
         self._fields = {}
@@ -186,18 +189,22 @@ class SimOperator:
         return leg_over(self.scenario, leg.goal, leg.until, leg.start, t, x, y)
 
     def progress(self):
-        """(leg index, the leg's start time, whether its click is still to come), what a
-        restarted operator needs to :meth:`resume`; None before the first leg."""
+        """(leg index, the leg's start time on the timeline, whether its click is still to
+        come), what a restarted operator needs to :meth:`resume` with the timeline's state;
+        None before the first leg."""
         if self._leg is None:
             return None
         return self._index, self._leg.start, self._click_at is not None
 
-    def resume(self, t, x, y, index, started, click_pending):
+    def resume(self, t, x, y, index, started, click_pending, timeline=None):
         """Carry on with leg ``index``, begun at ``started``, from (x, y) at time t (a
-        restarted operator): no second reaction delay, the click only if it was still to
-        come."""
+        restarted operator; ``timeline``: the state of the one it kept): no second
+        reaction delay, the click only if it was still to come."""
         if not 0 <= index < len(self.legs):
             raise ValueError(f'no leg {index} (the task has {len(self.legs)})')
+        if timeline is not None:
+            self.timeline = Timeline.from_state(timeline)
+        t = self.timeline(t)
         goal, until, click = self.legs[index]
         self._index = index
         self._leg = _Leg(goal, until, click, started, self._route(x, y, goal))
@@ -251,6 +258,7 @@ class SimOperator:
     def step(self, t, x, y, yaw, loa=TELEOP):
         """The operator's action at time t for the robot at (x, y, yaw) with the level of
         autonomy ``loa``: in teleoperation it drives, under autonomy it watches."""
+        t = self.timeline(t)
         if self.done:
             return Action(0.0, 0.0, self._leg.goal if self._leg else -1, done=True,
                           status='done')

@@ -111,13 +111,16 @@ class SimOperatorNode(Node):
 
     def _save_state(self):
         progress = self.operator.progress()
-        if progress is None or progress == self._saved:
+        # Saved again after a jump of the clock too: a restart then needs the new offset.
+        key = None if progress is None else (progress, self.operator.timeline.offset)
+        if key is None or key == self._saved:
             self.state.touch()
             return
-        self._saved = progress
+        self._saved = key
         self.state.save({'scenario': self.scenario.path, 'seed': self.params['seed'],
                          'leg': progress[0], 'started': progress[1],
-                         'click_pending': progress[2]})
+                         'click_pending': progress[2],
+                         'timeline': self.operator.timeline.state()})
 
     def _on_map(self, msg):
         if self.operator is not None:
@@ -165,17 +168,24 @@ class SimOperatorNode(Node):
         now = now_seconds(self)
         if self.operator is None or self._pose is None or now <= 0.0:
             return
-        if now >= self.params['max_duration'] and not self.operator.done:
-            self.operator.done = True
-            self.get_logger().warning(f'giving up the task at t={now:.1f} s')
         if self._resume is not None:
             r, self._resume = self._resume, None
             try:
                 self.operator.resume(now, self._pose[0], self._pose[1], r['leg'],
-                                     float(r['started']), bool(r['click_pending']))
+                                     float(r['started']), bool(r['click_pending']),
+                                     r.get('timeline'))
                 self.get_logger().warning(f"resuming leg {r['leg'] + 1} of the task")
             except (KeyError, TypeError, ValueError) as exc:
                 self.get_logger().warning(f'cannot resume {r}: {exc}; starting afresh')
+        jumps = self.operator.timeline.jumps
+        if self.operator.timeline(now) >= self.params['max_duration'] and \
+                not self.operator.done:
+            self.operator.done = True
+            self.get_logger().warning(f'giving up the task at t={now:.1f} s')
+        if self.operator.timeline.jumps > jumps:
+            self.get_logger().warning(
+                f'the clock went back to t={now:.1f} s: the task carries on where it was '
+                f'(its timed legs and pauses keep their length)')
         action = self.operator.step(now, *self._pose, self._loa)
         self._save_state()
         cmd = Twist()

@@ -12,6 +12,7 @@ from dataclasses import dataclass
 from teleop_common.param_spec import ParameterError
 from teleop_common.paths import resolve_config_path
 from teleop_common.scenario import leg_over, leg_plan, load_scenario
+from teleop_common.timeline import Timeline
 
 
 def task_scenario(path, who):
@@ -55,7 +56,8 @@ class TaskStep:
 
 
 class TaskScript:
-    """Steps a scenario's task on the robot's poses."""
+    """Steps a scenario's task on the robot's poses, on a :class:`Timeline` (a clock that
+    goes back neither stretches a timed leg nor replays a pause)."""
 
     def __init__(self, scenario, seed):
         if scenario.task is None:
@@ -67,6 +69,7 @@ class TaskScript:
         self.started = None
         self.done = False
         self.done_at = None
+        self.timeline = Timeline()
 
     def instruction(self, t=None):
         """What the operator is asked to do now (at time t: a scripted pause)."""
@@ -91,14 +94,18 @@ class TaskScript:
                         f't={end:g} s')
         return ''
 
-    def resume(self, leg, started):
-        """Carry on with ``leg``, begun at ``started`` (a restarted node)."""
+    def resume(self, leg, started, timeline=None):
+        """Carry on with ``leg``, begun at ``started`` on the timeline whose state is
+        ``timeline`` (a restarted node)."""
         if not 0 <= leg < len(self.legs):
             raise ValueError(f'no leg {leg} (the task has {len(self.legs)})')
+        if timeline is not None:
+            self.timeline = Timeline.from_state(timeline)
         self.leg, self.started, self.done = leg, float(started), False
 
     def step(self, t, x, y):
-        """The task at time t with the robot at (x, y)."""
+        """The task at clock time t with the robot at (x, y)."""
+        t = self.timeline(t)
         changed = False
         if not self.done:
             if self.leg < 0:

@@ -81,23 +81,32 @@ class TaskScriptNode(Node):
         if self._resume is not None:
             r, self._resume = self._resume, None
             try:
-                self.script.resume(int(r['leg']), float(r['started']))
+                self.script.resume(int(r['leg']), float(r['started']), r.get('timeline'))
                 self.pub_truth.publish(Int32(data=self.script.legs[self.script.leg][0]))
                 self.get_logger().warning(f"resuming leg {r['leg'] + 1} of the task")
             except (KeyError, TypeError, ValueError) as exc:
                 self.get_logger().warning(f'cannot resume {r}: {exc}; starting afresh')
+        jumps = self.script.timeline.jumps
         step = self.script.step(now, self._pose[0], self._pose[1])
+        jumped = self.script.timeline.jumps > jumps
+        if jumped:
+            self.get_logger().warning(
+                f'the clock went back to t={now:.1f} s: the task carries on where it was '
+                f'(its timed legs and pauses keep their length)')
+        if not step.done and (step.changed or jumped):
+            self.state.save({'scenario': self.scenario.path, 'seed': self.params['seed'],
+                             'leg': step.leg, 'started': self.script.started,
+                             'timeline': self.script.timeline.state()})
+        else:
+            self.state.touch()
         if step.changed and not step.done:
             self.pub_truth.publish(Int32(data=step.goal))
-            self.state.save({'scenario': self.scenario.path, 'seed': self.params['seed'],
-                             'leg': step.leg, 'started': self.script.started})
             self.get_logger().info(f'{step.text} at t={now:.1f} s')
         elif step.changed:
             self.get_logger().info(f'task complete at t={now:.1f} s')
-        else:
-            self.state.touch()
         self._publish_text(step.text)
-        if step.done and now - self.script.done_at >= self.params['linger']:
+        if step.done and self.script.timeline(now) - self.script.done_at >= \
+                self.params['linger']:
             self.finished = True
 
     def on_shutdown(self):

@@ -204,6 +204,25 @@ def test_a_restarted_operator_resumes_its_leg():
         restarted.resume(t, x, y, 7, t, False)
 
 
+def test_a_clock_that_goes_back_does_not_stretch_a_timed_leg(s1b):
+    scenario, planning = s1b                    # B for 10 s, then A
+    op = SimOperator(scenario, planning, profile('expert'), 1)
+    x, y, yaw = scenario.start
+    changed_at = None
+    for k in range(300):
+        t = 0.05 * k
+        clock = t if t < 6.0 else t - 6.0       # the simulator restarted at 6 s
+        a = op.step(clock, x, y, yaw)
+        if a.true_goal == 0:
+            changed_at = t
+            break
+        x += a.linear * math.cos(yaw) * 0.05
+        y += a.linear * math.sin(yaw) * 0.05
+        yaw += a.angular * 0.05
+    assert changed_at == pytest.approx(10.0, abs=0.15)
+    assert op.timeline.jumps == 1
+
+
 def drive_blocked(scenario, planning, who, seed, seconds, give_up):
     """drive() with a robot that cannot move into obstacles (it stays where it is)."""
     op = SimOperator(scenario, planning, profile(who), seed, give_up=give_up)

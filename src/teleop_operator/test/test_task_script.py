@@ -85,3 +85,29 @@ def test_a_scenario_without_a_task_is_refused():
     del spec['task']
     with pytest.raises(ValueError, match='has no task'):
         TaskScript(parse_scenario(spec, 's1b.yaml'), seed=1)
+
+
+def test_a_clock_that_goes_back_neither_stretches_a_timed_leg_nor_replays_a_pause():
+    script = TaskScript(scenario('s1b'), seed=1)        # B for 10 s, then A
+    script.step(50.0, 0.0, -3.0)
+    script.step(56.0, 0.0, -1.0)
+    assert not script.step(0.5, 0.0, -4.0).changed      # the simulator restarted at 6 s
+    assert not script.step(4.0, 0.0, -3.0).changed      # 9.5 s into the leg
+    assert script.step(4.6, 0.0, -3.0).text == 'Leg 2/2: drive to A'
+    paused = TaskScript(scenario('m1_operator_distraction'), seed=1)
+    start = paused.scenario.start[:2]
+    assert paused.step(12.0, *start).text.endswith('(as if distracted)')
+    assert paused.step(40.0, *start).text == 'Leg 1/1: drive to A'
+    assert paused.step(12.0, *start).text == 'Leg 1/1: drive to A'  # not replayed
+
+
+def test_a_restarted_script_keeps_the_timeline_it_had():
+    first = TaskScript(scenario('s1b'), seed=1)
+    first.step(50.0, 0.0, -3.0)
+    first.step(0.5, 0.0, -4.0)                          # the clock went back at 50 s
+    again = TaskScript(scenario('s1b'), seed=1)
+    again.resume(first.leg, first.started, first.timeline.state())
+    assert not again.step(9.0, 0.0, -3.0).changed
+    assert again.step(10.6, 0.0, -3.0).changed          # 10 s of the leg, on its timeline
+    with pytest.raises(ValueError, match='Timeline'):
+        TaskScript(scenario('s1b'), seed=1).resume(0, 0.0, {'offset': -5.0, 'last': 1.0})
