@@ -405,6 +405,10 @@ def main(argv=None):
     parser.add_argument('--results', help='tables folder (default <root>/docs/results)')
     parser.add_argument('--workers', type=int, default=os.cpu_count() or 2)
     parser.add_argument('--seeds', type=int, default=5, help='seeds per profile and row')
+    parser.add_argument('--first-seed', type=int, default=1,
+                        help='first intent seed (above 2: a further held-out set, no tuning '
+                        'trials, so no grid search and no intent table; score it with '
+                        'python -m teleop_sessions.ablation)')
     parser.add_argument('--mi-seeds', type=int, default=4,
                         help='seeds per MI cell (from seed 3: 1 and 2 chose parameters)')
     parser.add_argument('--rtf', type=float, default=6.0)
@@ -412,12 +416,15 @@ def main(argv=None):
     parser.add_argument('--force', action='store_true', help='re-run recorded trials too')
     parser.add_argument('--only', help='run only trials whose name contains this')
     args = parser.parse_args(argv)
+    if args.first_seed < 1 or args.seeds < 0 or args.mi_seeds < 0:
+        parser.error('--first-seed must be >= 1, --seeds and --mi-seeds >= 0')
     root = os.path.abspath(args.root)
     out_dir = os.path.abspath(args.out or os.path.join(root, 'sessions', 'thesis'))
     results = os.path.abspath(args.results or os.path.join(root, 'docs', 'results'))
     os.makedirs(out_dir, exist_ok=True)
     os.makedirs(results, exist_ok=True)
-    every = trials(range(1, args.seeds + 1), range(3, 3 + args.mi_seeds))
+    every = trials(range(args.first_seed, args.first_seed + args.seeds),
+                   range(3, 3 + args.mi_seeds))
     if args.only:
         every = [t for t in every if args.only in t['name']]
     todo = [t for t in every if args.force or not os.path.exists(
@@ -428,7 +435,8 @@ def main(argv=None):
     intent_names = [t['name'] for t in every if t['mi'] == 'off']
     tuning = _session_paths(out_dir, [t['name'] for t in every
                                       if t['mi'] == 'off' and t['seed'] <= 2])
-    written = ['mi_table.md']
+    mi_names = [t['name'] for t in every if t['mi'] != 'off']
+    written = ['mi_table.md'] if mi_names else []
     if tuning:
         written[:0] = ['intent_table.md', 'intent_ablation.md']
         print(f'grid search over {len(search_variants())} configurations on {len(tuning)} '
@@ -445,10 +453,11 @@ def main(argv=None):
         with open(os.path.join(results, 'intent_ablation.md'), 'w',
                   encoding='utf-8') as handle:
             handle.write('\n'.join(ablation.table(scores, entries)))
-    mi_table(out_dir, [t['name'] for t in every if t['mi'] != 'off'], results)
+    if mi_names:
+        mi_table(out_dir, mi_names, results)
     with open(os.path.join(results, 'trials.json'), 'w', encoding='utf-8') as handle:
         json.dump({'trials': len(every), 'failed': failed}, handle, indent=1)
-    print(f'wrote {", ".join(written)} in {results}'
+    print(f'wrote {", ".join(written + ["trials.json"])} in {results}'
           + (f'; {len(failed)} trials failed: {failed}' if failed else ''), flush=True)
     return 1 if failed else 0
 
