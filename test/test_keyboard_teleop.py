@@ -89,6 +89,12 @@ def test_ready_waits_for_the_listener_not_for_any_subscriber():
         recorder.wait_for(lambda: len(cmd) > 0, 20, 'idle commands at the recorder')
         screen = read_for(master, 2.0)
         assert 'keyboard' in screen.lower() and 'ready: the robot is listening' not in screen
+        # Told why after a few seconds.
+        deadline = time.monotonic() + 10
+        while 'not ready yet' not in screen and time.monotonic() < deadline:
+            screen += read_for(master, 0.2)
+        assert ("not ready yet, keys move nothing: /teleop/cmd_vel: node 'mixer_like' "
+                '(parameter listener) has not subscribed') in screen, screen[-2000:]
         mixer = Probe('mixer_like')
         mixer.subscribe('/teleop/cmd_vel', Twist, RELIABLE)
         deadline = time.monotonic() + 20

@@ -29,6 +29,7 @@ from .publishers import operator_publishers
 from .task_script import is_complete
 
 NODE_NAME = 'keyboard_teleop'
+READY_NOTICE = 3.0   # s (wall) without the robot listening before the person is told why
 
 PARAMS = (
     Param('scenario', str, 'Scenario whose goals the digit keys click (empty: take the '
@@ -78,6 +79,7 @@ class KeyboardTeleopNode(Node):
                                  topic_qos('operator/task'))
         self.create_timer(1.0 / p['rate'], self._on_tick,
                           clock=Clock(clock_type=ClockType.STEADY_TIME))
+        self._waiting_since = time.monotonic()
         self._ready_timer = self.create_timer(0.1, self._check_ready,
                                               clock=Clock(clock_type=ClockType.STEADY_TIME))
         self._say(HELP)
@@ -87,19 +89,32 @@ class KeyboardTeleopNode(Node):
         sys.stdout.flush()
 
     def _listened(self):
-        """True once the listener subscribes and every subscriber seen has matched."""
+        """(True once the listener subscribes and every subscriber seen has matched, what
+        is missing otherwise)."""
         seen = self.get_subscriptions_info_by_topic(self.pub_cmd.topic_name)
         wanted = self.params['listener']
-        return bool(seen) and (not wanted or any(s.node_name == wanted for s in seen)) and \
-            self.pub_cmd.get_subscription_count() >= len(seen)
+        matched = self.pub_cmd.get_subscription_count()
+        if wanted and not any(s.node_name == wanted for s in seen):
+            return False, f'node {wanted!r} (parameter listener) has not subscribed'
+        if not seen or matched < len(seen):
+            return False, f'{matched} of {len(seen)} subscribers matched'
+        return True, ''
 
     def _check_ready(self):
         # Keys pressed before the mixer listens, or while simulated time has not started,
         # move nothing: the person is told when driving works. The recorder subscribes
         # too, and often matches first: its subscription alone moves nothing.
-        if self._listened() and self.get_clock().now().nanoseconds > 0:
+        listened, missing = self._listened()
+        started = self.get_clock().now().nanoseconds > 0
+        if listened and started:
             self._ready_timer.cancel()
             self._say('ready: the robot is listening, drive')
+        elif self._waiting_since is not None and \
+                time.monotonic() - self._waiting_since >= READY_NOTICE:
+            self._waiting_since = None
+            self._say('not ready yet, keys move nothing: ' +
+                      (f'{self.pub_cmd.topic_name}: {missing}' if not listened
+                       else 'simulated time has not started'))
 
     def _on_task(self, msg):
         self._task_complete = is_complete(msg.data)
