@@ -70,6 +70,10 @@ REFUSALS = {('intent_filter', '/intent/set_goals', 'huge'): 'ignored a goal set 
             ('expert_planner', '/intent/goals', 'huge'): 'ignored a goal set of 20000 goals',
             ('navigator', '/expert/path', 'huge'): 'ignored an /expert/path of 50000 poses'}
 REFUSAL_WAIT = 20.0       # s
+# Each subscriber keeps only the latest sample, and the graph publishes on some of these
+# topics too (the expert its path at 2 Hz): a node busy for a moment takes the graph's next
+# message instead of the probe's, as it should. The probe then sends its message again.
+REFUSAL_RESEND = 5.0      # s without the line before sending again
 OUTPUT_TYPES = {'/clock': Clock, '/intent/belief': Float32MultiArray, '/expert/cmd_vel': Twist,
                 '/nav/cmd_vel': Twist, '/cmd_vel': Twist, '/teleop/cmd_vel': Twist}
 
@@ -361,15 +365,20 @@ def inject(graph, settle, each=False):
             if each:
                 graph.wait_outputs(nodes, 20.0)
             deadline = time.monotonic() + REFUSAL_WAIT
+            resend, sends = time.monotonic() + REFUSAL_RESEND, 1
             for node in nodes:
                 said = REFUSALS.get((node, topic, fault))
                 while (said and said not in graph.log(node)[marks[node]:] and
                        time.monotonic() < deadline):
+                    if time.monotonic() > resend:
+                        for msg in messages:
+                            pub.publish(msg)
+                        resend, sends = time.monotonic() + REFUSAL_RESEND, sends + 1
                     time.sleep(0.05)
                 seen = _new_warnings(graph.log(node), marks[node])
                 seen = [line for line in seen if said and said in line] or seen
                 rows.append({'node': node, 'topic': topic, 'fault': fault,
-                             'messages': len(messages), 'survived': graph.alive(node),
+                             'messages': len(messages) * sends, 'survived': graph.alive(node),
                              'log': _short(seen[0]) if seen else ''})
         # A latched sample of the probe would reach nodes that start later: gone with it.
         graph.probe.destroy_publisher(pub)
