@@ -2,6 +2,16 @@
 import math
 
 
+def _finite(value):
+    return isinstance(value, (int, float)) and math.isfinite(value)
+
+
+def jump_notice(t):
+    """What a node that keeps a task on a timeline says when the clock went back to t."""
+    return (f'the clock went back to t={t:.1f} s: the task carries on where it was (its '
+            'timed legs and pauses keep their length)')
+
+
 class Timeline:
     """Maps clock readings to a time that never goes back.
 
@@ -13,9 +23,9 @@ class Timeline:
     """
 
     def __init__(self, offset=0.0, last=None):
-        if not (isinstance(offset, (int, float)) and math.isfinite(offset) and offset >= 0):
+        if not (_finite(offset) and offset >= 0):
             raise ValueError(f'Timeline: offset must be a finite number >= 0, got {offset!r}')
-        if last is not None and not (isinstance(last, (int, float)) and math.isfinite(last)):
+        if last is not None and not _finite(last):
             raise ValueError(f'Timeline: last must be a finite number or None, got {last!r}')
         self.offset = float(offset)
         self.last = None if last is None else float(last)
@@ -23,13 +33,18 @@ class Timeline:
 
     def __call__(self, t):
         """The timeline's time at clock reading ``t`` (s)."""
-        if not (isinstance(t, (int, float)) and math.isfinite(t)):
+        if not _finite(t):
             raise ValueError(f'Timeline: the clock reading must be a finite number, got {t!r}')
         if self.last is not None and t < self.last:
             self.offset += self.last - t
             self.jumps += 1
         self.last = float(t)
         return self.last + self.offset
+
+    @property
+    def now(self):
+        """The timeline's time at the last reading (None before the first)."""
+        return None if self.last is None else self.last + self.offset
 
     def state(self):
         """What :meth:`from_state` needs to carry on (a restarted node)."""

@@ -20,6 +20,7 @@ from teleop_common.node_runner import run_node
 from teleop_common.param_spec import Param, ParameterError
 from teleop_common.ros_convert import msg_to_occupancy, now_seconds, to_stamp, usable_pose
 from teleop_common.ros_params import declare_parameters
+from teleop_common.timeline import jump_notice
 from std_msgs.msg import Int8, Int32
 from teleop_common.contract import topic_qos
 
@@ -183,9 +184,7 @@ class SimOperatorNode(Node):
             self.operator.done = True
             self.get_logger().warning(f'giving up the task at t={now:.1f} s')
         if self.operator.timeline.jumps > jumps:
-            self.get_logger().warning(
-                f'the clock went back to t={now:.1f} s: the task carries on where it was '
-                f'(its timed legs and pauses keep their length)')
+            self.get_logger().warning(jump_notice(now))
         action = self.operator.step(now, *self._pose, self._loa)
         self._save_state()
         cmd = Twist()

@@ -18,6 +18,7 @@ from teleop_common.node_runner import run_node
 from teleop_common.param_spec import Param
 from teleop_common.ros_convert import now_seconds, usable_pose
 from teleop_common.ros_params import declare_parameters
+from teleop_common.timeline import jump_notice
 
 from .task_script import resumable, task_scenario, TaskScript
 
@@ -90,9 +91,7 @@ class TaskScriptNode(Node):
         step = self.script.step(now, self._pose[0], self._pose[1])
         jumped = self.script.timeline.jumps > jumps
         if jumped:
-            self.get_logger().warning(
-                f'the clock went back to t={now:.1f} s: the task carries on where it was '
-                f'(its timed legs and pauses keep their length)')
+            self.get_logger().warning(jump_notice(now))
         if not step.done and (step.changed or jumped):
             self.state.save({'scenario': self.scenario.path, 'seed': self.params['seed'],
                              'leg': step.leg, 'started': self.script.started,
@@ -105,8 +104,7 @@ class TaskScriptNode(Node):
         elif step.changed:
             self.get_logger().info(f'task complete at t={now:.1f} s')
         self._publish_text(step.text)
-        if step.done and self.script.timeline(now) - self.script.done_at >= \
-                self.params['linger']:
+        if step.done and self.script.timeline.now - self.script.done_at >= self.params['linger']:
             self.finished = True
 
     def on_shutdown(self):
