@@ -70,6 +70,13 @@ class CrashState:
         os.replace(tmp, self.path)
         self._touched = time.monotonic()
 
+    def keep(self, state, changed, every=0.25):
+        """Write ``state`` when it ``changed``, else again once ``every`` s have passed
+        since the last write: a state that also moves on between changes (a timeline's
+        last clock reading) is then at most that old when the node is killed."""
+        if changed or time.monotonic() - self._touched >= every:
+            self.save(state)
+
     def touch(self, every=1.0):
         """Mark the state as current (at most once every ``every`` s)."""
         now = time.monotonic()

@@ -112,16 +112,18 @@ class SimOperatorNode(Node):
 
     def _save_state(self):
         progress = self.operator.progress()
-        # Saved again after a jump of the clock too: a restart then needs the new offset.
-        key = None if progress is None else (progress, self.operator.timeline.offset)
-        if key is None or key == self._saved:
+        if progress is None:
             self.state.touch()
             return
-        self._saved = key
-        self.state.save({'scenario': self.scenario.path, 'seed': self.params['seed'],
+        # Written again after a jump of the clock (a restart needs the new offset) and
+        # every quarter second: a clock that goes back while this node is down must not
+        # take the time since the leg began out of the timeline.
+        key = (progress, self.operator.timeline.offset)
+        self.state.keep({'scenario': self.scenario.path, 'seed': self.params['seed'],
                          'leg': progress[0], 'started': progress[1],
                          'click_pending': progress[2],
-                         'timeline': self.operator.timeline.state()})
+                         'timeline': self.operator.timeline.state()}, key != self._saved)
+        self._saved = key
 
     def _on_map(self, msg):
         if self.operator is not None:

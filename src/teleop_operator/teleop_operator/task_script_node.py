@@ -92,10 +92,12 @@ class TaskScriptNode(Node):
         jumped = self.script.timeline.jumps > jumps
         if jumped:
             self.get_logger().warning(jump_notice(now))
-        if not step.done and (step.changed or jumped):
-            self.state.save({'scenario': self.scenario.path, 'seed': self.params['seed'],
+        if not step.done:
+            # Also written every quarter second: see SimOperatorNode._save_state.
+            self.state.keep({'scenario': self.scenario.path, 'seed': self.params['seed'],
                              'leg': step.leg, 'started': self.script.started,
-                             'timeline': self.script.timeline.state()})
+                             'timeline': self.script.timeline.state()},
+                            step.changed or jumped)
         else:
             self.state.touch()
         if step.changed and not step.done:

@@ -223,6 +223,29 @@ def test_a_clock_that_goes_back_does_not_stretch_a_timed_leg(s1b):
     assert op.timeline.jumps == 1
 
 
+def test_resumed_after_the_clock_went_back_a_timed_leg_keeps_its_length(s1b):
+    # Killed 7 s into the 10 s leg to B; the simulator then restarted its clock, and the
+    # operator is started again at a clock of 1 s with the timeline it kept. The change
+    # to A comes after the leg's remaining 3 s, not after another 10.
+    scenario, planning = s1b
+    first = SimOperator(scenario, planning, profile('expert'), 1)
+    x, y, yaw = scenario.start
+    for k in range(141):
+        assert first.step(0.05 * k, x, y, yaw).true_goal == 1
+    index, started, click_pending = first.progress()
+    restarted = SimOperator(scenario, planning, profile('expert'), 1)
+    restarted.resume(1.0, x, y, index, started, click_pending, first.timeline.state())
+    changes = [1.0 + 0.05 * k for k in range(300)
+               if restarted.step(1.0 + 0.05 * k, x, y, yaw).true_goal == 0]
+    assert changes[0] == pytest.approx(4.0, abs=0.1)
+    stale = SimOperator(scenario, planning, profile('expert'), 1)
+    stale.resume(1.0, x, y, index, started, click_pending, {'offset': 0.0, 'last': started})
+    changes = [1.0 + 0.05 * k for k in range(300)
+               if stale.step(1.0 + 0.05 * k, x, y, yaw).true_goal == 0]
+    # The timeline as it was when the leg began (written only on a change): 6 s longer.
+    assert changes[0] == pytest.approx(started + 10.0, abs=0.1)
+
+
 def drive_blocked(scenario, planning, who, seed, seconds, give_up):
     """drive() with a robot that cannot move into obstacles (it stays where it is)."""
     op = SimOperator(scenario, planning, profile(who), seed, give_up=give_up)
