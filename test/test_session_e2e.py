@@ -261,3 +261,19 @@ def test_ablation_script_tabulates_the_recorded_session_as_the_evaluator_scores_
                           str(trials), '--config', str(config)], capture_output=True,
                          text=True, timeout=300)
     assert bad.returncode == 2 and 'betta' in bad.stderr and 'variants[0]' in bad.stderr
+
+
+def test_the_report_says_how_long_the_change_of_goal_waited_for_its_click(session):
+    from teleop_sessions.evaluation import evaluate
+    from teleop_sessions.session_data import load_session
+    path, _ = session
+    s = load_session(path)
+    report, _, segs = evaluate(s)
+    wait = report['intent_click_wait']
+    changed = segs[1].start                      # the operator's change of goal, to A
+    clicked = next(payload[2] for kind, _, payload in s.events if kind == 'click')
+    assert wait['changes_with_a_click'] == 1
+    assert wait['seconds'] == pytest.approx(clicked - changed, abs=1e-6)
+    assert 0.0 < wait['seconds'] < 5.0           # the expert clicks once it reacts
+    scored = segs[-1].end - segs[0].start
+    assert wait['share'] == pytest.approx(100.0 * wait['seconds'] / scored)

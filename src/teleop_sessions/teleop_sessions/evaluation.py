@@ -13,6 +13,7 @@ import yaml
 from teleop_common.distance_field import FieldConfig
 from intent_inference.estimator import build_paths, CLICK_MAX_SKEW, filter_overrides, \
     FROM_PROFILE, IntentEstimator, make_params, PATH_MODELS
+from intent_inference.filter import PROFILES, select_goal
 from intent_inference.goals import GoalSet
 from mi_control.mi_core import build_controller, MISampler, TaskClassifier
 from teleop_common.contract import LOA
@@ -646,6 +647,7 @@ def evaluate(session, variants=DEFAULT_VARIANTS, mi_controller=None, mi_variants
             runs[variant.name] = replay_intent(session, variant, cache=cache)
             report['intent'][variant.name] = {'config': variant.describe(),
                                               **intent_metrics(runs[variant.name], segs)}
+        report['intent_click_wait'] = _click_wait(session, segs, spans[-1][3])
         reference, compared = _live_reference(session, variants, runs, cache)
         live, matched = live_run(session, reference)
         runs['live'] = live
@@ -688,6 +690,21 @@ def evaluate(session, variants=DEFAULT_VARIANTS, mi_controller=None, mi_variants
                 'samples': len(samples), 'switches': [round(s.t, 2) for s in samples
                                                       if s.switch]}
     return _plain(report), runs, segs
+
+
+def _click_wait(session, segs, xy):
+    """How long the changes of goal wait for their click (:func:`metrics.click_wait`), and
+    that as a share of the scored time (%)."""
+    radius = PROFILES['progress'].click_radius
+    clicks = []
+    for kind, t, payload in session.events:
+        if kind == 'click' and payload[3] == 'map':
+            x, y, stamp, _ = payload
+            clicks.append((stamp if stamp > 0 else t, select_goal(x, y, xy, radius)))
+    wait, count = metrics.click_wait(segs, clicks)
+    scored = sum(seg.end - seg.start for seg in segs)
+    return {'changes_with_a_click': count, 'seconds': wait,
+            'share': 100.0 * wait / scored if count and scored > 0 else None}
 
 
 def _truth_xy(session, spans):

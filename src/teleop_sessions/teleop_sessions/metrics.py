@@ -87,6 +87,21 @@ def delays(times, estimates, segs, hold=RECOGNITION_HOLD):
     return out
 
 
+def click_wait(segs, clicks, lead=1.0):
+    """(seconds, changes): from each change of goal (every segment after the first) to
+    the first click on its goal (``clicks``: [(t, goal)], from ``lead`` s before the
+    change, which then counts 0), summed over the changes that have one in their segment.
+    An estimate that needs the click is wrong at least that long; so is any estimate when
+    the operator acts on a change when they click, as the simulated operators do."""
+    wait, count = 0.0, 0
+    for seg in segs[1:]:
+        at = [t for t, goal in clicks if goal == seg.goal and seg.start - lead <= t <= seg.end]
+        if at:
+            wait += max(0.0, min(at) - seg.start)
+            count += 1
+    return wait, count
+
+
 def changes_per_minute(times, estimates):
     """How often the estimate changes, per minute of updates (0 for fewer than 2): an
     estimate that jumps between goals is of little use to whatever follows it."""

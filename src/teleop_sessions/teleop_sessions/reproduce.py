@@ -196,8 +196,9 @@ def _evaluated(args):
     return session.info['scenario'], report
 
 
-def _targets(means, thesis):
-    """The issue's targets on the held-out trials, as lines of text."""
+def _targets(means, thesis, waits):
+    """The issue's targets on the held-out trials, as lines of text (``waits``: the mean
+    share of the time a scenario's changes of goal wait for their click)."""
     hard = ('s2', 's4a', 's4b')
     out = []
     if all(s in means for s in hard):
@@ -209,8 +210,11 @@ def _targets(means, thesis):
                    f'(target at most half)')
     for s in ('s1b', 's3a', 's3b'):
         if s in means:
+            bound = waits.get(s)
             out.append(f'- {s.upper()}: progress {means[s]["progress"][0]:.1f} % against the '
-                       f'thesis {thesis[s][1][0]:.1f} % (target +5)')
+                       f'thesis {thesis[s][1][0]:.1f} % (target +5)' + (
+                           '' if bound is None else
+                           f'; waiting for the clicks bounds it at {100 - bound:.1f} %'))
     worse = [s.upper() for s in means if means[s]['progress'][0] < means[s]['boir'][0]]
     out.append('- rows where progress is below boir: ' + (', '.join(worse) or 'none'))
     return out
@@ -249,7 +253,7 @@ def intent_table(out_dir, names, best, search, results_dir, workers):
               'boir delay (s) | progress acc. (%) | progress delay (s) | best acc. (%) | '
               'best delay (s) | euclid. acc. (%) | euclid. delay (s) | p progress | p best |',
               '|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|']
-    means, extra = {}, []
+    means, wait_of, extra = {}, {}, []
     for scenario, (task, acc, delay) in THESIS.items():
         reports = rows.get(scenario, [])
         if not reports:
@@ -273,12 +277,17 @@ def intent_table(out_dir, names, best, search, results_dir, workers):
         live = [c['max_abs_difference'] for c in checked]
         arrived = [c['max_abs_difference_once_clicks_arrived'] for c in checked]
         late = sum(c['clicks_received_late'] > 0 for c in checked)
+        waits = [r['intent_click_wait']['share'] for r in reports
+                 if r.get('intent_click_wait', {}).get('share') is not None]
+        if waits:
+            wait_of[scenario] = np.mean(waits)
         extra.append(f"| {scenario.upper()} | {_ms(loss_of['boir'], 3)} | "
                      f"{_ms(loss_of['progress'], 3)} | {_ms(changes_of['boir'])} | "
                      f"{_ms(changes_of['progress'])} | {_ms(acc_of['progress_20hz'])} | "
                      f"{_ms(delay_of['progress_20hz'], 2)} | "
                      f"{sum(d < 1e-6 for d in live)}/{len(live)} | {late} | "
-                     f"{sum(d < 1e-6 for d in arrived)}/{len(arrived)} |")
+                     f"{sum(d < 1e-6 for d in arrived)}/{len(arrived)} | "
+                     f"{_ms(waits, 2)} |")
         plot_rows.append((scenario.upper(), {
             'thesis': acc, **{k: (np.mean(v), np.std(v)) for k, v in acc_of.items()
                               if k != 'progress_20hz'}}))
@@ -289,13 +298,18 @@ def intent_table(out_dir, names, best, search, results_dir, workers):
               'those with a click the recorder received after the update that should have '
               'taken it, and the trials reproduced once every click had arrived (the live '
               'filter re-runs its updates from a late click\'s stamp when it arrives; the '
-              'beliefs it published before that could not know the click):',
+              'beliefs it published before that could not know the click), and the share '
+              'of the time during which a change of goal waits for its click (the simulated '
+              'operators act on a change when they click, so until then nothing in their '
+              'driving shows it: 100 minus this share bounds the accuracy of an estimate '
+              'that named the old goal until the change):',
               '', '| scenario | boir log-loss | progress log-loss | boir changes/min | '
               'progress changes/min | progress 20 Hz acc. (%) | progress 20 Hz delay (s) | '
-              'live = offline | with a late click | live = offline once clicks arrived |',
-              '|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|']
+              'live = offline | with a late click | live = offline once clicks arrived | '
+              'waiting for the click (%) |',
+              '|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|']
     lines += extra
-    lines += ['', 'Against the targets (held-out trials):', ''] + _targets(means, THESIS)
+    lines += ['', 'Against the targets (held-out trials):', ''] + _targets(means, THESIS, wait_of)
     lines += ['', 'Grid search (mean accuracy on the seeds 1-2 trials), best five:', '']
     lines += [f'- {score:.2f} %: {desc}' for score, desc in top]
     lines += ['', 'Best of each profile on the seeds 1-2 trials:', '']

@@ -4,8 +4,8 @@ import math
 import numpy as np
 import pytest
 
-from teleop_sessions.metrics import accuracy, changes_per_minute, delays, first_after, log_loss, \
-    Segment, segments, time_in_loa, truth_at
+from teleop_sessions.metrics import accuracy, changes_per_minute, click_wait, delays, \
+    first_after, log_loss, Segment, segments, time_in_loa, truth_at
 
 
 def timeline(pairs, rate=4.0, end=None):
@@ -71,3 +71,14 @@ def test_time_in_loa_and_first_after():
     assert time_in_loa(loa, 2.0, 40.0) == {1: pytest.approx(20.0), 2: pytest.approx(18.0)}
     assert first_after([5.0, 12.0, 30.0], 10.0, 5.0) == 12.0
     assert first_after([5.0, 30.0], 10.0, 5.0) is None
+
+
+def test_click_wait_counts_each_change_until_the_click_on_its_goal():
+    segs = segments([(0.0, 1), (10.0, 0), (20.0, 2)], 30.0)
+    # The first leg's click is no change; A is clicked 1.5 s after its change (a click on
+    # C before that does not name it); C is clicked 0.5 s before its change.
+    clicks = [(0.0, 1), (10.5, 2), (11.5, 0), (19.5, 2)]
+    assert click_wait(segs, clicks) == (pytest.approx(1.5), 2)
+    # Without a click on the new goal within its segment a change is not counted.
+    assert click_wait(segs, [(0.0, 1), (25.0, 0)]) == (0.0, 0)
+    assert click_wait(segs[:1], clicks) == (0.0, 0)
