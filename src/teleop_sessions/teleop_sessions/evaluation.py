@@ -700,7 +700,9 @@ def _click_wait(session, segs, xy):
     for kind, t, payload in session.events:
         if kind == 'click' and payload[3] == 'map':
             x, y, stamp, _ = payload
-            clicks.append((stamp if stamp > 0 else t, select_goal(x, y, xy, radius)))
+            # Counted from its stamp as the filter counts it (a stamp it clamps: arrival).
+            clicks.append((stamp if _stamp_kept(stamp, t, t) else t,
+                           select_goal(x, y, xy, radius)))
     wait, count = metrics.click_wait(segs, clicks)
     scored = sum(seg.end - seg.start for seg in segs)
     return {'changes_with_a_click': count, 'seconds': wait,

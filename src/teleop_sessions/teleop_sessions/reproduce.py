@@ -278,7 +278,7 @@ def intent_table(out_dir, names, best, search, results_dir, workers):
         arrived = [c['max_abs_difference_once_clicks_arrived'] for c in checked]
         late = sum(c['clicks_received_late'] > 0 for c in checked)
         waits = [r['intent_click_wait']['share'] for r in reports
-                 if r.get('intent_click_wait', {}).get('share') is not None]
+                 if r['intent_click_wait']['share'] is not None]
         if waits:
             wait_of[scenario] = np.mean(waits)
         extra.append(f"| {scenario.upper()} | {_ms(loss_of['boir'], 3)} | "
