@@ -1,6 +1,7 @@
 """The main job end to end: a short accelerated session through run_session.sh (S1B's task
 with a click at the change of goal), the bag read back with rosbags, the summary against
-evaluate.sh, replay determinism, live beliefs reproduced offline, clicks included."""
+evaluate.sh, replay determinism, live beliefs reproduced offline, clicks included, and the
+intent table written from it."""
 import json
 import os
 import re
@@ -277,3 +278,44 @@ def test_the_report_says_how_long_the_change_of_goal_waited_for_its_click(sessio
     assert 0.0 < wait['seconds'] < 5.0           # the expert clicks once it reacts
     scored = segs[-1].end - segs[0].start
     assert wait['share'] == pytest.approx(100.0 * wait['seconds'] / scored)
+
+
+def test_the_intent_table_rows_are_the_evaluators_figures_and_the_bound_its_click_wait(
+        session, tmp_path):
+    import yaml
+    from teleop_sessions import reproduce
+    from teleop_sessions.evaluation import evaluate, Variant
+    from teleop_sessions.session_data import load_session
+    path, _ = session
+    # The recorded session as two held-out S3B trials and one tuning trial, which the
+    # table leaves out.
+    trials, results = tmp_path / 'trials', tmp_path / 'results'
+    results.mkdir()
+    for name in ('s3b-expert-s3', 's3b-expert-s4', 's3b-expert-s1'):
+        trial = trials / name
+        trial.mkdir(parents=True)
+        for entry in os.listdir(path):
+            if entry != 'session.yaml':
+                os.symlink(os.path.join(path, entry), trial / entry)
+        with open(os.path.join(path, 'session.yaml'), encoding='utf-8') as handle:
+            info = yaml.safe_load(handle)
+        (trial / 'session.yaml').write_text(yaml.safe_dump({**info, 'scenario': 's3b'}))
+    best = Variant('best', 'progress', rate=1.0)
+    reproduce.intent_table(str(trials), sorted(os.listdir(trials)), best,
+                           ([(80.0, best.describe())], {}), str(results), 1)
+    report, _, _ = evaluate(load_session(path), [Variant('progress', profile='progress'),
+                                                 Variant('boir'), best])
+    text = (results / 'intent_table.md').read_text()
+    rows = [line.split(' | ') for line in text.splitlines() if line.startswith('| S3B |')]
+    assert len(rows) == 2, text
+    # accuracy and delay of boir, progress and best (two copies of one trial: SD 0)
+    cells = [f"{report['intent'][k]['accuracy']:.1f} ± 0.0" if n == 0 else
+             f"{report['intent'][k]['mean_delay']:.2f} ± 0.00"
+             for k in ('boir', 'progress', 'best') for n in (0, 1)]
+    assert rows[0][4:10] == cells, rows[0]
+    assert rows[0][6:8] != rows[0][8:10], rows[0]
+    share = report['intent_click_wait']['share']
+    assert rows[1][-1] == f'{share:.2f} ± 0.00 |'
+    assert rows[1][7] == '2/2'                 # live = offline, both held-out trials
+    assert f'waiting for the clicks bounds it at {100 - share:.1f} %' in text
+    assert (results / 'intent_accuracy.png').stat().st_size > 0
