@@ -24,6 +24,8 @@ variants:
     variant: profile=progress,tie_margin=0
   - label: tied goals named by path length (tie_break nearest)
     variant: profile=progress,tie_break=nearest
+  - label: a turn keeps the goal kept among tied goals (turn_releases false)
+    variant: profile=progress,turn_releases=false
   - label: less progress evidence (beta 1 per metre)
     variant: profile=progress,beta=1
   - label: more progress evidence (beta 3 per metre)

@@ -17,6 +17,7 @@ intent_filter:
     transition_speed: -1.0
     turn_scale: -1.0
     turn_deadband: -1.0
+    turn_releases: ''
     beta: -1.0
     progress_slack: -1.0
     near_radius: -1.0

@@ -37,7 +37,7 @@ from teleop_common.distance_field import EuclideanPaths, FieldConfig, PlanningGr
 from teleop_common.field_cache import cached_fields
 from teleop_common.param_spec import ParameterError
 from .filter import angle_observation, FilterParams, GoalFilter, heading_error, PROFILES, \
-    select_goal
+    select_goal, SWITCHES
 
 PATH_MODELS = ('geodesic', 'euclidean')
 # s: a click stamped further than this from the poses' time is from another clock; one
@@ -50,7 +50,8 @@ MAX_PENDING_CLICKS = 100     # clicks waiting for their update; the oldest goes 
 # a replay started again): the filter restarts instead of discarding everything.
 TIME_JUMP = 1.0
 # The intent_filter node's parameters that replace a profile's constant unless -1
-# (FROM_PROFILE); likelihood, angle_model, tie_break and click_restarts do unless empty.
+# (FROM_PROFILE); likelihood, angle_model, tie_break, turn_releases and click_restarts do
+# unless empty.
 FILTER_CONSTANTS = ('w_phi', 'w_l', 'l_norm', 'delta', 'angle_speed', 'transition_speed',
                     'turn_scale', 'turn_deadband', 'beta', 'progress_slack', 'near_radius',
                     'near_weight', 'tie_margin', 'evidence_period', 'click_radius',
@@ -92,8 +93,9 @@ def filter_overrides(p):
     for name in ('likelihood', 'angle_model', 'tie_break'):
         if p.get(name):
             overrides[name] = p[name]
-    if p.get('click_restarts'):
-        overrides['click_restarts'] = p['click_restarts'] == 'true'
+    for name in SWITCHES:
+        if p.get(name):
+            overrides[name] = p[name] == 'true'
     return overrides, l_norm_auto
 
 

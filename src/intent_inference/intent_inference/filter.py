@@ -14,6 +14,7 @@ from teleop_common.grid_paths import wrap
 LIKELIHOODS = ('product', 'mixture')
 ANGLE_MODELS = ('straight', 'path')
 TIE_BREAKS = ('nearest', 'original')
+SWITCHES = ('turn_releases', 'click_restarts')     # the constants that are true or false
 # s: a longer gap between two updates weighs as this long; a pose stream that stalls must
 # not turn one observation into a flood of evidence.
 MAX_GAP = 1.0
@@ -55,7 +56,9 @@ class FilterParams:
     moment a change of goal is likely: ``exp(-turned / turn_scale)`` of the belief stays
     and the rest is spread evenly, ``turned`` the radians turned beyond a play of
     ``turn_deadband`` (see ``GoalFilter._turned``), standing still too (an operator who
-    changes their mind often turns on the spot first).
+    changes their mind often turns on the spot first). With ``turn_releases`` such a turn
+    also releases the estimate kept among tied goals (``tie_break`` names one afresh),
+    unless it is the goal last clicked.
     """
 
     w_phi: float = 0.6
@@ -68,6 +71,7 @@ class FilterParams:
     transition_speed: float = 0.0
     turn_scale: float = 0.0
     turn_deadband: float = 0.1
+    turn_releases: bool = False
     beta: float = 0.0
     progress_slack: float = 0.3
     near_radius: float = 0.0
@@ -93,9 +97,9 @@ class FilterParams:
                     raise ValueError(f'{f.name} must be one of {choices[f.name]}, got '
                                      f'{value!r}')
                 continue
-            if f.name == 'click_restarts':
+            if f.name in SWITCHES:
                 if not isinstance(value, bool):
-                    raise ValueError(f'click_restarts must be true or false, got {value!r}')
+                    raise ValueError(f'{f.name} must be true or false, got {value!r}')
                 continue
             if isinstance(value, bool) or not isinstance(value, (int, float)) \
                     or not math.isfinite(value):
@@ -138,13 +142,14 @@ PROFILES = {
     # the nearest goal), no angle term (linear in the heading error, it counts a wider
     # berth round an obstacle as evidence against the goal), Delta 0.05 with rates per
     # 0.25 s (the original's update period) so that 4 Hz and 20 Hz agree, no change of
-    # goal while standing still, a turn spreading the belief, near-ties named steadily,
-    # and a click that sets aside what was inferred before it. Chosen on the seeds 1-2
+    # goal while standing still, a turn spreading the belief, near-ties named steadily
+    # except after a turn away from a goal not clicked, and a click that sets aside what
+    # was inferred before it. Chosen on the seeds 1-2
     # trials and on generated maps no table reports; each choice against its alternatives:
     # docs/results/intent_ablation.md.
     'progress': FilterParams(w_phi=0.0, w_l=0.0, angle_model='path', angle_speed=0.2,
                              transition_speed=0.1, turn_scale=0.6, turn_deadband=0.5,
-                             beta=2.0, delta=0.05, tie_margin=0.2,
+                             turn_releases=True, beta=2.0, delta=0.05, tie_margin=0.2,
                              tie_break='original', evidence_period=0.25,
                              click_restarts=True),
 }
@@ -356,9 +361,13 @@ class GoalFilter:
         else:
             moving = _moving(speed, p.transition_speed)
             prior = predict(self.belief, p.delta, periods * moving)
-            turned = self._turned(pose) if p.turn_scale > 0 else 0.0
-            if turned > 0:
+            turned = self._turned(pose) if p.turn_scale > 0 or p.turn_releases else 0.0
+            if turned > 0 and p.turn_scale > 0:
                 prior = mix(prior, math.exp(-turned / p.turn_scale))
+            if turned > 0 and p.turn_releases and self.clicked != self._estimate:
+                # A turn is when a change of goal shows; a goal the operator clicked stays
+                # named through the turns of its route.
+                self._earned = False
             if p.likelihood == 'product':
                 previous = None if reversing else self._last_lengths
                 moved = None if previous is None or p.beta <= 0 or pose is None \

@@ -82,6 +82,9 @@ PARAMS = (
           '(m; 0 leaves the proximity term out).' + _PROFILE_NOTE, -1.0, 1000.0),
     Param('near_weight', float, 'Proximity log-evidence per evidence period at the goal '
           '(0 leaves the proximity term out).' + _PROFILE_NOTE, -1.0, 100.0),
+    Param('turn_releases', str, 'Whether a turn releases the estimate kept among tied goals '
+          '(tie_break names one afresh) unless the operator clicked it; empty takes the '
+          'profile\'s.', choices=('', 'true', 'false')),
     Param('tie_margin', float, 'Goals whose belief is within this fraction of the largest '
           'are tied: the estimate stays the one evidence or a click put ahead, else names the '
           'one tie_break ranks first, or the first listed when all are tied (0: the most '

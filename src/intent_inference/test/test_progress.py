@@ -597,3 +597,39 @@ def test_a_change_of_goal_with_a_turn_on_the_spot_is_recognised_sooner():
         after = drive(est, descend(fields, 0, x, y), t0=t)
         delays[scale] = next(u.t for u in after if u.estimate == 0) - changed
     assert delays[PROFILES['progress'].turn_scale] < 0.7 * delays[0.0]
+
+
+def _kept_then_turned(click=False, **overrides):
+    """F put alone ahead, then level with D (both gain alike for 20 s), then a turn on the
+    spot toward D; the estimate and belief after each stage."""
+    goals = np.array([(0.0, 6.0), (6.0, 0.0), (-8.0, -8.0)])     # D north, F east, X
+    f = GoalFilter(goals, PROFILES['progress'].with_overrides(**overrides))
+    if click:
+        f.click(6.0, 0.0, 0.0)
+    lengths, t, out = np.array([6.0, 6.0, 11.3]), 0.0, []
+    for steps, gain in ((8, (0.0, 0.1, -0.05)), (80, (0.05, 0.05, -0.05))):
+        for _ in range(steps):
+            f.update(np.zeros(3), lengths, t, speed=0.4, pose=(0.0, 0.0, 0.0))
+            lengths, t = lengths - np.array(gain), t + 0.25
+        out.append((f.estimate, f.belief.copy()))
+    for yaw in np.linspace(0.0, 1.2, 7)[1:]:
+        f.update(np.zeros(3), lengths, t, speed=0.0, pose=(0.0, 0.0, yaw))
+        t += 0.25
+    return out + [(f.estimate, f.belief.copy())]
+
+
+def test_a_turn_names_tied_goals_afresh_unless_the_kept_one_was_clicked():
+    ahead, level, turned = _kept_then_turned()
+    assert ahead[0] == 1 and ahead[1][1] > 1.2 * ahead[1][0]
+    # D and F tied (within tie_margin), X far behind: F, which evidence put ahead, stays
+    # named while they are level ...
+    assert level[0] == 1 and level[1][0] > 0.8 * level[1][1] and level[1][2] < 0.2
+    # ... until the operator turns toward D: the original's cues name D.
+    assert turned[0] == 0
+    _, _, kept = _kept_then_turned(turn_releases=False)
+    assert kept[0] == 1
+    assert np.allclose(kept[1], turned[1])       # the release names; the belief is the same
+    # A clicked goal stays named through the turns of its route.
+    _, clicked_level, clicked_turned = _kept_then_turned(click=True)
+    assert clicked_level[0] == 1 and clicked_turned[0] == 1
+    assert clicked_turned[1][0] > 0.8 * clicked_turned[1][1]     # still tied

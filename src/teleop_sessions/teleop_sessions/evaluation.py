@@ -13,7 +13,7 @@ import yaml
 from teleop_common.distance_field import FieldConfig
 from intent_inference.estimator import build_paths, CLICK_MAX_SKEW, filter_overrides, \
     FROM_PROFILE, IntentEstimator, make_params, PATH_MODELS
-from intent_inference.filter import PROFILES, select_goal
+from intent_inference.filter import PROFILES, select_goal, SWITCHES
 from intent_inference.goals import GoalSet
 from mi_control.mi_core import build_controller, MISampler, TaskClassifier
 from teleop_common.contract import LOA
@@ -54,7 +54,7 @@ class Variant:
                 kwargs[key] = float(value)
             elif key == 'l_norm_auto':
                 kwargs[key] = value.lower() in ('1', 'true', 'yes')
-            elif key == 'click_restarts':
+            elif key in SWITCHES:
                 overrides.append((key, value.lower() in ('1', 'true', 'yes')))
             elif key in ('likelihood', 'angle_model', 'tie_break'):
                 overrides.append((key, value))

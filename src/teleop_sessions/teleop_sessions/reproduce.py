@@ -46,7 +46,7 @@ TARGETS = ('fixed', 'intent')
 # The grid searched on the seeds 1-2 trials, per profile: the original's constants, and
 # the progress profile's (angle weight, 0 for none; progress per metre; a turn's spreading
 # of the belief, 0 for none; transition; a weak length term; proximity near a goal; how
-# goals the belief cannot tell apart are named).
+# goals the belief cannot tell apart are named, and whether a turn names them afresh).
 SEARCH = {
     'boir': {
         'w_phi': (0.3, 0.6, 1.0),
@@ -64,6 +64,7 @@ SEARCH = {
         'near_weight': (0.0, 1.0),
         'tie_margin': (0.0, 0.1, 0.2),
         'tie_break': ('nearest', 'original'),
+        'turn_releases': (False, True),
     },
 }
 
