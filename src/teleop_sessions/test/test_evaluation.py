@@ -133,9 +133,10 @@ def test_an_loa_change_moves_before_the_first_pose_sent_after_it():
     assert in_time_order(events, 0.2) == events
 
 
-def test_variant_rate_and_click_restarts():
-    v = Variant.parse('x:profile=progress,rate=20,click_restarts=false')
+def test_variant_rate_and_switches():
+    v = Variant.parse('x:profile=progress,rate=20,click_restarts=false,turn_releases=no')
     assert v.rate == 20.0 and ('click_restarts', False) in v.overrides
+    assert not v.params().turn_releases and not v.params().click_restarts
     assert '20 Hz' in v.describe()
 
 
@@ -203,7 +204,8 @@ def test_live_variant_takes_the_filter_settings_of_the_sessions_parameter_files(
     (tmp_path / 'params' / '02-f.yaml').write_text(
         'intent_filter:\n  ros__parameters:\n    beta: 3.0\n    delta: -1.0\n'
         '    l_norm: 0.0\n    update_rate: 20.0\n    tie_break: nearest\n'
-        '    path_model: euclidean\n    profile: boir\n')
+        '    path_model: euclidean\n    profile: boir\n    turn_releases: \'false\'\n'
+        '    click_restarts: \'\'\n')
     info = {'intent_profile': 'progress'}
     plain = live_variant(Session(str(tmp_path), info, None))
     assert plain == Variant('progress', profile='progress')
@@ -216,8 +218,9 @@ def test_live_variant_takes_the_filter_settings_of_the_sessions_parameter_files(
     live = live_variant(Session(str(tmp_path), info, None))
     assert (live.profile, live.path_model, live.rate, live.l_norm_auto) == \
         ('progress', 'euclidean', 20.0, True)
-    assert dict(live.overrides) == {'beta': 3.0, 'tie_break': 'nearest'}
+    assert dict(live.overrides) == {'beta': 3.0, 'tie_break': 'nearest', 'turn_releases': False}
     assert live.params().beta == 3.0 and live.params().delta == plain.params().delta
+    assert plain.params().turn_releases and not live.params().turn_releases
     assert live_variant(Session(str(tmp_path), {}, None)) is None
 
 
