@@ -144,9 +144,8 @@ PROFILES = {
     # 0.25 s (the original's update period) so that 4 Hz and 20 Hz agree, no change of
     # goal while standing still, a turn spreading the belief, near-ties named steadily
     # except after a turn away from a goal not clicked, and a click that sets aside what
-    # was inferred before it. Chosen on the seeds 1-2
-    # trials and on generated maps no table reports; each choice against its alternatives:
-    # docs/results/intent_ablation.md.
+    # was inferred before it. Chosen on the seeds 1-2 trials and on generated maps no
+    # table reports; each choice against its alternatives: docs/results/intent_ablation.md.
     'progress': FilterParams(w_phi=0.0, w_l=0.0, angle_model='path', angle_speed=0.2,
                              transition_speed=0.1, turn_scale=0.6, turn_deadband=0.5,
                              turn_releases=True, beta=2.0, delta=0.05, tie_margin=0.2,
