@@ -241,8 +241,8 @@ def intent_table(out_dir, names, best, search, results_dir, workers):
               'section 5); the others re-run the filter offline on the same recorded '
               'sessions:', '',
               f'- **progress** (the default): {default.describe()}: the goal the operator '
-              'makes progress toward, angle to the first step of the shortest path, rates '
-              'per 0.25 s;',
+              'makes progress toward (no angle or length term), a turn spreading the belief '
+              'and naming tied goals afresh, rates per 0.25 s;',
               '- **boir**: the original code\'s parameters (w_phi 0.6, w_L 0.4, L_norm 25 m, '
               'Delta 0.2, 4 Hz), geodesic path lengths;',
               f'- **best**: the best configuration of the grid search on the seeds 1-2 trials '
