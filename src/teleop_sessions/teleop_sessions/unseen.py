@@ -1,11 +1,12 @@
 """Intent inference on maps and operators it was never tuned on (scripts/validate_unseen.sh).
 
 Generates office floors (rooms on both sides of a corridor, one door each, a goal and a
-desk in every room) and warehouses (rows of shelves with a gap, goals in the aisles) from
-a seed, writes them as scenario files into the output folder (they are not shipped and
-no parameter was chosen on them), records sessions on them with the simulated operator
-through run_session.sh (the real simulator, MI off, the default intent profile live),
-and re-runs the filter profiles offline. Writes docs/results/unseen_maps.md.
+desk in every room), warehouses (rows of shelves with a gap, goals in the aisles) and open
+rooms (goals side by side along the far wall) from a seed, writes them as scenario files
+into the output folder (they are not shipped and no parameter was chosen on them),
+records sessions on them with the simulated operator through run_session.sh (the real
+simulator, MI off, the default intent profile live), and re-runs the filter profiles
+offline. Writes docs/results/unseen_maps.md.
 
 With ``--operators FILE`` it records the thesis scenarios instead, driven by simulated
 operators that are not the shipped profiles (each a shipped profile with some of its
@@ -27,7 +28,7 @@ from .reproduce import _ms, _progress, PROFILES, run_all, THESIS
 from .session_data import load_session
 from .session_tool import check_params
 
-KINDS = ('office', 'warehouse')
+KINDS = ('office', 'warehouse', 'open')
 VARIANTS = (Variant('progress', profile='progress'), Variant('boir'),
             Variant('euclidean', path_model='euclidean'))
 
@@ -73,6 +74,27 @@ def warehouse(seed):
             'robot': {'start': {'x': 1.0, 'y': 1.0, 'yaw': 0.0}}, 'goals': goals}
 
 
+def open_room(seed):
+    """One open room, four goals side by side along its far wall, the robot at the near
+    wall facing them, and two loose boxes on the floor between."""
+    rng = np.random.default_rng([seed, 13])
+    width, height = float(rng.uniform(12.0, 18.0)), float(rng.uniform(9.0, 13.0))
+    gaps = rng.uniform(2.5, 4.5, size=4)
+    xs = np.cumsum(gaps) - gaps[0] + (width - (gaps.sum() - gaps[0])) / 2
+    goals = [{'name': f'O{k + 1}', 'x': round(float(x), 2),
+              'y': round(height - float(rng.uniform(1.2, 2.5)), 2)} for k, x in enumerate(xs)]
+    boxes = [{'center': [round(float(rng.uniform(2.0, width - 2.0)), 2),
+                         round(float(rng.uniform(3.5, height - 4.0)), 2)],
+              'size': [0.6, 0.6]} for _ in range(2)]
+    start = {'x': round(float(rng.uniform(2.0, width - 2.0)), 2), 'y': 1.2, 'yaw': 1.5708}
+    return {'world': {'bounds': [0.0, 0.0, round(width, 2), round(height, 2)],
+                      'boxes': boxes},
+            'robot': {'start': start}, 'goals': goals}
+
+
+GENERATORS = {'office': office, 'warehouse': warehouse, 'open': open_room}
+
+
 def validation_trials(folder, seeds):
     """The sessions to record: every generated map with each operator profile. A map's
     seed is also its sessions' seed, so that the random legs differ from map to map."""
@@ -88,7 +110,7 @@ def write_scenarios(folder, seeds):
     paths = []
     for kind, seed, clicks in itertools.product(KINDS, seeds, (False, True)):
         name = f'{kind}{seed}' + ('-clicks' if clicks else '')
-        spec = (office if kind == 'office' else warehouse)(seed)
+        spec = GENERATORS[kind](seed)
         spec = {'name': name, 'description': f'generated {kind} (seed {seed}), not shipped',
                 **spec, 'task': {'random_legs': {'count': 3}, 'reach_distance': 0.8,
                                  'clicks': clicks}}
@@ -182,8 +204,9 @@ def main(argv=None):
                         'with --operators <root>/sessions/unseen_operators)')
     parser.add_argument('--results', help='report folder (default <root>/docs/results)')
     parser.add_argument('--seeds', type=int, nargs='+',
-                        help='map seeds, each gives an office and a warehouse (default 101 '
-                        '102 103); with --operators the sessions\' seeds (default 3 4 5)')
+                        help='map seeds, each gives an office, a warehouse and an open room '
+                        '(default 101 102 103); with --operators the sessions\' seeds '
+                        '(default 3 4 5)')
     parser.add_argument('--operators', help='operators file (config/unseen_operators.yaml): '
                         'the thesis scenarios with these operators instead of generated maps')
     parser.add_argument('--workers', type=int, default=os.cpu_count() or 2)
@@ -231,9 +254,11 @@ def main(argv=None):
         name = 'unseen_maps.md'
         lines = ['# Intent recognition on maps it was not tuned on', '',
                  f'Generated office floors (six rooms off a corridor, one door each, a goal '
-                 f'and a desk per room) and warehouses (five shelf rows with one gap each, '
-                 f'five goals in the aisles), seeds {", ".join(map(str, seeds))}; three random '
-                 f'legs per session (drawn from the map\'s seed), without and with clicks; '
+                 f'and a desk per room), warehouses (five shelf rows with one gap each, '
+                 f'five goals in the aisles) and open rooms (four goals side by side along '
+                 f'the far wall, two loose boxes), seeds {", ".join(map(str, seeds))}; '
+                 f'three random legs per session (drawn from the map\'s seed), without and '
+                 f'with clicks; '
                  f'the three simulated operator profiles; the real simulator '
                  f'(`scripts/validate_unseen.sh`). No parameter was chosen on these maps. '
                  f'Mean ± SD over the sessions; p: paired Wilcoxon test on the per-session '

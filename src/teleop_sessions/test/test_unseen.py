@@ -16,7 +16,7 @@ CONFIG = os.path.join(os.path.dirname(__file__), '..', '..', '..', 'config')
 
 def test_generated_maps_are_usable_and_differ_by_seed(tmp_path):
     paths = [path for path, _ in write_scenarios(str(tmp_path), [101, 102])]
-    assert len(paths) == 8
+    assert len(paths) == 12
     worlds = {}
     for path in paths:
         scenario = load_scenario(path)
@@ -29,12 +29,12 @@ def test_generated_maps_are_usable_and_differ_by_seed(tmp_path):
         start = fields.lookup(*scenario.start[:2])
         assert (start < cfg.unreachable_length).all(), path
         worlds.setdefault(scenario.name.split('-')[0], grid.data.tobytes())
-    assert len(set(worlds.values())) == 4          # two kinds x two seeds, all different
+    assert len(set(worlds.values())) == 6          # three kinds x two seeds, all different
 
 
 def test_each_map_drives_its_own_random_legs(tmp_path):
     trials = validation_trials(str(tmp_path), [101, 102, 103])
-    assert len(trials) == 36 and len({t['name'] for t in trials}) == 36
+    assert len(trials) == 54 and len({t['name'] for t in trials}) == 54
     plans = {}
     for t in trials:
         plan = [leg[0] for leg in leg_plan(load_scenario(t['scenario']), t['seed'])]
