@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
-# Intent recognition on generated maps no parameter was chosen on (office floors and
-# warehouses from seeds): records sessions with the simulated operator through
+# Intent recognition on generated maps no parameter was chosen on (office floors,
+# warehouses, open rooms from seeds): records sessions with the simulated operator through
 # run_session.sh, re-runs the filter profiles offline, writes docs/results/unseen_maps.md.
-# Sessions go to sessions/unseen/ (recorded ones are reused). About 30 min on 2 cores.
+# Sessions go to sessions/unseen/ (recorded ones are reused). About 20 min on 2 cores.
 # With --operators FILE (config/unseen_operators.yaml): the thesis scenarios driven by
 # operators that are not the shipped profiles, docs/results/unseen_operators.md, sessions
 # in sessions/unseen_operators/.
