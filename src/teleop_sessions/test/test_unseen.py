@@ -8,7 +8,7 @@ import pytest
 from teleop_common.distance_field import DistanceFields, FieldConfig, PlanningGrid
 from teleop_common.scenario import leg_plan, load_scenario
 from teleop_common.param_spec import check_overrides, node_defaults
-from teleop_sessions.unseen import load_operators, main, operator_trials, \
+from teleop_sessions.unseen import load_operators, main, open_room, operator_trials, \
     validation_trials, write_scenarios
 
 CONFIG = os.path.join(os.path.dirname(__file__), '..', '..', '..', 'config')
@@ -30,6 +30,17 @@ def test_generated_maps_are_usable_and_differ_by_seed(tmp_path):
         assert (start < cfg.unreachable_length).all(), path
         worlds.setdefault(scenario.name.split('-')[0], grid.data.tobytes())
     assert len(set(worlds.values())) == 6          # three kinds x two seeds, all different
+
+
+@pytest.mark.parametrize('seed', [101, 102, 103, 201])
+def test_an_open_room_has_its_goals_side_by_side_across_from_the_start(seed):
+    room = open_room(seed)
+    xs = [g['x'] for g in room['goals']]
+    ys = [g['y'] for g in room['goals']]
+    height = room['world']['bounds'][3]
+    assert len(xs) == 4 and min(np.diff(xs)) >= 2.5
+    assert max(ys) - min(ys) <= 1.3 and min(ys) > height / 2 > room['robot']['start']['y']
+    assert all(b['center'][1] < min(ys) - 1.0 for b in room['world']['boxes'])
 
 
 def test_each_map_drives_its_own_random_legs(tmp_path):
