@@ -415,8 +415,8 @@ class GoalFilter:
     def _choose(self, path_length, pose=None):
         """The most probable goal, unless others are within ``tie_margin`` of it (tied):
         then the last estimate if evidence or a click once put it alone ahead and it is
-        still tied, else the first listed if every goal is tied (nothing tells any apart),
-        else the tied goal ``tie_break`` ranks first."""
+        still tied, else the most probable if every goal is tied (the first listed while
+        the belief is uniform), else the tied goal ``tie_break`` ranks first."""
         belief = self.belief
         best = int(belief.argmax())
         margin = self.params.tie_margin

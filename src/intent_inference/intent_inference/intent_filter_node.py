@@ -87,8 +87,8 @@ PARAMS = (
           'profile\'s.', choices=('', 'true', 'false')),
     Param('tie_margin', float, 'Goals whose belief is within this fraction of the largest '
           'are tied: the estimate stays the one evidence or a click put ahead, else names the '
-          'one tie_break ranks first, or the first listed when all are tied (0: the most '
-          'probable, the original).' + _PROFILE_NOTE, -1.0, 0.99),
+          'one tie_break ranks first, or the most probable when all are tied (0: the most '
+          'probable always, the original).' + _PROFILE_NOTE, -1.0, 0.99),
     Param('tie_break', str, 'Which tied goal is named: nearest (by path) or original (the '
           'original code\'s angle and length terms rank them); empty takes the profile\'s.',
           choices=('',) + TIE_BREAKS),
