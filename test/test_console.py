@@ -337,12 +337,21 @@ def test_malformed_messages_are_counted_and_change_nothing(graph):
                 for text in messages:
                     await ws.send_str(text)
                 await ws.send_bytes(b'\x00binary')
-                await asyncio.sleep(0.5)
-                return before, (await state())['dropped']
+                # States queue up on the socket and the first one read may be older than
+                # the last message sent: read on until the count is reached, then a second
+                # more to see that it stays there.
+                seen, settle = [], None
+                deadline = time.monotonic() + 10.0
+                while time.monotonic() < min(deadline, settle or deadline):
+                    seen.append((await state())['dropped'] - before)
+                    if settle is None and seen[-1] >= expected:
+                        settle = time.monotonic() + 1.0
+                return seen
 
     counts = (len(cmd), len(clicks), len(requests))
-    before, after = run_async(session_with(bad))
-    assert after - before == len(bad) + 1
+    expected = len(bad) + 1
+    seen = run_async(session_with(bad))
+    assert seen[-1] == max(seen) == expected, f'dropped counts after the bad ones: {seen}'
     assert (len(cmd), len(clicks), len(requests)) == counts
     assert 'sent a bad message' in graph['console'].output()
 
