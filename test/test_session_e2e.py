@@ -234,18 +234,20 @@ def test_ablation_script_tabulates_the_recorded_session_as_the_evaluator_scores_
     assert out.returncode == 0, out.stderr[-2000:]
     with open(tmp_path / 'eval' / 'e2e' / 'evaluation.json', encoding='utf-8') as handle:
         intent = json.load(handle)['intent']
-    # The same bag as a held-out trial (seed 3) and as a tuning trial (seed 1).
-    trials = tmp_path / 'trials'
+    # The same bag as a held-out trial (seed 3) and, in a second folder, a tuning trial.
+    trials, more = tmp_path / 'trials', tmp_path / 'more'
     trials.mkdir()
-    for name in ('s1b-expert-s3', 's1b-expert-s1'):
-        os.symlink(path, trials / name)
+    more.mkdir()
+    os.symlink(path, trials / 's1b-expert-s3')
+    os.symlink(path, more / 's1b-expert-s1')
     config = tmp_path / 'ablation.yaml'
     config.write_text('variants:\n  - {label: the default, variant: "profile=progress"}\n'
                       '  - {label: the original, variant: "profile=boir"}\n')
     table = tmp_path / 'ablation.md'
     run = subprocess.run([os.path.join(SCRIPTS, 'intent_ablation.sh'), '--sessions',
-                          str(trials), '--config', str(config), '--out', str(table),
-                          '--workers', '1'], capture_output=True, text=True, timeout=300)
+                          str(trials), str(more), '--config', str(config), '--out',
+                          str(table), '--workers', '1'], capture_output=True, text=True,
+                         timeout=300)
     assert run.returncode == 0, run.stderr[-2000:]
     rows = {line.split(' | ')[0]: line.split(' | ')[1:]
             for line in table.read_text().splitlines() if line.startswith('| ')}
@@ -262,6 +264,12 @@ def test_ablation_script_tabulates_the_recorded_session_as_the_evaluator_scores_
                           str(trials), '--config', str(config)], capture_output=True,
                          text=True, timeout=300)
     assert bad.returncode == 2 and 'betta' in bad.stderr and 'variants[0]' in bad.stderr
+    # A trial in two of the folders would be counted twice: refused, naming it.
+    os.symlink(path, more / 's1b-expert-s3')
+    twice = subprocess.run([os.path.join(SCRIPTS, 'intent_ablation.sh'), '--sessions',
+                            str(trials), str(more)], capture_output=True, text=True,
+                           timeout=300)
+    assert twice.returncode == 2 and 's1b-expert-s3 is in both' in twice.stderr
 
 
 def test_the_report_says_how_long_the_change_of_goal_waited_for_its_click(session):

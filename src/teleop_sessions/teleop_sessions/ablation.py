@@ -136,8 +136,9 @@ def table(scores, entries, tuning_seeds=TUNING_SEEDS):
 
 def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument('--sessions', required=True,
-                        help='folder of recorded intent trials (<scenario>-<operator>-s<seed>)')
+    parser.add_argument('--sessions', required=True, nargs='+', metavar='DIR',
+                        help='folders of recorded intent trials (<scenario>-<operator>-s<seed>'
+                        '), for example the shipped operators and others on the same seeds')
     parser.add_argument('--config', default=os.path.join(
         os.environ.get('SHARED_CONTROL_ROOT', '.'), 'config', 'intent_ablation.yaml'))
     parser.add_argument('--out', help='Markdown file to write (default: print)')
@@ -148,10 +149,20 @@ def main(argv=None):
     except (OSError, ValueError) as exc:
         print(f'error: {exc}', file=sys.stderr)
         return 2
-    paths = trial_paths(args.sessions)
-    if not paths:
-        print(f'error: no intent trials in {args.sessions}', file=sys.stderr)
-        return 2
+    paths, names = [], {}
+    for folder in args.sessions:
+        found = trial_paths(folder)
+        if not found:
+            print(f'error: no intent trials in {folder}', file=sys.stderr)
+            return 2
+        for path in found:
+            name = os.path.basename(path)
+            if name in names:
+                print(f'error: trial {name} is in both {names[name]} and {folder}',
+                      file=sys.stderr)
+                return 2
+            names[name] = folder
+        paths += found
     print(f'{len(entries)} variants on {len(paths)} trials ...', file=sys.stderr, flush=True)
     text = '\n'.join(table(score_trials(paths, entries, args.workers), entries))
     if args.out:
