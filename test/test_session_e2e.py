@@ -270,6 +270,26 @@ def test_ablation_script_tabulates_the_recorded_session_as_the_evaluator_scores_
                             str(trials), str(more)], capture_output=True, text=True,
                            timeout=300)
     assert twice.returncode == 2 and 's1b-expert-s3 is in both' in twice.stderr
+    os.unlink(more / 's1b-expert-s3')
+    # The grid search on the tuning trial says where the default stands in it.
+    config.write_text('variants:\n  - {label: the default, variant: "profile=progress"}\n')
+    grid = subprocess.run([os.path.join(SCRIPTS, 'intent_ablation.sh'), '--sessions',
+                           str(trials), str(more), '--config', str(config), '--grid',
+                           '--workers', '1'], capture_output=True, text=True, timeout=300)
+    assert grid.returncode == 0, grid.stderr[-2000:]
+    said = re.search(r'Grid search over (\d+) configurations on the 1 tuning trials: the '
+                     r'default scores ([\d.]+) %, (\d+) configurations above it', grid.stdout)
+    assert said, grid.stdout[-2000:]
+    assert int(said[1]) > 100 and said[2] == f"{intent['progress']['accuracy']:.2f}"
+    five = [float(x) for x in re.findall(r'^- ([\d.]+) %: profile ', grid.stdout, re.M)]
+    assert len(five) == 5 and five == sorted(five, reverse=True)
+    above = int(said[3])
+    assert all(x >= float(said[2]) for x in five[:above]), (above, five)
+    assert all(x <= float(said[2]) for x in five[above:]), (above, five)
+    alone = subprocess.run([os.path.join(SCRIPTS, 'intent_ablation.sh'), '--sessions',
+                            str(trials), '--config', str(config), '--grid'],
+                           capture_output=True, text=True, timeout=300)
+    assert alone.returncode == 2 and '--grid needs tuning trials' in alone.stderr
 
 
 def test_the_report_says_how_long_the_change_of_goal_waited_for_its_click(session):

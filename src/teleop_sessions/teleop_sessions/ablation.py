@@ -134,6 +134,20 @@ def table(scores, entries, tuning_seeds=TUNING_SEEDS):
     return header + lines + ['']
 
 
+def grid_lines(tuning, reference, label, workers):
+    """Markdown lines: the grid search's best five on ``tuning`` and where the reference
+    (mean tuning accuracy ``reference``, named ``label``) stands among its configurations."""
+    # reproduce imports this module, so its grid is imported when asked for.
+    from .reproduce import grid_scores
+    variants, grid = grid_scores(tuning, workers, sys.stderr)
+    ranked = sorted(zip(grid, [v.describe() for v in variants]), reverse=True)
+    above = int(np.count_nonzero(grid > reference + 1e-9))
+    out = ['', f'Grid search over {len(variants)} configurations on the {len(tuning)} tuning '
+           f'trials: {label} scores {reference:.2f} %, {above} configurations above it; the '
+           'best five:', '']
+    return out + [f'- {score:.2f} %: {text}' for score, text in ranked[:5]]
+
+
 def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument('--sessions', required=True, nargs='+', metavar='DIR',
@@ -143,6 +157,10 @@ def main(argv=None):
         os.environ.get('SHARED_CONTROL_ROOT', '.'), 'config', 'intent_ablation.yaml'))
     parser.add_argument('--out', help='Markdown file to write (default: print)')
     parser.add_argument('--workers', type=int, default=os.cpu_count() or 2)
+    parser.add_argument('--grid', action='store_true',
+                        help='also run the grid search of reproduce_thesis_table.sh on the '
+                        'tuning trials and say where the first variant stands in it (on one '
+                        'core, about 20 s per trial minute)')
     args = parser.parse_args(argv)
     try:
         entries = load_entries(args.config)
@@ -163,8 +181,18 @@ def main(argv=None):
                 return 2
             names[name] = folder
         paths += found
+    tuning = [p for p in paths
+              if int(TRIAL_NAME.match(os.path.basename(p))['seed']) in TUNING_SEEDS]
+    if args.grid and not tuning:
+        print(f'error: --grid needs tuning trials (seeds {TUNING_SEEDS}), none in '
+              f'{" ".join(args.sessions)}', file=sys.stderr)
+        return 2
     print(f'{len(entries)} variants on {len(paths)} trials ...', file=sys.stderr, flush=True)
-    text = '\n'.join(table(score_trials(paths, entries, args.workers), entries))
+    scores = score_trials(paths, entries, args.workers)
+    text = '\n'.join(table(scores, entries))
+    if args.grid:
+        reference = float(np.mean([scores[os.path.basename(p)][0][0] for p in tuning]))
+        text += '\n' + '\n'.join(grid_lines(tuning, reference, entries[0].label, args.workers))
     if args.out:
         with open(args.out, 'w', encoding='utf-8') as handle:
             handle.write(text)

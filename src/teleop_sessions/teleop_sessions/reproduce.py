@@ -131,14 +131,16 @@ def run_all(root, out_dir, todo, workers, base_domain, rtf):
     return failed
 
 
-def _progress(items, total, what):
-    """Yield ``items``, printing how far along and how long to go at every tenth."""
+def _progress(items, total, what, stream=None):
+    """Yield ``items``, printing how far along and how long to go at every tenth (to
+    ``stream``, standard output by default)."""
     started = time.monotonic()
     step = max(1, round(total / 10))
     for done, item in enumerate(items, 1):
         if done % step == 0 or done == total:
             eta = (time.monotonic() - started) / done * (total - done)
-            print(f'  {what}: {done}/{total}, about {eta / 60:.1f} min to go', flush=True)
+            print(f'  {what}: {done}/{total}, about {eta / 60:.1f} min to go', flush=True,
+                  file=stream or sys.stdout)
         yield item
 
 
@@ -166,13 +168,21 @@ def search_variants():
     return out
 
 
-def grid_search(paths, workers):
-    """The configuration with the best mean accuracy over ``paths``, its score, the best
-    five (score, description) and the best of each profile."""
+def grid_scores(paths, workers, stream=None):
+    """Every configuration of the grid and its mean accuracy over ``paths`` (progress to
+    ``stream``, standard output by default)."""
     variants = search_variants()
     with ProcessPoolExecutor(workers) as pool:
         scores = np.array(list(_progress(pool.map(_accuracies, [(p, variants) for p in paths]),
-                                         len(paths), 'tuning trials searched'))).mean(axis=0)
+                                         len(paths), 'tuning trials searched',
+                                         stream))).mean(axis=0)
+    return variants, scores
+
+
+def grid_search(paths, workers):
+    """The configuration with the best mean accuracy over ``paths``, its score, the best
+    five (score, description) and the best of each profile."""
+    variants, scores = grid_scores(paths, workers)
     best = int(np.argmax(scores))
     ranked = sorted(zip(scores, [v.describe() for v in variants]), reverse=True)
     per_profile = {}
