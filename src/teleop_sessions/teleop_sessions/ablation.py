@@ -184,7 +184,8 @@ def main(argv=None):
     tuning = [p for p in paths
               if int(TRIAL_NAME.match(os.path.basename(p))['seed']) in TUNING_SEEDS]
     if args.grid and not tuning:
-        print(f'error: --grid needs tuning trials (seeds {TUNING_SEEDS}), none in '
+        seeds = ', '.join(map(str, TUNING_SEEDS))
+        print(f'error: --grid needs tuning trials (seeds {seeds}), none in '
               f'{" ".join(args.sessions)}', file=sys.stderr)
         return 2
     print(f'{len(entries)} variants on {len(paths)} trials ...', file=sys.stderr, flush=True)
