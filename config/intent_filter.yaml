@@ -19,6 +19,8 @@ intent_filter:
     turn_deadband: -1.0
     turn_releases: ''
     beta: -1.0
+    command_beta: -1.0
+    command_lookahead: -1.0
     progress_slack: -1.0
     near_radius: -1.0
     near_weight: -1.0

@@ -1,4 +1,5 @@
-"""Intent inference over a stream of poses, clicks and LOA changes, driven by time stamps.
+"""Intent inference over a stream of poses, clicks, LOA changes and the operator's commands,
+driven by time stamps.
 
 :class:`IntentEstimator` is what the intent_filter node runs and what the offline
 evaluator re-runs on a recorded session: the same messages give the same beliefs. Updates
@@ -23,7 +24,10 @@ poses' ``sent``) applies to the poses sent after it, whichever of them arrives f
 that arrives after such poses re-runs the kept updates (``loa_replayed``), so the live node
 and the offline re-run, which receive them in different orders, agree. Without a send
 time it takes effect at the poses taken after it arrives (and stamped after its arrival
-time). No rclpy here.
+time). With ``command_beta`` > 0 the operator's own commands are evidence on held
+updates: each update reads the last command sent before its pose (none if older than
+``COMMAND_TIMEOUT``), and a command that arrives after such poses re-runs the kept updates
+(``command_replayed``), as an LOA change does. No rclpy here.
 """
 from collections import Counter, deque
 import copy
@@ -46,6 +50,9 @@ PATH_MODELS = ('geodesic', 'euclidean')
 # below any difference between a wall clock and simulated time).
 CLICK_MAX_SKEW = 5.0
 MAX_PENDING_CLICKS = 100     # clicks waiting for their update; the oldest goes beyond
+# s: an operator command older than this is stale (the control mixer's source timeout):
+# a publisher that stopped is not taken to hold its last command forever.
+COMMAND_TIMEOUT = 0.5
 # A pose this much older than the last one means the clock was reset (a new simulation,
 # a replay started again): the filter restarts instead of discarding everything.
 TIME_JUMP = 1.0
@@ -53,7 +60,8 @@ TIME_JUMP = 1.0
 # (FROM_PROFILE); likelihood, angle_model, tie_break, turn_releases and click_restarts do
 # unless empty.
 FILTER_CONSTANTS = ('w_phi', 'w_l', 'l_norm', 'delta', 'angle_speed', 'transition_speed',
-                    'turn_scale', 'turn_deadband', 'beta', 'progress_slack', 'near_radius',
+                    'turn_scale', 'turn_deadband', 'beta', 'command_beta',
+                    'command_lookahead', 'progress_slack', 'near_radius',
                     'near_weight', 'tie_margin', 'evidence_period', 'click_radius',
                     'click_window', 'click_a', 'click_tb', 'floor')
 FROM_PROFILE = -1.0
@@ -204,6 +212,7 @@ class IntentEstimator:
         self._last_update_t = None
         self._clicks = []
         self._loa = [(-math.inf, None)]
+        self._commands = []
         self._last_key = None
         self._last_sent = False
         self._held = False
@@ -271,15 +280,7 @@ class IntentEstimator:
         if not math.isfinite(t) or (sent is not None and not math.isfinite(sent)):
             self.reject('loa_non_finite')
             return
-        if sent is not None and (self._last_sent or self._last_key is None):
-            key = sent
-        elif self._last_key is None:
-            key = t
-        elif self._last_sent:
-            key = self._last_key
-        else:
-            key = max(t, self._last_key)
-        late = self._last_key is not None and key < self._last_key
+        key, late = self._key(t, sent)
         k = len(self._loa)
         while k > 1 and self._loa[k - 1][0] > key:
             k -= 1
@@ -290,7 +291,73 @@ class IntentEstimator:
             key = self._loa[0][0]
         self._loa.insert(k, (key, int(level)))
         if late:
-            self._relevel(key)
+            self._reread(key, 'loa_replayed')
+
+    def _key(self, t, sent):
+        """(order, late) of an input that arrived at ``t`` (sent at ``sent``): the order
+        its send time or arrival gives it among the poses, and whether poses after it
+        have been taken already."""
+        if sent is not None and (self._last_sent or self._last_key is None):
+            key = sent
+        elif self._last_key is None:
+            key = t
+        elif self._last_sent:
+            key = self._last_key
+        else:
+            key = max(t, self._last_key)
+        return key, self._last_key is not None and key < self._last_key
+
+    def command(self, linear, angular, t, sent=None):
+        """The operator's own drive command (``linear`` m/s, ``angular`` rad/s), arrived at
+        ``t`` and sent at ``sent`` (as :meth:`loa`): evidence while autonomy drives, for
+        the poses sent within ``COMMAND_TIMEOUT`` after it (see ``command_beta``). One
+        that arrives after such poses re-runs the kept updates (``command_replayed``)."""
+        if not all(map(math.isfinite, (linear, angular, t))) or \
+                (sent is not None and not math.isfinite(sent)):
+            self.reject('command_non_finite')
+            return
+        if self.params.command_beta <= 0:
+            return
+        key, late = self._key(t, sent)
+        k = len(self._commands)
+        while k > 0 and self._commands[k - 1][0] > key:
+            k -= 1
+        self._commands.insert(k, (key, (float(linear), float(angular))))
+        if late:
+            self._reread(key, 'command_replayed')
+        self._prune_commands()
+
+    def _command_at(self, key):
+        """The operator's command in effect for a pose of order ``key``, None if there is
+        none or it is stale."""
+        k = len(self._commands) - 1
+        while k >= 0 and self._commands[k][0] >= key:
+            k -= 1
+        if k < 0:
+            return None
+        timeout = COMMAND_TIMEOUT * (1e9 if self._last_sent else 1.0)   # keys in ns if sent
+        sent_at, command = self._commands[k]
+        return command if key - sent_at <= timeout else None
+
+    def _command_input(self, key, held, x, y):
+        """(command, bearings) an update of order ``key`` at (x, y) takes: the operator's
+        forward command and the goals' shortest-path directions, on held updates when
+        ``command_beta`` is set; else (None, None)."""
+        if not held or self.filter.params.command_beta <= 0:
+            return None, None
+        command = self._command_at(key)
+        if command is None or not command[0] > 0:
+            return None, None
+        return command, self.paths.model.observe(x, y)[1]
+
+    def _prune_commands(self):
+        """Drop the commands no kept update, nor any later one, can read."""
+        oldest = self._steps[0].key if self._steps else self._last_key
+        if oldest is None:
+            del self._commands[:-1]
+            return
+        while len(self._commands) > 1 and self._commands[1][0] < oldest:
+            self._commands.pop(0)
 
     def _loa_at(self, key):
         """The LOA in effect for a pose of order ``key`` (send time, else stamp)."""
@@ -305,23 +372,26 @@ class IntentEstimator:
         while len(self._loa) > 1 and self._loa[1][0] < oldest:
             self._loa.pop(0)
 
-    def _relevel(self, key):
-        """Re-run the kept updates from the first an LOA change at ``key`` (which arrived
-        after them) alters."""
+    def _reread(self, key, reason):
+        """Re-run the kept updates from the first that an LOA change or a command at
+        ``key`` (which arrived after them) alters, counted as ``reason``."""
         steps = list(self._steps)
         start = None
         for k, step in enumerate(steps):
             held = self._loa_at(step.key) == LOA.AUTONOMY
-            if step.key > key and held != step.args['held'] and start is None:
+            x, y = step.args['pose'][:2]
+            command, bearings = self._command_input(step.key, held, x, y)
+            changed = held != step.args['held'] or command != step.args['command']
+            if step.key > key and changed and start is None:
                 start = k
-            step.args['held'] = held
+            step.args.update(held=held, command=command, bearings=bearings)
             if k > 0:
                 step.after_held = steps[k - 1].args['held']
         if steps:
             self._held = steps[-1].args['held']
         if start is None:
             return
-        self.adjusted['loa_replayed'] += 1
+        self.adjusted[reason] += 1
         self._rerun(start)
 
     def click(self, x, y, stamp, frame_ok=True):
@@ -412,6 +482,7 @@ class IntentEstimator:
                 self._last_key = None
                 self._loa = self._loa[-1:]
                 self._loa[0] = (-math.inf, self._loa[0][1])
+                self._commands = []
                 if self.filter is not None:
                     self._stop()
             else:
@@ -435,6 +506,7 @@ class IntentEstimator:
         if t < self._next_due - 1e-9:
             return None
         held = self._loa_at(key) == LOA.AUTONOMY
+        command, bearings = self._command_input(key, held, x, y)
         self._next_due += self.period
         if self._next_due <= t:
             self._next_due = t + self.period
@@ -458,13 +530,15 @@ class IntentEstimator:
             reversing = dx * math.cos(yaw) + dy * math.sin(yaw) < 0
         step = _Step(t, key, copy.copy(self.filter), self._held, due,
                      dict(phi=phi, path_length=lengths, t=t, held=held, speed=speed,
-                          reversing=reversing, pose=(x, y, yaw)))
+                          reversing=reversing, pose=(x, y, yaw), command=command,
+                          bearings=bearings))
         belief = self._step(step)
         self._held = held
         self._steps.append(step)
         while self._steps[0].t < t - CLICK_MAX_SKEW:
             self._steps.popleft()
         self._prune_loa()
+        self._prune_commands()
         self._last_update_t = t
         self.last_update = Update(t, x, y, yaw, belief, self.filter.estimate, lengths, held)
         return self.last_update

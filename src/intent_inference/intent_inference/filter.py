@@ -58,7 +58,13 @@ class FilterParams:
     ``turn_deadband`` (see ``GoalFilter._turned``), standing still too (an operator who
     changes their mind often turns on the spot first). With ``turn_releases`` such a turn
     also releases the estimate kept among tied goals (``tie_break`` names one afresh),
-    unless it is the goal last clicked.
+    unless it is the goal last clicked. While autonomy drives (a held update) the robot's
+    motion is not the operator's, but their own command is: with ``command_beta`` > 0 a
+    forward command ``(v, w)`` is evidence ``exp(command_beta * v * dt * cos(yaw + w *
+    command_lookahead - b))`` per goal, ``b`` the direction of the goal's shortest path
+    from the robot, i.e. the progress the command would make in ``dt`` seconds (the
+    directedness of the command; a command that turns reads as the heading it asks for
+    ``command_lookahead`` seconds on). A zero or backward command says nothing.
     """
 
     w_phi: float = 0.6
@@ -73,6 +79,8 @@ class FilterParams:
     turn_deadband: float = 0.1
     turn_releases: bool = False
     beta: float = 0.0
+    command_beta: float = 0.0
+    command_lookahead: float = 1.0
     progress_slack: float = 0.3
     near_radius: float = 0.0
     near_weight: float = 0.0
@@ -109,8 +117,9 @@ class FilterParams:
             if getattr(self, name) <= 0:
                 raise ValueError(f'{name} must be positive, got {getattr(self, name)}')
         for name in ('w_phi', 'w_l', 'angle_speed', 'transition_speed', 'turn_scale',
-                     'turn_deadband', 'beta', 'progress_slack', 'near_radius',
-                     'near_weight', 'tie_margin', 'evidence_period'):
+                     'turn_deadband', 'beta', 'command_beta', 'command_lookahead',
+                     'progress_slack', 'near_radius', 'near_weight', 'tie_margin',
+                     'evidence_period'):
             if getattr(self, name) < 0:
                 raise ValueError(f'{name} must be >= 0, got {getattr(self, name)}')
         if not self.tie_margin < 1:
@@ -124,9 +133,11 @@ class FilterParams:
             raise ValueError(f'floor must be in [0, 0.01), got {self.floor}')
         if self.likelihood == 'mixture' and not self.w_phi + self.w_l > 0:
             raise ValueError('the mixture likelihood needs w_phi or w_l above 0')
-        if self.likelihood == 'mixture' and (self.beta > 0 or self.near_weight > 0):
-            raise ValueError("the progress and proximity terms combine as a product: "
-                             "likelihood 'mixture' needs beta 0 and near_weight 0")
+        if self.likelihood == 'mixture' and (self.beta > 0 or self.near_weight > 0
+                                             or self.command_beta > 0):
+            raise ValueError("the progress, proximity and command terms combine as a "
+                             "product: likelihood 'mixture' needs beta, near_weight and "
+                             "command_beta 0")
 
     def with_overrides(self, **overrides):
         """A copy with some constants replaced (unknown names raise TypeError)."""
@@ -200,6 +211,18 @@ def log_likelihood(phi, path_length, previous, periods, params, speed=None, move
     if params.near_radius > 0 and params.near_weight > 0:
         out += periods * params.near_weight * np.maximum(0.0, 1.0 - length / params.near_radius)
     return out
+
+
+def command_log_likelihood(command, yaw, bearings, dt, params):
+    """log P(command | g_i) of the operator's command ``(v, w)`` while autonomy drives:
+    ``command_beta`` times the progress toward each goal (``bearings``: the directions of
+    their shortest paths) that the command would make in ``dt`` seconds; zeros for a zero
+    or backward command."""
+    v, w = command
+    if not v > 0:
+        return np.zeros(len(bearings))
+    heading = yaw + w * params.command_lookahead
+    return params.command_beta * v * dt * np.cos(np.asarray(bearings, dtype=float) - heading)
 
 
 def _moving(speed, full):
@@ -328,21 +351,29 @@ class GoalFilter:
         self._last_lengths = np.asarray(path_length, dtype=float)
         self._last_xy = None if xy is None else (float(xy[0]), float(xy[1]))
 
+    def _gap(self, t):
+        """Seconds since the last update (one period of ``rate`` for the first), at most
+        ``MAX_GAP``."""
+        if self._last_t is None:
+            return 1.0 / self.params.rate
+        return min(max(t - self._last_t, 0.0), MAX_GAP)
+
     def _periods(self, t):
         """How many evidence periods this update stands for (1 per update without rates)."""
         p = self.params
         if p.evidence_period <= 0:
             return 1.0
-        dt = 1.0 / p.rate if self._last_t is None else min(max(t - self._last_t, 0.0), MAX_GAP)
-        return dt / p.evidence_period
+        return self._gap(t) / p.evidence_period
 
     def update(self, phi, path_length, t, held=False, speed=None, reversing=False,
-               pose=None):
+               pose=None, command=None, bearings=None):
         """One recursive update; returns the new belief (a copy). ``speed`` (m/s, since the
         last update) weighs the angle term when ``angle_speed`` is set; while
         ``reversing`` (backing away from something) the motion is no progress evidence.
         ``pose`` (x, y, yaw) is where the robot is: tie_break ``original`` reads the angle
-        to each goal from it (without it, the path lengths alone rank tied goals)."""
+        to each goal from it (without it, the path lengths alone rank tied goals). On a
+        held update, the operator's ``command`` (v m/s, w rad/s) with the ``bearings`` of
+        the goals' shortest paths from ``pose`` is evidence when ``command_beta`` > 0."""
         phi = np.asarray(phi, dtype=float)
         path_length = np.asarray(path_length, dtype=float)
         if phi.shape != (self.n,) or path_length.shape != (self.n,):
@@ -355,8 +386,19 @@ class GoalFilter:
         clicks = click_terms(self.n, self.clicked, self.t_click, t, p)
         if clicks is not None and periods != 1.0:
             clicks = clicks ** periods
+        commanded = held and p.command_beta > 0 and command is not None \
+            and pose is not None and command[0] > 0
+        if commanded:
+            bearings = np.asarray(bearings, dtype=float)
+            if bearings.shape != (self.n,) or not np.isfinite(bearings).all() \
+                    or not all(map(math.isfinite, command)):
+                raise ValueError(f'a command needs {self.n} finite bearings and a finite '
+                                 f'(v, w), got {bearings.shape} and {command}')
         if held:
             prior, evidence = self.belief, np.ones(self.n)
+            if commanded:
+                log_lik = command_log_likelihood(command, pose[2], bearings, self._gap(t), p)
+                evidence = np.exp(log_lik - log_lik.max())
         else:
             moving = _moving(speed, p.transition_speed)
             prior = predict(self.belief, p.delta, periods * moving)
@@ -387,9 +429,9 @@ class GoalFilter:
         self._last_t = float(t)
         self._last_lengths = path_length
         self._last_xy = None if pose is None else (float(pose[0]), float(pose[1]))
-        if not held or self._estimate < 0:
+        if not held or self._estimate < 0 or commanded:
             # A held belief keeps its estimate too: autonomy moving the robot past goals
-            # must not change the goal it serves.
+            # must not change the goal it serves (unless the operator's command says so).
             self._estimate = self._choose(path_length, pose)
         if held or pose is None:
             self._turn_ref = None

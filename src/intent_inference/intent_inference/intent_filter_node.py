@@ -11,7 +11,7 @@ import math
 import sys
 import time
 
-from geometry_msgs.msg import PointStamped, Pose, PoseArray, PoseStamped
+from geometry_msgs.msg import PointStamped, Pose, PoseArray, PoseStamped, Twist
 from nav_msgs.msg import OccupancyGrid
 from rclpy.clock import Clock, ClockType
 from rclpy.node import Node
@@ -73,6 +73,11 @@ PARAMS = (
           '(pose jitter, small course corrections).' + _PROFILE_NOTE, -1.0, 3.14),
     Param('beta', float, 'Progress evidence per metre of path-length progress (1/m; '
           '0 leaves the progress term out).' + _PROFILE_NOTE, -1.0, 100.0),
+    Param('command_beta', float, 'While autonomy drives: evidence per metre of progress '
+          'the operator\'s own /teleop/cmd_vel would make toward each goal (1/m; 0: the '
+          'belief is held then, clicks still count).' + _PROFILE_NOTE, -1.0, 100.0),
+    Param('command_lookahead', float, 'A command that turns reads as the heading it asks for '
+          'this many seconds on.' + _PROFILE_NOTE, -1.0, 10.0),
     Param('progress_slack', float, 'A goal\'s path length changes by at most the distance '
           'moved plus this (m: the fields\' cells, the snap to the nearest free cell); a '
           'larger change (the robot\'s cell snapping across a thin wall or out of an '
@@ -176,6 +181,8 @@ class IntentFilterNode(Node):
         # Before the poses: the executor takes ready subscriptions in the order they were
         # made, and an LOA change taken after a pose sent later re-runs updates.
         self.create_subscription(Int8, 'mi/loa', self._on_loa, topic_qos('mi/loa'))
+        self.create_subscription(Twist, 'teleop/cmd_vel', self._on_command,
+                                 topic_qos('teleop/cmd_vel'))
         # Best effort like any sensor stream, but a queue deep enough that a busy moment
         # (a loaded machine, a fast simulation) delays poses instead of dropping them:
         # updates go by the poses' stamps, and a replay must see the same poses.
@@ -276,9 +283,16 @@ class IntentFilterNode(Node):
         held = msg.data == LOA.AUTONOMY
         if held != self._held:
             self._held = held
-            self.get_logger().info('autonomy drives: belief held (clicks still count)' if held
-                                   else f'LOA {msg.data}: the operator\'s motion is evidence '
-                                   'again')
+            also = ' and the operator\'s own commands' \
+                if self.estimator.params.command_beta > 0 else ''
+            self.get_logger().info(f'autonomy drives: belief held (clicks{also} still count)'
+                                   if held else f'LOA {msg.data}: the operator\'s motion is '
+                                   'evidence again')
+
+    def _on_command(self, msg, info):
+        # Like /mi/loa, a Twist has no header: its send time orders it among the poses.
+        now = self.get_clock().now().nanoseconds * 1e-9
+        self.estimator.command(msg.linear.x, msg.angular.z, now, sent_time(info))
 
     def _click(self, x, y, header, what):
         frame_ok = header.frame_id == self.params['map_frame']

@@ -633,3 +633,64 @@ def test_a_turn_names_tied_goals_afresh_unless_the_kept_one_was_clicked():
     _, clicked_level, clicked_turned = _kept_then_turned(click=True)
     assert clicked_level[0] == 1 and clicked_turned[0] == 1
     assert clicked_turned[1][0] > 0.8 * clicked_turned[1][1]     # still tied
+
+
+def _command_session(commands, beta=2.0, deliver=None):
+    """Drive toward A, then autonomy drives on toward A from pose 40 while the operator's
+    ``commands`` ((v, w), sent after pose k) arrive after pose ``deliver(k)`` (default k).
+    Returns ({t: update}, the estimator)."""
+    goals = GoalSet(('A', 'B'), np.array([(10.0, 2.0), (10.0, 8.0)]))
+    est, _ = running(goals, occupancy(12.0, 10.0), command_beta=beta)
+    est.loa(1, 0.0, SENT0 - 1)
+    poses = [(1.0 + 0.02 * k, 5.0 - 0.01 * k, -0.46, round(0.05 * k, 2)) for k in range(160)]
+    updates = {}
+    for k, (x, y, yaw, t) in enumerate(poses):
+        update = est.pose(x, y, yaw, t, SENT0 + 50_000_000 * k)
+        if update is not None:
+            updates[t] = update
+        if k == 40:
+            est.loa(2, t, SENT0 + 50_000_000 * k + 1)
+        for (v, w), after in commands:
+            if (deliver or (lambda j: j))(after) == k:
+                est.command(v, w, t, SENT0 + 50_000_000 * after + 2)
+    return updates, est
+
+
+def test_while_autonomy_drives_the_operators_command_toward_a_goal_raises_it():
+    # The operator steers left, toward B (yaw -0.46 plus 1.5 rad/s for a second), every
+    # 0.1 s from pose 44 on, while autonomy carries on toward A for 6 s.
+    steer = [((0.4, 1.5), k) for k in range(44, 160, 2)]
+    updates, est = _command_session(steer)
+    held = [u for u in updates.values() if u.held]
+    before = _command_session([])[0][held[0].t].belief
+    assert before[0] > 0.5 and held[0].estimate == 0
+    assert held[-1].belief[1] > 0.8 and held[-1].estimate == 1
+    # What says nothing leaves the belief as it was when autonomy took over: a zero or
+    # backward command, or command_beta 0.
+    for commands, beta in (([((0.0, 1.5), k) for k in range(44, 160, 2)], 2.0),
+                           ([((-0.4, 1.5), k) for k in range(44, 160, 2)], 2.0),
+                           (steer, 0.0)):
+        other, _ = _command_session(commands, beta)
+        assert all(np.array_equal(u.belief, before) and u.estimate == 0
+                   for u in other.values() if u.held), (commands[:1], beta)
+    # A command counts for COMMAND_TIMEOUT after it was sent (pose 44, 2.2 s), no longer.
+    once, _ = _command_session([((0.4, 1.5), 44)])
+    moved = [u.t for u in once.values() if u.held and not np.array_equal(u.belief, before)]
+    assert moved and len({tuple(u.belief) for u in once.values() if u.held and u.t > 2.7}) == 1
+    # Steering toward A, the way autonomy goes, keeps A.
+    along, _ = _command_session([((0.4, 0.0), k) for k in range(44, 160, 2)])
+    assert list(along.values())[-1].belief[0] > before[0]
+
+
+def test_a_command_gives_the_same_belief_whether_it_arrives_before_or_after_its_poses():
+    steer = [((0.4, 1.5), k) for k in range(44, 160, 2)]
+    in_order, est = _command_session(steer)
+    assert est.adjusted == {}
+    # Each command delivered three poses late: the updates since its send time re-run.
+    late, est = _command_session(steer, deliver=lambda k: k + 3)
+    assert est.adjusted['command_replayed'] > 0
+    arrived = 0.05 * (steer[-1][1] + 3)
+    assert all(np.array_equal(in_order[t].belief, late[t].belief)
+               for t in in_order if t > arrived + 1e-9)
+    assert any(not np.array_equal(in_order[t].belief, late[t].belief) for t in in_order), \
+        'the beliefs published before a late command arrived cannot know it'

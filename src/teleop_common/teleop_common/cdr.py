@@ -52,6 +52,12 @@ def twist_linear_x(raw):
     return struct.unpack_from('<d', raw, ALIGN_BASE)[0]
 
 
+def twist_drive(raw):
+    """(linear.x, angular.z) of a CDR geometry_msgs/Twist."""
+    return struct.unpack_from('<d', raw, ALIGN_BASE)[0], \
+        struct.unpack_from('<d', raw, ALIGN_BASE + 40)[0]
+
+
 def _poses(raw):
     """(number of poses, offset after that number) of a CDR nav_msgs/Path or
     geometry_msgs/PoseArray (each a Header, then its pose sequence)."""

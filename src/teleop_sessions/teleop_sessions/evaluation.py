@@ -152,7 +152,9 @@ def replay_intent(session, variant, rate=None, cache=None, span=None):
     pending = list(session.goal_sets)
     current = None
     times, beliefs, estimates = [], [], []
-    for kind, t, payload in in_time_order(session.events, est.click_latency):
+    events = session.events if params.command_beta > 0 else \
+        [e for e in session.events if e[0] != 'command']
+    for kind, t, payload in in_time_order(events, est.click_latency):
         if kind == 'pose':
             (stamp, x, y, yaw), frame, sent = payload
             while pending and stamp >= pending[0][0]:
@@ -175,6 +177,8 @@ def replay_intent(session, variant, rate=None, cache=None, span=None):
             est.click(x, y, stamp, frame == 'map')
         elif kind == 'loa':
             est.loa(payload[0], t, payload[1])
+        elif kind == 'command':
+            est.command(payload[0], payload[1], t, payload[2])
     beliefs = np.asarray(beliefs).reshape(len(times), -1)
     return IntentRun(span[2], np.asarray(times), beliefs, np.asarray(estimates, dtype=int))
 
@@ -226,17 +230,17 @@ def in_time_order(events, click_latency):
     order, which can put a click after that pose, or, while the recorder's poses lag,
     before poses stamped earlier than the click). Clicks whose stamps the filter clamps
     (0, another clock: more than ``CLICK_MAX_SKEW`` from both the recorder's clock and
-    the pose before them) stay where they arrived. An LOA change with a send time moves
-    just before the first pose sent after it (the live filter re-runs its updates to the
-    same effect when it gets the change after such a pose)."""
+    the pose before them) stay where they arrived. An LOA change or an operator command
+    with a send time moves just before the first pose sent after it (the live filter
+    re-runs its updates to the same effect when it gets it after such a pose)."""
     where = np.array([k for k, e in enumerate(events) if e[0] == 'pose'], dtype=int)
     moved = {}
     sent = [events[k][2][2] for k in where]
     if where.size and None not in sent:
         sent = np.array(sent, dtype=np.int64)
         for k, (kind, _, payload) in enumerate(events):
-            if kind == 'loa' and payload[1] is not None:
-                first = int(np.searchsorted(sent, payload[1], side='right'))
+            if kind in ('loa', 'command') and payload[-1] is not None:
+                first = int(np.searchsorted(sent, payload[-1], side='right'))
                 moved[k] = where[first] - 0.5 if first < len(where) else len(events)
     clicks = [k for k, e in enumerate(events) if e[0] == 'click']
     if not clicks and not moved:

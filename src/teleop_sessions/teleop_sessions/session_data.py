@@ -18,7 +18,8 @@ from mcap.stream_reader import get_chunk_data_stream
 from rosbags.typesys import get_typestore, Stores
 import yaml
 
-from teleop_common.cdr import odom_stamp_speed, path_end, pose_stamped, twist_linear_x
+from teleop_common.cdr import odom_stamp_speed, path_end, pose_stamped, twist_drive, \
+    twist_linear_x
 from teleop_common.map_io import OccupancyMap
 from teleop_common.scenario import load_scenario
 
@@ -166,7 +167,9 @@ def load_session(path):
             s.mi_inputs.append(('expert', t, speed, sent))
             continue
         if topic == '/teleop/cmd_vel':
-            teleop.append((t, twist_linear_x(raw)))
+            linear, angular = twist_drive(raw)
+            teleop.append((t, linear))
+            s.events.append(('command', t, (linear, angular, sent)))
             continue
         if topic == '/odom':
             row = odom_stamp_speed(raw)

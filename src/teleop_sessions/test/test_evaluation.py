@@ -127,6 +127,10 @@ def test_an_loa_change_moves_before_the_first_pose_sent_after_it():
     early = ('loa', 1.17, (1, 1_045_000_000))
     events = poses[:4] + [late, early] + poses[4:]
     assert in_time_order(events, 0.2) == poses[:2] + [late] + poses[2:5] + [early, poses[5]]
+    # The operator's commands (no header either) move the same way.
+    steer = ('command', 1.16, (0.4, 0.5, 1_015_000_000))
+    events = poses[:4] + [steer] + poses[4:]
+    assert in_time_order(events, 0.2) == poses[:2] + [steer] + poses[2:]
     # Without send times (a bag from an earlier recorder) the recorder's order stands.
     unsent = [pose(1.0 + 0.05 * k) for k in range(6)]
     events = unsent[:4] + [('loa', 1.16, (2, None))] + unsent[4:]
