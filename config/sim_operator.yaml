@@ -31,6 +31,7 @@ sim_operator:
       look_rate: 0.0
       look_angle: 30.0
       click_noise: 0.2
+      watch_steer: 0.0
     # Takes its own way round, wavers, slower to react, now and then looks around.
     novice:
       speed: 0.38
@@ -49,6 +50,7 @@ sim_operator:
       look_rate: 1.0
       look_angle: 40.0
       click_noise: 0.4
+      watch_steer: 0.0
     # Pauses and looks around often, reacts late.
     distracted:
       speed: 0.4
@@ -67,3 +69,4 @@ sim_operator:
       look_rate: 2.0
       look_angle: 60.0
       click_noise: 0.5
+      watch_steer: 0.0

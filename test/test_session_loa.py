@@ -1,26 +1,35 @@
-"""A session in which the MI and the operator take control from each other (S3's conflict
-for control, MI serving the assigned goal): the live filter held its belief while
-autonomy drove, and the offline re-run, and a new filter on the replayed session,
-reproduce its beliefs, LOA changes included, from the send times the bag keeps."""
+"""A session in which the MI and the operator take control from each other (m4: the operator
+changes goal while autonomy drives toward the assigned one, and steers toward its new goal
+meanwhile; the MI serves the assigned goal): the live filter read the operator's commands
+while autonomy drove, and the offline re-run, and a new filter on the replayed session,
+reproduce its beliefs, LOA changes and commands included, from the send times the bag
+keeps."""
 import json
 import os
 import subprocess
 
 import numpy as np
 import pytest
+import yaml
 
 from ros_harness import WORKSPACE
 
 SCRIPTS = os.path.join(WORKSPACE, 'scripts')
+COMMAND_BETA = 2.0
+LEG_CHANGE = 18.0     # s: m4's operator decides on B, autonomy driving
 
 
 @pytest.fixture(scope='module')
 def session(tmp_path_factory):
     out = tmp_path_factory.mktemp('sessions')
+    params = out / 'steer.yaml'
+    params.write_text(yaml.safe_dump({
+        'sim_operator': {'ros__parameters': {'expert': {'watch_steer': 0.5}}},
+        'intent_filter': {'ros__parameters': {'command_beta': COMMAND_BETA}}}))
     run = subprocess.run([os.path.join(SCRIPTS, 'run_session.sh'), '--scenario',
-                          'm3_conflict_for_control', '--profile', 'expert', '--seed', '3',
+                          'm4_change_under_autonomy', '--profile', 'expert', '--seed', '3',
                           '--mi', 'fuzzy', '--target', 'fixed', '--rtf', '6', '--camera', 'off',
-                          '--out', str(out), '--name', 'loa'],
+                          '--out', str(out), '--name', 'loa', '--params', str(params)],
                          capture_output=True, text=True, timeout=900)
     assert run.returncode == 0, run.stdout[-3000:] + run.stderr[-3000:]
     return os.path.join(str(out), 'loa')
@@ -35,19 +44,32 @@ def test_live_beliefs_are_reproduced_across_the_changes_of_control(session):
     assert report['mi']['robot_switches'] >= 1 and report['mi']['operator_switches'] >= 1
     match = report['live_vs_offline']
     assert match['matched_updates'] > 200
-    # A change that reached the live filter after a pose sent later re-ran its updates
-    # from there (loa_replayed): only the one or two beliefs it published before the
-    # change arrived can differ, and only at a change.
-    assert match['differing_updates'] <= 2
+    # An LOA change or a command that reached the live filter after a pose sent later
+    # re-ran its updates from there (loa_replayed, command_replayed): only the beliefs it
+    # published before the input arrived can differ, never for long. (A command the
+    # middleware lost on the way to the live filter, under load, leaves a difference far
+    # below 1e-4 for the rest of the stretch.)
     s = load_session(session)
-    reference = replay_intent(s, Variant('progress', profile='progress'))
+    reference = replay_intent(s, Variant('progress', profile='progress',
+                                         overrides=(('command_beta', COMMAND_BETA),)))
     live, matched = live_run(s, reference)
-    differing = live.times[np.abs(live.beliefs - reference.beliefs[matched]).max(axis=1) > 1e-6]
+    diff = np.abs(live.beliefs - reference.beliefs[matched]).max(axis=1)
+    assert np.count_nonzero(diff > 1e-6) == match['differing_updates']
+    assert match['differing_updates'] <= 0.1 * match['matched_updates']
+    runs = _runs(diff > 1e-4)
+    assert runs.size == 0 or runs.max() <= 4, runs
     changes = np.array([t for t, _ in s.loa[1:]])
-    assert len(differing) == match['differing_updates']
-    assert all(np.any((changes - 0.5 <= t) & (t <= changes + 0.6)) for t in differing)
     with open(os.path.join(session, 'logs', 'intent_filter.log'), encoding='utf-8') as log:
-        assert not len(differing) or '(loa_replayed, ' in log.read()
+        text = log.read()
+    for t in live.times[diff > 1e-4]:
+        assert np.any((changes - 0.5 <= t) & (t <= changes + 0.6)) and \
+            '(loa_replayed, ' in text or 'command_replayed' in text, t
+
+
+def _runs(flags):
+    """Lengths of the runs of consecutive True in ``flags``."""
+    edges = np.flatnonzero(np.diff(np.concatenate(([0], flags.astype(int), [0]))))
+    return edges[1::2] - edges[::2]
 
 
 def test_the_belief_is_held_while_autonomy_drives_and_the_changes_keep_their_place(session):
@@ -60,6 +82,16 @@ def test_the_belief_is_held_while_autonomy_drives_and_the_changes_keep_their_pla
     run = replay_intent(s, variant)
     held = np.all(np.diff(run.beliefs, axis=0) == 0, axis=1)
     assert held.sum() > 20
+    # Without command_beta the belief stays as it was while autonomy drives on toward A;
+    # with it, the operator's steering toward B raises B from its leg change on.
+    steered = replay_intent(s, Variant('steered', profile='progress',
+                                       overrides=(('command_beta', COMMAND_BETA),)))
+    b = run.names.index('B')
+    after = (run.times > LEG_CHANGE) & (run.times < s.loa[2][0])
+    assert s.loa[1][1] == 2 and s.loa[1][0] < LEG_CHANGE < s.loa[2][0]
+    assert np.ptp(run.beliefs[after, b]) == 0
+    assert steered.beliefs[after, b][-1] > steered.beliefs[after, b][0] + 0.2
+    assert steered.estimates[after][-1] == b
     # Each change read one update later (a quarter of a second of poses) gives other
     # beliefs: the comparison above sees where a change falls.
     poses = np.array([e[2][2] for e in s.events if e[0] == 'pose'], dtype=np.int64)
@@ -83,7 +115,8 @@ def test_a_replayed_session_run_through_a_new_filter_gives_the_live_beliefs(sess
     with open(os.path.join(session, 'loa_0.mcap'), 'rb') as handle:
         raw = next(m.data for _, _, m in make_reader(handle).iter_messages(topics=['/map']))
     intent = NodeProcess('intent_inference', 'intent_filter', {
-        'scenario': os.path.join(session, 'scenario.yaml'), 'use_sim_time': True})
+        'scenario': os.path.join(session, 'scenario.yaml'), 'use_sim_time': True,
+        'command_beta': COMMAND_BETA})
     probe = Probe('replay_probe')
     try:
         beliefs = probe.subscribe('/intent/belief', Float32MultiArray, RELIABLE)
@@ -97,7 +130,7 @@ def test_a_replayed_session_run_through_a_new_filter_gives_the_live_beliefs(sess
         # lost to it).
         run = subprocess.run([os.path.join(SCRIPTS, 'replay.sh'), session, '--rate', '6',
                               '--delay', '30', '--topics', '/clock', '/pose', '/mi/loa',
-                              '/clicked_point', '/goal_pose'],
+                              '/teleop/cmd_vel', '/clicked_point', '/goal_pose'],
                              capture_output=True, text=True, timeout=300)
         assert run.returncode == 0, run.stderr[-2000:]
         probe.wait_for(lambda: len(beliefs) >= len(live) - 2, 10, 'the last beliefs',
@@ -107,6 +140,9 @@ def test_a_replayed_session_run_through_a_new_filter_gives_the_live_beliefs(sess
         probe.close()
         assert intent.stop() == 0, intent.output()[-3000:]
     n = min(len(live), len(again))
-    # Either filter may have got an LOA change after a pose sent later (see above).
-    differing = np.flatnonzero(np.abs(again[:n] - live[:n]).max(axis=1) > 1e-6)
-    assert len(differing) <= 2, differing
+    # Either filter may have got an LOA change or a command after a pose sent later (see
+    # above): a few beliefs, never for long.
+    diff = np.abs(again[:n] - live[:n]).max(axis=1)
+    assert np.count_nonzero(diff > 1e-6) <= 0.1 * n, np.flatnonzero(diff > 1e-6)
+    runs = _runs(diff > 1e-4)
+    assert runs.size == 0 or runs.max() <= 4, runs

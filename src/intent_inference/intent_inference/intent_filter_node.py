@@ -181,8 +181,11 @@ class IntentFilterNode(Node):
         # Before the poses: the executor takes ready subscriptions in the order they were
         # made, and an LOA change taken after a pose sent later re-runs updates.
         self.create_subscription(Int8, 'mi/loa', self._on_loa, topic_qos('mi/loa'))
-        self.create_subscription(Twist, 'teleop/cmd_vel', self._on_command,
-                                 topic_qos('teleop/cmd_vel'))
+        if params.command_beta > 0:
+            # The mixer wants only the newest command (depth 1); the filter reads each one
+            # at the poses sent after it, as the recorder's bag does, so it keeps them all.
+            self.create_subscription(Twist, 'teleop/cmd_vel', self._on_command,
+                                     topic_qos('teleop/cmd_vel', depth=POSE_QUEUE))
         # Best effort like any sensor stream, but a queue deep enough that a busy moment
         # (a loaded machine, a fast simulation) delays poses instead of dropping them:
         # updates go by the poses' stamps, and a replay must see the same poses.

@@ -49,12 +49,19 @@ class OperatorProfile:
     look_rate: float = 0.0             # look-around turns per minute
     look_angle: float = 45.0           # deg
     click_noise: float = 0.3           # m, how far from the goal a click lands
+    # Share of its cruise speed it pushes toward its own goal while autonomy drives (a
+    # person who would go elsewhere steers, though the mixer does not forward it): 0
+    # hands off.
+    watch_steer: float = 0.0
 
     def __post_init__(self):
         for f in fields(self):
             value = getattr(self, f.name)
             if not math.isfinite(value) or value < 0:
                 raise ValueError(f'operator profile: {f.name} must be >= 0, got {value}')
+        if self.watch_steer > 1:
+            raise ValueError(f'operator profile: watch_steer must be in [0, 1], got '
+                             f'{self.watch_steer}')
         if self.speed <= 0 or self.max_angular <= 0 or self.lookahead <= 0:
             raise ValueError('operator profile: speed, max_angular and lookahead must be > 0')
         if self.pause_max < self.pause_min:
@@ -216,6 +223,8 @@ class SimOperator:
         self._index = index
         self._leg = _Leg(goal, until, click, t, self._route(x, y, goal))
         self._best, self._stalled = math.inf, 0.0
+        # A new goal: how autonomy did for the old one says nothing about it.
+        self._watch = []
         if index > 0:
             self._react_until = t + self.profile.reaction_delay
         if click:
@@ -255,6 +264,24 @@ class SimOperator:
             return TELEOP
         return None
 
+    def _steer_watching(self, x, y, yaw):
+        """While autonomy drives: ``watch_steer`` of its speed forward, turning toward
+        the way to its own goal from here (no via points, no noise: a person showing
+        where they want to go)."""
+        p = self.profile
+        if p.watch_steer <= 0:
+            return 0.0, 0.0
+        gx, gy = self.goals[self._leg.goal]
+        field = self._field(gx, gy)
+        target = (gx, gy)
+        if math.isfinite(field[self.planning.snapped_cell(x, y)]):
+            path = descend(field, self.planning, x, y, 40) + [(gx, gy)]
+            target = lookahead_point([(x, y)] + path, p.lookahead,
+                                     lambda a, b: visible(self.planning, a, b))
+        alpha = wrap(math.atan2(target[1] - y, target[0] - x) - yaw)
+        return p.watch_steer * p.speed, max(-p.max_angular,
+                                            min(p.max_angular, p.heading_gain * alpha))
+
     def step(self, t, x, y, yaw, loa=TELEOP):
         """The operator's action at time t for the robot at (x, y, yaw) with the level of
         autonomy ``loa``: in teleoperation it drives, under autonomy it watches."""
@@ -280,7 +307,8 @@ class SimOperator:
             self._last = (0.0, 0.0)
             self._look = None
             self._watched = True
-            return Action(0.0, 0.0, goal, click, status='watching',
+            v, w = self._steer_watching(x, y, yaw)
+            return Action(v, w, goal, click, status='watching',
                           loa_request=self._watching(t, x, y))
         self._watch = []
         if self._watched:

@@ -44,6 +44,8 @@ _FIELD_HELP = {
     'pause_max': 'longest random pause (s)', 'look_rate': 'look-around turns per minute',
     'look_angle': 'size of a look-around turn (deg)',
     'click_noise': 'how far from the goal its clicks land (m)',
+    'watch_steer': 'share of its speed it pushes toward its own goal while autonomy drives '
+                   '(the mixer does not forward it; 0: hands off)',
 }
 
 PARAMS = (

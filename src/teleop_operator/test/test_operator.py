@@ -134,6 +134,30 @@ def test_watches_autonomy_and_takes_control_back_when_it_goes_elsewhere(s1b):
     assert all(b - a > 6.0 for a, b in zip(requests, requests[1:]))
 
 
+def test_with_watch_steer_it_shows_its_own_way_while_autonomy_drives():
+    scenario, planning = world('s1b')
+    # S1b: B for 10 s, then A (to the left of the robot facing B). Autonomy from 2 s.
+    steering = OperatorProfile(**{**vars(profile('expert')), 'watch_steer': 0.5})
+    op = SimOperator(scenario, planning, steering, 1)
+    x, y, yaw = scenario.start
+    op.step(0.0, x, y, yaw)
+    early = op.step(3.0, x, y, yaw, AUTONOMY)
+    assert early.status == 'watching' and early.linear == pytest.approx(0.5 * steering.speed)
+    assert abs(early.angular) < 0.3                       # B is straight ahead
+    late = [op.step(t, x, y, yaw, AUTONOMY) for t in np.arange(10.0, 14.0, 0.05)]
+    assert late[-1].true_goal == 0 and late[-1].angular > 0.3   # A: turn left
+    # The mixer does not forward it, and it does not take the robot anywhere: the
+    # robot's pose is the same, so is its take-back request.
+    hands_off = SimOperator(scenario, planning, profile('expert'), 1)
+    hands_off.step(0.0, x, y, yaw)
+    times = [3.0] + list(np.arange(10.0, 14.0, 0.05))
+    still = [hands_off.step(t, x, y, yaw, AUTONOMY) for t in times]
+    assert all(a.linear == 0.0 and a.angular == 0.0 for a in still)
+    assert [a.loa_request for a in still[1:]] == [a.loa_request for a in late]
+    with pytest.raises(ValueError, match='watch_steer'):
+        OperatorProfile(watch_steer=1.5)
+
+
 def test_after_autonomy_it_drives_on_from_where_the_robot_is():
     scenario, planning = world('s1a')
     gx, gy = scenario.goals[1][1:]                        # B, straight ahead

@@ -28,6 +28,7 @@ from teleop_sessions.bag import send_order
 
 CLOCK_STEP = 0.01     # s of log time between generated /clock messages
 ACK_TIMEOUT = 5.0     # s the reliable subscribers get to acknowledge the last messages
+REPLAY_DEPTH = 100    # history of a volatile topic (see publisher())
 
 
 def bag_info(path):
@@ -72,7 +73,10 @@ def main(argv=None):
 
     def publisher(topic, type_name):
         kind = TOPICS[topic][1] if topic in TOPICS else TOPICS['/intent/belief'][1]
-        return node.create_publisher(message_class(type_name), topic, qos_profile(kind))
+        # Faster than real time a reader can fall behind: a depth-1 command history would
+        # drop what it has not taken yet. A latched topic keeps its depth (late joiners).
+        depth = None if kind.transient_local else max(kind.depth, REPLAY_DEPTH)
+        return node.create_publisher(message_class(type_name), topic, qos_profile(kind, depth))
 
     # Made before the first message goes out, so that subscribers match them meanwhile.
     publishers = {topic: publisher(topic, type_name)
