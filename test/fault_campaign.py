@@ -53,7 +53,7 @@ SUBSCRIBERS = {
     '/expert/cmd_vel': ['mi_controller'],
     '/odom': ['mi_controller'],
     '/scan': ['navigator'],
-    '/teleop/cmd_vel': ['control_mixer'],
+    '/teleop/cmd_vel': ['intent_filter', 'control_mixer'],
     '/nav/cmd_vel': ['control_mixer'],
     '/mi/loa_request': ['control_mixer'],
     '/mi/loa_change': ['control_mixer'],

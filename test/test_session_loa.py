@@ -15,7 +15,6 @@ import yaml
 from ros_harness import WORKSPACE
 
 SCRIPTS = os.path.join(WORKSPACE, 'scripts')
-COMMAND_BETA = 2.0
 LEG_CHANGE = 18.0     # s: m4's operator decides on B, autonomy driving
 
 
@@ -24,8 +23,7 @@ def session(tmp_path_factory):
     out = tmp_path_factory.mktemp('sessions')
     params = out / 'steer.yaml'
     params.write_text(yaml.safe_dump({
-        'sim_operator': {'ros__parameters': {'expert': {'watch_steer': 0.5}}},
-        'intent_filter': {'ros__parameters': {'command_beta': COMMAND_BETA}}}))
+        'sim_operator': {'ros__parameters': {'expert': {'watch_steer': 0.5}}}}))
     run = subprocess.run([os.path.join(SCRIPTS, 'run_session.sh'), '--scenario',
                           'm4_change_under_autonomy', '--profile', 'expert', '--seed', '3',
                           '--mi', 'fuzzy', '--target', 'fixed', '--rtf', '6', '--camera', 'off',
@@ -50,8 +48,7 @@ def test_live_beliefs_are_reproduced_across_the_changes_of_control(session):
     # middleware lost on the way to the live filter, under load, leaves a difference far
     # below 1e-4 for the rest of the stretch.)
     s = load_session(session)
-    reference = replay_intent(s, Variant('progress', profile='progress',
-                                         overrides=(('command_beta', COMMAND_BETA),)))
+    reference = replay_intent(s, Variant('progress', profile='progress'))
     live, matched = live_run(s, reference)
     diff = np.abs(live.beliefs - reference.beliefs[matched]).max(axis=1)
     assert np.count_nonzero(diff > 1e-6) == match['differing_updates']
@@ -78,14 +75,14 @@ def test_the_belief_is_held_while_autonomy_drives_and_the_changes_keep_their_pla
     s = load_session(session)
     changes = [e for e in s.events if e[0] == 'loa']
     assert len(changes) >= 3 and all(sent is not None for _, _, (_, sent) in changes)
-    variant = Variant('progress', profile='progress')
+    variant = Variant('hands_off', profile='progress', overrides=(('command_beta', 0.0),))
     run = replay_intent(s, variant)
     held = np.all(np.diff(run.beliefs, axis=0) == 0, axis=1)
     assert held.sum() > 20
     # Without command_beta the belief stays as it was while autonomy drives on toward A;
-    # with it, the operator's steering toward B raises B from its leg change on.
-    steered = replay_intent(s, Variant('steered', profile='progress',
-                                       overrides=(('command_beta', COMMAND_BETA),)))
+    # with it (the default), the operator's steering toward B raises B from its leg
+    # change on.
+    steered = replay_intent(s, Variant('progress', profile='progress'))
     b = run.names.index('B')
     after = (run.times > LEG_CHANGE) & (run.times < s.loa[2][0])
     assert s.loa[1][1] == 2 and s.loa[1][0] < LEG_CHANGE < s.loa[2][0]
@@ -115,8 +112,7 @@ def test_a_replayed_session_run_through_a_new_filter_gives_the_live_beliefs(sess
     with open(os.path.join(session, 'loa_0.mcap'), 'rb') as handle:
         raw = next(m.data for _, _, m in make_reader(handle).iter_messages(topics=['/map']))
     intent = NodeProcess('intent_inference', 'intent_filter', {
-        'scenario': os.path.join(session, 'scenario.yaml'), 'use_sim_time': True,
-        'command_beta': COMMAND_BETA})
+        'scenario': os.path.join(session, 'scenario.yaml'), 'use_sim_time': True})
     probe = Probe('replay_probe')
     try:
         beliefs = probe.subscribe('/intent/belief', Float32MultiArray, RELIABLE)

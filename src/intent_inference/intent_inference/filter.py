@@ -157,10 +157,12 @@ PROFILES = {
     # except after a turn away from a goal not clicked, and a click that sets aside what
     # was inferred before it. Chosen on the seeds 1-2 trials and on generated maps no
     # table reports; each choice against its alternatives: docs/results/intent_ablation.md.
+    # While autonomy drives, the operator's own commands weigh as much per metre as their
+    # driving does (command_beta = beta; docs/results/commands_under_autonomy.md).
     'progress': FilterParams(w_phi=0.0, w_l=0.0, angle_model='path', angle_speed=0.2,
                              transition_speed=0.1, turn_scale=0.6, turn_deadband=0.5,
-                             turn_releases=True, beta=2.0, delta=0.05, tie_margin=0.2,
-                             tie_break='original', evidence_period=0.25,
+                             turn_releases=True, beta=2.0, command_beta=2.0, delta=0.05,
+                             tie_margin=0.2, tie_break='original', evidence_period=0.25,
                              click_restarts=True),
 }
 
