@@ -53,6 +53,9 @@ MAX_PENDING_CLICKS = 100     # clicks waiting for their update; the oldest goes 
 # s: an operator command older than this is stale (the control mixer's source timeout):
 # a publisher that stopped is not taken to hold its last command forever.
 COMMAND_TIMEOUT = 0.5
+# m/s and rad/s: a command beyond these is a bad message, not an operator's (the mixer
+# refuses anything beyond its own, much lower, limits too).
+COMMAND_LIMITS = (10.0, 20.0)
 # A pose this much older than the last one means the clock was reset (a new simulation,
 # a replay started again): the filter restarts instead of discarding everything.
 TIME_JUMP = 1.0
@@ -315,6 +318,9 @@ class IntentEstimator:
         if not all(map(math.isfinite, (linear, angular, t))) or \
                 (sent is not None and not math.isfinite(sent)):
             self.reject('command_non_finite')
+            return
+        if abs(linear) > COMMAND_LIMITS[0] or abs(angular) > COMMAND_LIMITS[1]:
+            self.reject('command_out_of_range')
             return
         if self.params.command_beta <= 0:
             return

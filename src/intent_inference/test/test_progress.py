@@ -677,6 +677,11 @@ def test_while_autonomy_drives_the_operators_command_toward_a_goal_raises_it():
     once, _ = _command_session([((0.4, 1.5), 44)])
     moved = [u.t for u in once.values() if u.held and not np.array_equal(u.belief, before)]
     assert moved and len({tuple(u.belief) for u in once.values() if u.held and u.t > 2.7}) == 1
+    # A bad message is counted, not read.
+    for v, w, reason in ((math.nan, 0.0, 'command_non_finite'),
+                         (1e308, -1e308, 'command_out_of_range')):
+        est.command(v, w, 1.0)
+        assert est.rejected[reason] == 1
     # Steering toward A, the way autonomy goes, keeps A.
     along, _ = _command_session([((0.4, 0.0), k) for k in range(44, 160, 2)])
     assert list(along.values())[-1].belief[0] > before[0]
