@@ -148,6 +148,15 @@ def build_paths(goals, grid=None, path_model='geodesic', field_cfg=None, l_norm_
     return Paths(fields, l_norm, tuple(fields.unreachable))
 
 
+def _last_before(series, key):
+    """Index of the last entry of ``series`` ((key, value), sorted) whose key is below
+    ``key``; -1 if none is."""
+    k = len(series) - 1
+    while k >= 0 and series[k][0] >= key:
+        k -= 1
+    return k
+
+
 @dataclass
 class _Step:
     """What one update did, to re-run it with a click or an LOA change that arrived late:
@@ -331,52 +340,43 @@ class IntentEstimator:
         self._commands.insert(k, (key, (float(linear), float(angular))))
         if late:
             self._reread(key, 'command_replayed')
-        self._prune_commands()
+        self._prune(self._commands)
 
     def _command_at(self, key):
         """The operator's command in effect for a pose of order ``key``, None if there is
         none or it is stale."""
-        k = len(self._commands) - 1
-        while k >= 0 and self._commands[k][0] >= key:
-            k -= 1
+        k = _last_before(self._commands, key)
         if k < 0:
             return None
         timeout = COMMAND_TIMEOUT * (1e9 if self._last_sent else 1.0)   # keys in ns if sent
         sent_at, command = self._commands[k]
         return command if key - sent_at <= timeout else None
 
-    def _command_input(self, key, held, x, y):
-        """(command, bearings) an update of order ``key`` at (x, y) takes: the operator's
-        forward command and the goals' shortest-path directions, on held updates when
-        ``command_beta`` is set; else (None, None)."""
+    def _command_input(self, key, held):
+        """The operator's forward command an update of order ``key`` takes: on held
+        updates when ``command_beta`` is set, else None."""
         if not held or self.filter.params.command_beta <= 0:
-            return None, None
+            return None
         command = self._command_at(key)
-        if command is None or not command[0] > 0:
-            return None, None
-        return command, self.paths.model.observe(x, y)[1]
+        return command if command is not None and command[0] > 0 else None
 
-    def _prune_commands(self):
-        """Drop the commands no kept update, nor any later one, can read."""
-        oldest = self._steps[0].key if self._steps else self._last_key
-        if oldest is None:
-            del self._commands[:-1]
-            return
-        while len(self._commands) > 1 and self._commands[1][0] < oldest:
-            self._commands.pop(0)
+    def _bearings(self, command, x, y):
+        """The goals' shortest-path directions from (x, y) when a command is read."""
+        return None if command is None else self.paths.model.observe(x, y)[1]
 
     def _loa_at(self, key):
         """The LOA in effect for a pose of order ``key`` (send time, else stamp)."""
-        k = len(self._loa) - 1
-        while k > 0 and self._loa[k][0] >= key:
-            k -= 1
-        return self._loa[k][1]
+        return self._loa[max(_last_before(self._loa, key), 0)][1]
 
-    def _prune_loa(self):
-        """Drop the changes no kept update, nor any later one, can read."""
+    def _prune(self, series):
+        """Drop the entries of ``series`` (the LOA changes, the commands) that no kept
+        update, nor any later one, can read."""
         oldest = self._steps[0].key if self._steps else self._last_key
-        while len(self._loa) > 1 and self._loa[1][0] < oldest:
-            self._loa.pop(0)
+        if oldest is None:
+            del series[:-1]
+            return
+        while len(series) > 1 and series[1][0] < oldest:
+            series.pop(0)
 
     def _reread(self, key, reason):
         """Re-run the kept updates from the first that an LOA change or a command at
@@ -385,11 +385,14 @@ class IntentEstimator:
         start = None
         for k, step in enumerate(steps):
             held = self._loa_at(step.key) == LOA.AUTONOMY
-            x, y = step.args['pose'][:2]
-            command, bearings = self._command_input(step.key, held, x, y)
+            command = self._command_input(step.key, held)
             changed = held != step.args['held'] or command != step.args['command']
             if step.key > key and changed and start is None:
                 start = k
+            if command is not None and step.args['bearings'] is not None:
+                bearings = step.args['bearings']
+            else:
+                bearings = self._bearings(command, *step.args['pose'][:2])
             step.args.update(held=held, command=command, bearings=bearings)
             if k > 0:
                 step.after_held = steps[k - 1].args['held']
@@ -512,7 +515,8 @@ class IntentEstimator:
         if t < self._next_due - 1e-9:
             return None
         held = self._loa_at(key) == LOA.AUTONOMY
-        command, bearings = self._command_input(key, held, x, y)
+        command = self._command_input(key, held)
+        bearings = self._bearings(command, x, y)
         self._next_due += self.period
         if self._next_due <= t:
             self._next_due = t + self.period
@@ -543,8 +547,8 @@ class IntentEstimator:
         self._steps.append(step)
         while self._steps[0].t < t - CLICK_MAX_SKEW:
             self._steps.popleft()
-        self._prune_loa()
-        self._prune_commands()
+        self._prune(self._loa)
+        self._prune(self._commands)
         self._last_update_t = t
         self.last_update = Update(t, x, y, yaw, belief, self.filter.estimate, lengths, held)
         return self.last_update
