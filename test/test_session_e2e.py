@@ -275,7 +275,7 @@ def test_ablation_script_tabulates_the_recorded_session_as_the_evaluator_scores_
     config.write_text('variants:\n  - {label: the default, variant: "profile=progress"}\n')
     grid = subprocess.run([os.path.join(SCRIPTS, 'intent_ablation.sh'), '--sessions',
                            str(trials), str(more), '--config', str(config), '--grid',
-                           '--workers', '1'], capture_output=True, text=True, timeout=300)
+                           '--workers', '2'], capture_output=True, text=True, timeout=300)
     assert grid.returncode == 0, grid.stderr[-2000:]
     said = re.search(r'Grid search over (\d+) configurations on the 1 tuning trials: the '
                      r'default scores ([\d.]+) %, (\d+) configurations above it', grid.stdout)

@@ -159,8 +159,8 @@ def main(argv=None):
     parser.add_argument('--workers', type=int, default=os.cpu_count() or 2)
     parser.add_argument('--grid', action='store_true',
                         help='also run the grid search of reproduce_thesis_table.sh on the '
-                        'tuning trials and say where the first variant stands in it (on one '
-                        'core, about 20 s per trial minute)')
+                        'tuning trials and say where the first variant stands in it (about '
+                        '2 minutes per trial minute on one core, shared by the workers)')
     args = parser.parse_args(argv)
     try:
         entries = load_entries(args.config)

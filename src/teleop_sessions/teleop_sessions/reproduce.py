@@ -172,11 +172,18 @@ def grid_scores(paths, workers, stream=None):
     """Every configuration of the grid and its mean accuracy over ``paths`` (progress to
     ``stream``, standard output by default)."""
     variants = search_variants()
+    # With fewer trials than workers each trial's configurations are split between them,
+    # so that every worker searches (each part loads and plans its trial once).
+    parts = max(1, -(-workers // max(1, len(paths))))
+    size = -(-len(variants) // parts)
+    parts = -(-len(variants) // size)
+    tasks = [(p, variants[i:i + size]) for p in paths for i in range(0, len(variants), size)]
+    what = 'tuning trials searched' if parts == 1 else \
+        f'tuning trials searched (in {parts} parts each)'
     with ProcessPoolExecutor(workers) as pool:
-        scores = np.array(list(_progress(pool.map(_accuracies, [(p, variants) for p in paths]),
-                                         len(paths), 'tuning trials searched',
-                                         stream))).mean(axis=0)
-    return variants, scores
+        done = list(_progress(pool.map(_accuracies, tasks), len(tasks), what, stream))
+    per_trial = [sum(done[k:k + parts], []) for k in range(0, len(done), parts)]
+    return variants, np.array(per_trial).mean(axis=0)
 
 
 def grid_search(paths, workers):
