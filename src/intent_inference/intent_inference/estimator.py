@@ -29,6 +29,7 @@ updates: each update reads the last command sent before its pose (none if older 
 ``COMMAND_TIMEOUT``), and a command that arrives after such poses re-runs the kept updates
 (``command_replayed``), as an LOA change does. No rclpy here.
 """
+import bisect
 from collections import Counter, deque
 import copy
 from dataclasses import dataclass
@@ -148,13 +149,14 @@ def build_paths(goals, grid=None, path_model='geodesic', field_cfg=None, l_norm_
     return Paths(fields, l_norm, tuple(fields.unreachable))
 
 
+def _order(entry):
+    return entry[0]
+
+
 def _last_before(series, key):
     """Index of the last entry of ``series`` ((key, value), sorted) whose key is below
     ``key``; -1 if none is."""
-    k = len(series) - 1
-    while k >= 0 and series[k][0] >= key:
-        k -= 1
-    return k
+    return bisect.bisect_left(series, key, key=_order) - 1
 
 
 @dataclass
@@ -334,10 +336,7 @@ class IntentEstimator:
         if self.params.command_beta <= 0:
             return
         key, late = self._key(t, sent)
-        k = len(self._commands)
-        while k > 0 and self._commands[k - 1][0] > key:
-            k -= 1
-        self._commands.insert(k, (key, (float(linear), float(angular))))
+        bisect.insort(self._commands, (key, (float(linear), float(angular))), key=_order)
         if late:
             self._reread(key, 'command_replayed')
         self._prune(self._commands)

@@ -47,11 +47,6 @@ def pose_stamped(raw):
     return (sec + nanosec * 1e-9, x, y, yaw), frame
 
 
-def twist_linear_x(raw):
-    """linear.x of a CDR geometry_msgs/Twist."""
-    return struct.unpack_from('<d', raw, ALIGN_BASE)[0]
-
-
 def twist_drive(raw):
     """(linear.x, angular.z) of a CDR geometry_msgs/Twist."""
     return struct.unpack_from('<d', raw, ALIGN_BASE)[0], \

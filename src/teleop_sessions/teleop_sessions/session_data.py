@@ -18,8 +18,7 @@ from mcap.stream_reader import get_chunk_data_stream
 from rosbags.typesys import get_typestore, Stores
 import yaml
 
-from teleop_common.cdr import odom_stamp_speed, path_end, pose_stamped, twist_drive, \
-    twist_linear_x
+from teleop_common.cdr import odom_stamp_speed, path_end, pose_stamped, twist_drive
 from teleop_common.map_io import OccupancyMap
 from teleop_common.scenario import load_scenario
 
@@ -162,7 +161,7 @@ def load_session(path):
             s.mi_inputs.append(('pose', t, row[:3], sent))
             continue
         if topic == '/expert/cmd_vel':
-            speed = twist_linear_x(raw)
+            speed = twist_drive(raw)[0]
             expert.append((t, speed))
             s.mi_inputs.append(('expert', t, speed, sent))
             continue

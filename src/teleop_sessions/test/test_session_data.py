@@ -7,7 +7,7 @@ import pytest
 from rosbags.typesys import get_typestore, Stores
 
 from teleop_common.cdr import odom_stamp_speed, path_end, path_frame_end, pose_count, \
-    pose_stamped, read_poses, twist_drive, twist_linear_x
+    pose_stamped, read_poses, twist_drive
 
 TS = get_typestore(Stores.ROS2_JAZZY)
 Header = TS.types['std_msgs/msg/Header']
@@ -85,7 +85,6 @@ def test_pose_and_twist_match_rosbags():
         twist = Twist(linear=Vector3(x=rng.normal(), y=1.0, z=2.0),
                       angular=Vector3(x=3.0, y=4.0, z=rng.normal()))
         raw = bytes(TS.serialize_cdr(twist, 'geometry_msgs/msg/Twist'))
-        assert twist_linear_x(raw) == twist.linear.x
         assert twist_drive(raw) == (twist.linear.x, twist.angular.z)
 
 
