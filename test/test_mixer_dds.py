@@ -123,7 +123,9 @@ def test_a_restart_after_a_kill_resumes_the_loa_but_never_autonomy(tmp_path):
             request.publish(Int8(data=level))
             probe.wait_for(lambda: loa.last.data == level, 5, f'LOA {level}')
             assert restart(signal.SIGKILL) == resumed
-            assert f'it held {("STOP", "TELEOP", "AUTONOMY")[level]}' in node.output()
+            # The mixer says why after it has published the LOA.
+            said = f'it held {("STOP", "TELEOP", "AUTONOMY")[level]}'
+            probe.wait_for(lambda: said in node.output(), 5, f'"{said}" in the log')
             probe.wait_matched(request)
             request.publish(Int8(data=level))
             probe.wait_for(lambda: loa.last.data == level, 5, f'LOA {level}')
