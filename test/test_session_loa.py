@@ -84,7 +84,11 @@ def test_the_belief_is_held_while_autonomy_drives_and_the_changes_keep_their_pla
     # change on.
     steered = replay_intent(s, Variant('progress', profile='progress'))
     b = run.names.index('B')
-    after = (run.times > LEG_CHANGE) & (run.times < s.loa[2][0])
+    # The filter orders an LOA change by its send time among the poses' (the recorder logs
+    # it later): the stretch ends at the stamp of the last pose sent before the hand-back.
+    back = changes[2][2][1]
+    end = max(p[0][0] for kind, _, p in s.events if kind == 'pose' and p[2] < back)
+    after = (run.times > LEG_CHANGE) & (run.times <= end)
     assert s.loa[1][1] == 2 and s.loa[1][0] < LEG_CHANGE < s.loa[2][0]
     assert np.ptp(run.beliefs[after, b]) == 0
     assert steered.beliefs[after, b][-1] > steered.beliefs[after, b][0] + 0.2
