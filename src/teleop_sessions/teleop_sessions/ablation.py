@@ -21,7 +21,8 @@ from .session_data import load_session
 
 TUNING_SEEDS = (1, 2)
 # An intent trial's folder: <scenario>-<operator profile>-s<seed> (reproduce.py).
-TRIAL_NAME = re.compile(r'^(?P<scenario>[a-z0-9]+)-(?P<operator>[a-z]+)-s(?P<seed>\d+)$')
+# Scenario and operator names are file names: underscores and digits too (my_room-brisk2-s3).
+TRIAL_NAME = re.compile(r'^(?P<scenario>[a-z0-9_]+)-(?P<operator>[a-z0-9_]+)-s(?P<seed>\d+)$')
 
 
 @dataclass(frozen=True)

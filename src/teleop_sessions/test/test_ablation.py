@@ -99,10 +99,10 @@ def test_table_refuses_a_name_that_is_not_an_intent_trial(tmp_path):
 
 def test_trial_paths_keep_recorded_intent_trials_only(tmp_path):
     for name in ('s1b-expert-s3', 'm1_operator_distraction-fuzzy-fixed-expert-s3',
-                 'office201-clicks-expert-s201', 's2-novice-s1'):
+                 'office201-clicks-expert-s201', 's2-novice-s1', 'my_room-brisk2-s4'):
         (tmp_path / name).mkdir()
         (tmp_path / name / 'metadata.yaml').write_text('{}')
     (tmp_path / 's3a-expert-s1').mkdir()          # not recorded (no metadata)
     (tmp_path / 's1b-expert-s3.run.log').write_text('')
     assert [os.path.basename(p) for p in trial_paths(str(tmp_path))] == \
-        ['s1b-expert-s3', 's2-novice-s1']
+        ['my_room-brisk2-s4', 's1b-expert-s3', 's2-novice-s1']
