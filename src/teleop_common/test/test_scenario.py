@@ -53,7 +53,11 @@ def test_valid_scenario_builds_world():
     assert scenario.task.legs[1].until.time == 5.0
 
 
-@pytest.mark.parametrize('path', sorted(glob.glob(os.path.join(CONFIG, 'scenarios', '*.yaml'))))
+SHIPPED = sorted(glob.glob(os.path.join(CONFIG, 'scenarios', '*.yaml'))
+                 + glob.glob(os.path.join(CONFIG, 'scenarios', 'variants', '*.yaml')))
+
+
+@pytest.mark.parametrize('path', SHIPPED)
 def test_shipped_scenarios_load(path):
     scenario = load_scenario(path)
     assert scenario.name == os.path.splitext(os.path.basename(path))[0]

@@ -6,7 +6,8 @@ in parallel over the machine's cores, each worker on its own ROS_DOMAIN_ID, then
 the bags offline: the original parameters (boir), the best configuration found by a grid
 search on seeds 1-2, and a Euclidean-distance baseline, with paired Wilcoxon tests. Writes
 docs/results/intent_table.md, the ablation of the default (intent_ablation.md),
-docs/results/mi_table.md and their plots.
+docs/results/mi_table.md and their plots. With --scenarios it records the intent trials of
+other scenarios instead, for python -m teleop_sessions.ablation to score.
 """
 import argparse
 from concurrent.futures import ProcessPoolExecutor, ThreadPoolExecutor
@@ -69,11 +70,14 @@ SEARCH = {
 }
 
 
-def trials(seeds, mi_seeds):
+def trials(seeds, mi_seeds, scenarios=tuple(THESIS)):
+    """The trials to record: every profile on every seed of each intent scenario (names
+    in config/scenarios or YAML paths), then the MI cells."""
     out = []
-    for scenario in THESIS:
+    for scenario in scenarios:
+        label = os.path.splitext(os.path.basename(scenario))[0]
         for profile, seed in itertools.product(PROFILES, seeds):
-            out.append({'name': f'{scenario}-{profile}-s{seed}', 'scenario': scenario,
+            out.append({'name': f'{label}-{profile}-s{seed}', 'scenario': scenario,
                         'profile': profile, 'seed': seed, 'mi': 'off', 'loa': 1})
     for scenario, opts in MI_SCENARIOS.items():
         for controller, target, profile, seed in itertools.product(CONTROLLERS, TARGETS,
@@ -430,6 +434,20 @@ def mi_table(out_dir, names, results_dir):
          'False robot-initiated switches per session (mean ± SD)', 'false switches')
 
 
+def _scenario_file(root, name, error):
+    """The path of scenario ``name`` (a file, or a name in config/scenarios); ``error``
+    (the parser's) if there is none or its name cannot name a trial."""
+    path = name if os.path.isfile(name) else \
+        os.path.join(root, 'config', 'scenarios', name.removesuffix('.yaml') + '.yaml')
+    if not os.path.isfile(path):
+        error(f'--scenarios: no scenario {name!r} (neither a file nor in config/scenarios)')
+    label = os.path.splitext(os.path.basename(path))[0]
+    if not ablation.TRIAL_NAME.match(f'{label}-expert-s1'):
+        error(f'--scenarios: {label!r} must be lower case letters, digits and _ (it names '
+              'the trials <scenario>-<operator>-s<seed>)')
+    return os.path.abspath(path)
+
+
 def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument('--root', default=os.environ.get('SHARED_CONTROL_ROOT', '.'))
@@ -441,22 +459,32 @@ def main(argv=None):
                         help='first intent seed (above 2: a further held-out set, no tuning '
                         'trials, so no grid search and no intent table; score it with '
                         'python -m teleop_sessions.ablation)')
-    parser.add_argument('--mi-seeds', type=int, default=4,
-                        help='seeds per MI cell (from seed 3: 1 and 2 chose parameters)')
+    parser.add_argument('--mi-seeds', type=int,
+                        help='seeds per MI cell (from seed 3: 1 and 2 chose parameters; '
+                        'default 4, none with --scenarios)')
     parser.add_argument('--rtf', type=float, default=6.0)
     parser.add_argument('--domain', type=int, default=120, help='first ROS_DOMAIN_ID used')
     parser.add_argument('--force', action='store_true', help='re-run recorded trials too')
     parser.add_argument('--only', help='run only trials whose name contains this')
+    parser.add_argument('--scenarios', nargs='+', metavar='SCENARIO',
+                        help='intent scenarios to record instead of the thesis ones (names '
+                        'in config/scenarios or YAML paths): no grid search and no intent '
+                        'table; score them with python -m teleop_sessions.ablation')
     args = parser.parse_args(argv)
+    if args.mi_seeds is None:
+        args.mi_seeds = 0 if args.scenarios else 4
     if args.first_seed < 1 or args.seeds < 0 or args.mi_seeds < 0:
         parser.error('--first-seed must be >= 1, --seeds and --mi-seeds >= 0')
     root = os.path.abspath(args.root)
+    scenarios = tuple(THESIS)
+    if args.scenarios:
+        scenarios = tuple(_scenario_file(root, name, parser.error) for name in args.scenarios)
     out_dir = os.path.abspath(args.out or os.path.join(root, 'sessions', 'thesis'))
     results = os.path.abspath(args.results or os.path.join(root, 'docs', 'results'))
     os.makedirs(out_dir, exist_ok=True)
     os.makedirs(results, exist_ok=True)
     every = trials(range(args.first_seed, args.first_seed + args.seeds),
-                   range(3, 3 + args.mi_seeds))
+                   range(3, 3 + args.mi_seeds), scenarios)
     if args.only:
         every = [t for t in every if args.only in t['name']]
     todo = [t for t in every if args.force or not os.path.exists(
@@ -465,8 +493,8 @@ def main(argv=None):
           f'factor {args.rtf}', flush=True)
     failed = run_all(root, out_dir, todo, args.workers, args.domain, args.rtf) if todo else []
     intent_names = [t['name'] for t in every if t['mi'] == 'off']
-    tuning = _session_paths(out_dir, [t['name'] for t in every
-                                      if t['mi'] == 'off' and t['seed'] <= 2])
+    tuning = [] if args.scenarios else _session_paths(
+        out_dir, [t['name'] for t in every if t['mi'] == 'off' and t['seed'] <= 2])
     mi_names = [t['name'] for t in every if t['mi'] != 'off']
     written = ['mi_table.md'] if mi_names else []
     if tuning:

@@ -1,5 +1,6 @@
-"""reproduce: a further held-out set (seeds from --first-seed) is recorded without tables
-of its own, bad seed ranges are refused, and the grid search keeps every worker busy."""
+"""reproduce: a further held-out set (seeds from --first-seed) or other scenarios are
+recorded without tables of their own, bad seed ranges and scenarios are refused, and the grid
+search keeps every worker busy."""
 import io
 import json
 
@@ -27,6 +28,37 @@ def test_a_bad_seed_range_is_refused(tmp_path, args, capsys):
         reproduce.main(['--root', str(tmp_path), '--out', str(tmp_path / 's'),
                         '--results', str(tmp_path / 'r')] + args)
     assert '--first-seed must be >= 1' in capsys.readouterr().err
+
+
+def test_other_scenarios_are_recorded_as_intent_trials_without_tables(tmp_path, monkeypatch):
+    asked = []
+    monkeypatch.setattr(reproduce, 'run_all',
+                        lambda root, out, todo, *rest: asked.extend(todo) or [])
+    (tmp_path / 'config' / 'scenarios').mkdir(parents=True)
+    (tmp_path / 'config' / 'scenarios' / 's1a.yaml').write_text('name: s1a\n')
+    mine = tmp_path / 'my_room2.yaml'
+    mine.write_text('name: my_room2\n')
+    results = tmp_path / 'results'
+    assert reproduce.main(['--root', str(tmp_path), '--out', str(tmp_path / 'sessions'),
+                           '--results', str(results), '--first-seed', '3', '--seeds', '2',
+                           '--scenarios', str(mine), 's1a', '--workers', '1']) == 0
+    assert [t['name'] for t in asked] == [f'{s}-{p}-s{k}' for s in ('my_room2', 's1a')
+                                          for p in reproduce.PROFILES for k in (3, 4)]
+    assert {t['scenario'] for t in asked} == {
+        str(mine), str(tmp_path / 'config' / 'scenarios' / 's1a.yaml')}
+    assert {t['mi'] for t in asked} == {'off'}
+    assert sorted(p.name for p in results.iterdir()) == ['trials.json']
+
+
+@pytest.mark.parametrize('name, message', [('nowhere', "no scenario 'nowhere'"),
+                                           ('My-Room.yaml', "'My-Room' must be lower case")])
+def test_a_scenario_that_cannot_be_recorded_is_refused(tmp_path, name, message, capsys):
+    (tmp_path / 'My-Room.yaml').write_text('name: x\n')
+    with pytest.raises(SystemExit):
+        reproduce.main(['--root', str(tmp_path), '--out', str(tmp_path / 's'), '--results',
+                        str(tmp_path / 'r'), '--scenarios', str(tmp_path / name)
+                        if name.endswith('.yaml') else name])
+    assert message in capsys.readouterr().err
 
 
 def _fake_accuracies(args):
