@@ -5,7 +5,9 @@
 # docs/results/intent_table.md, intent_ablation.md and mi_table.md with their plots. Sessions go
 # to sessions/thesis/ (recorded trials are reused; --force records them again).
 # Usage: scripts/reproduce_thesis_table.sh [--workers N] [--seeds N] [--mi-seeds N]
-#        [--rtf X] [--only TEXT] [--force]
+#        [--rtf X] [--only TEXT] [--force] [--scenarios FILE|NAME ...]
+# --scenarios records the intent trials of other scenarios instead, without tables (score
+# them with scripts/intent_ablation.sh --sessions <out>).
 set -euo pipefail
 root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 "$root/scripts/setup.sh" >/dev/null
