@@ -23,7 +23,7 @@ pytestmark = pytest.mark.skipif(CHROMIUM is None, reason='no chromium (scripts/s
 def test_a_console_session_is_recorded_and_evaluated(tmp_path):
     session = tmp_path / 'human'
     run = subprocess.Popen([os.path.join(WORKSPACE, 'scripts', 'run_session.sh'), '--console',
-                            '--port', '0', '--duration', '30', '--scenario', 's1b',
+                            '--port', '0', '--duration', '20', '--scenario', 's1b',
                             '--mi', 'fuzzy_intent', '--out', str(tmp_path), '--name', 'human'],
                            stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
     url_file = session / 'console.url'
@@ -94,7 +94,7 @@ def test_a_console_session_ends_when_the_task_is_complete_and_free_driving_has_n
     for name, extra in (('task', []), ('free', ['--free'])):
         began = time.monotonic()
         run = subprocess.run([os.path.join(WORKSPACE, 'scripts', 'run_session.sh'), '--console',
-                              '--port', '0', '--duration', '12', '--scenario', str(scenario),
+                              '--port', '0', '--duration', '8', '--scenario', str(scenario),
                               '--mi', 'off', '--camera', 'off', '--out', str(tmp_path),
                               '--name', name] + extra,
                              stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True,
@@ -106,7 +106,7 @@ def test_a_console_session_ends_when_the_task_is_complete_and_free_driving_has_n
     assert 'task complete at t=3.' in output
     free_output, free_took = runs['free']
     assert 'task_script' not in free_output
-    assert free_took >= 12
+    assert free_took >= 8
     with open(tmp_path / 'task' / 'evaluation.json', encoding='utf-8') as handle:
         scored = json.load(handle)
     with open(tmp_path / 'free' / 'evaluation.json', encoding='utf-8') as handle:
