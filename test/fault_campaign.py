@@ -342,14 +342,18 @@ def inject(graph, settle, each=False):
     ``each``, every fault's rows wait for the nodes to publish again (slower, but a warning
     a huge message delayed is not read as the next fault's)."""
     rows = []
+    pubs = {}
     for topic, nodes in SUBSCRIBERS.items():
         kind = contract.message_class(contract.TOPICS[topic][0])
-        pub = graph.probe.publisher(topic, kind, contract.qos_profile(contract.TOPICS[topic][1]))
+        pubs[topic] = pub = graph.probe.publisher(
+            topic, kind, contract.qos_profile(contract.TOPICS[topic][1]))
         graph.probe.wait_for(lambda: pub.get_subscription_count() >= len(nodes), 20,
                              f'the subscribers of {topic}')
-        # The publisher sees a subscriber before that subscriber has matched it; a sample sent
-        # in between is lost on a best-effort topic (no log line, no row to read).
-        time.sleep(DISCOVERY_SETTLE)
+    # The publisher sees a subscriber before that subscriber has matched it; a sample sent
+    # in between is lost on a best-effort topic (no log line, no row to read).
+    time.sleep(DISCOVERY_SETTLE)
+    for topic, nodes in SUBSCRIBERS.items():
+        pub = pubs[topic]
         for fault, messages in malformed(topic, graph.now()):
             marks = {n: len(graph.log(n)) for n in nodes}
             sent = graph.now()

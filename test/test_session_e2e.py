@@ -226,7 +226,7 @@ def test_localisation_noise_is_repeatable_and_grows_with_its_size(session):
 
 
 def test_ablation_script_tabulates_the_recorded_session_as_the_evaluator_scores_it(
-        session, tmp_path):
+        session, tmp_path, monkeypatch, capsys):
     path, _ = session
     out = subprocess.run([os.path.join(SCRIPTS, 'evaluate.sh'), path, '--out',
                           str(tmp_path / 'eval'), '--no-plots'], capture_output=True,
@@ -271,17 +271,22 @@ def test_ablation_script_tabulates_the_recorded_session_as_the_evaluator_scores_
                            timeout=300)
     assert twice.returncode == 2 and 's1b-expert-s3 is in both' in twice.stderr
     os.unlink(more / 's1b-expert-s3')
-    # The grid search on the tuning trial says where the default stands in it.
+    # The grid search on the tuning trial says where the default stands in it. In process,
+    # on a part of the grid round the defaults (the whole grid takes 40 s on this one trial;
+    # test_reproduce_cli.py checks that it holds every profile's default).
+    from teleop_sessions import ablation, reproduce
+    monkeypatch.setattr(reproduce, 'SEARCH', {
+        'boir': {'w_phi': (0.3, 0.6), 'w_l': (0.4, 1.6), 'delta': (0.2,)},
+        'progress': {'beta': (1.0, 2.0, 3.0), 'delta': (0.02, 0.05)}})
     config.write_text('variants:\n  - {label: the default, variant: "profile=progress"}\n')
-    grid = subprocess.run([os.path.join(SCRIPTS, 'intent_ablation.sh'), '--sessions',
-                           str(trials), str(more), '--config', str(config), '--grid',
-                           '--workers', '2'], capture_output=True, text=True, timeout=300)
-    assert grid.returncode == 0, grid.stderr[-2000:]
+    assert ablation.main(['--sessions', str(trials), str(more), '--config', str(config),
+                          '--grid', '--workers', '2']) == 0
+    grid = capsys.readouterr().out
     said = re.search(r'Grid search over (\d+) configurations on the 1 tuning trials: the '
-                     r'default scores ([\d.]+) %, (\d+) configurations above it', grid.stdout)
-    assert said, grid.stdout[-2000:]
-    assert int(said[1]) > 100 and said[2] == f"{intent['progress']['accuracy']:.2f}"
-    five = [float(x) for x in re.findall(r'^- ([\d.]+) %: profile ', grid.stdout, re.M)]
+                     r'default scores ([\d.]+) %, (\d+) configurations above it', grid)
+    assert said, grid[-2000:]
+    assert int(said[1]) == 10 and said[2] == f"{intent['progress']['accuracy']:.2f}"
+    five = [float(x) for x in re.findall(r'^- ([\d.]+) %: profile ', grid, re.M)]
     assert len(five) == 5 and five == sorted(five, reverse=True)
     above = int(said[3])
     assert all(x >= float(said[2]) for x in five[:above]), (above, five)

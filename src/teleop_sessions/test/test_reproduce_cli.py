@@ -77,3 +77,22 @@ def test_the_grid_scores_the_same_however_its_trials_are_split(monkeypatch, work
     variants, scores = reproduce.grid_scores(paths, workers, stream=io.StringIO())
     expected = [sum(len(p) * 10 + v for p in paths) / trials for v in range(5)]
     assert variants == list(range(5)) and scores.tolist() == expected
+
+
+def test_the_grid_holds_each_profiles_default_and_a_change_of_each_constant_it_searches():
+    from intent_inference.filter import PROFILES
+    variants = reproduce.search_variants()
+    # Without a proximity weight its radius does nothing (the grid keeps it at 3 m).
+    params = [v.params() for v in variants]
+    params = [p.with_overrides(near_radius=0.0) if p.near_weight == 0 else p for p in params]
+    for profile, grid in reproduce.SEARCH.items():
+        mine = [p for v, p in zip(variants, params) if v.profile == profile]
+        assert PROFILES[profile] in mine, profile
+        for name, values in grid.items():
+            if name not in ('l_norm_auto', 'near_radius'):
+                assert {getattr(p, name) for p in mine} == set(values), (profile, name)
+    # The grid searches more than the defaults: every constant of it takes two values or more
+    # in at least one profile (near_radius matters only with near_weight above 0).
+    assert all(len(set(values)) > 1 for grid in reproduce.SEARCH.values()
+               for name, values in grid.items() if name != 'near_radius')
+    assert any(v.l_norm_auto for v in variants) and not all(v.l_norm_auto for v in variants)
