@@ -126,7 +126,9 @@ def test_summary_matches_evaluate_sh(session, tmp_path):
     assert os.path.exists(os.path.join(path, 'mi.png'))
 
 
-def test_a_truth_file_scores_a_session_as_its_recorded_truth_does(session, tmp_path):
+def test_a_truth_file_scores_a_session_as_its_recorded_truth_does(session, tmp_path, capsys):
+    # In process (evaluate.sh runs this main; the tests above run the script itself).
+    from teleop_sessions import evaluate_cli
     from teleop_sessions.session_data import load_session
     path, _ = session
     s = load_session(path)
@@ -135,12 +137,9 @@ def test_a_truth_file_scores_a_session_as_its_recorded_truth_does(session, tmp_p
     truth.write_text(''.join(f'- {{t: {t - s.start}, goal: {names[g]}}}\n' for t, g in s.truth))
 
     def evaluate(*extra):
-        run = subprocess.run([os.path.join(SCRIPTS, 'evaluate.sh'), path, '--out',
-                              str(tmp_path / str(len(extra))), '--no-plots', *extra],
-                             capture_output=True, text=True, timeout=300)
-        return run
-    recorded, given = evaluate(), evaluate('--truth', str(truth))
-    assert recorded.returncode == 0 and given.returncode == 0, given.stderr[-2000:]
+        return evaluate_cli.main([path, '--out', str(tmp_path / str(len(extra))),
+                                  '--no-plots', *extra])
+    assert evaluate() == 0 and evaluate('--truth', str(truth)) == 0, capsys.readouterr().err
     reports = [json.loads((tmp_path / str(k) / 'e2e' / 'evaluation.json').read_text())
                for k in (0, 2)]
     assert reports[1]['truth_file'] == str(truth)
@@ -148,13 +147,13 @@ def test_a_truth_file_scores_a_session_as_its_recorded_truth_does(session, tmp_p
         assert reports[1]['intent'][name]['accuracy'] == reports[0]['intent'][name]['accuracy']
     # Another truth gives another score; a goal the session does not have is refused.
     truth.write_text(f'- {{t: 0.0, goal: {names[2]}}}\n')
-    other = evaluate('--truth', str(truth))
+    assert evaluate('--truth', str(truth)) == 0
     report = json.loads((tmp_path / '2' / 'e2e' / 'evaluation.json').read_text())
-    assert other.returncode == 0
     assert report['intent']['live']['accuracy'] < reports[0]['intent']['live']['accuracy']
     truth.write_text('- {t: 0.0, goal: Z}\n')
-    bad = evaluate('--truth', str(truth))
-    assert bad.returncode == 2 and "entry 0: no goal 'Z' in this session" in bad.stderr
+    capsys.readouterr()
+    assert evaluate('--truth', str(truth)) == 2
+    assert "entry 0: no goal 'Z' in this session" in capsys.readouterr().err
 
 
 def test_evaluation_is_deterministic_and_reproduces_the_live_beliefs(session, tmp_path):
