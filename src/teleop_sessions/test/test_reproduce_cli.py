@@ -91,8 +91,8 @@ def test_the_grid_holds_each_profiles_default_and_a_change_of_each_constant_it_s
         for name, values in grid.items():
             if name not in ('l_norm_auto', 'near_radius'):
                 assert {getattr(p, name) for p in mine} == set(values), (profile, name)
-    # The grid searches more than the defaults: every constant of it takes two values or more
-    # in at least one profile (near_radius matters only with near_weight above 0).
+    # The grid searches more than the defaults: every constant it lists takes two values or
+    # more (near_radius matters only with near_weight above 0).
     assert all(len(set(values)) > 1 for grid in reproduce.SEARCH.values()
                for name, values in grid.items() if name != 'near_radius')
     assert any(v.l_norm_auto for v in variants) and not all(v.l_norm_auto for v in variants)
