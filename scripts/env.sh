@@ -15,4 +15,6 @@ source "$_sc_root/install/setup.bash"
 eval "$_sc_nounset"
 export SHARED_CONTROL_ROOT="$_sc_root"
 export ROS_AUTOMATIC_DISCOVERY_RANGE=${ROS_AUTOMATIC_DISCOVERY_RANGE:-LOCALHOST}
+# Faster DDS discovery (config/fastdds_discovery.xml says why), unless you have a profile.
+export FASTRTPS_DEFAULT_PROFILES_FILE=${FASTRTPS_DEFAULT_PROFILES_FILE:-$_sc_root/config/fastdds_discovery.xml}
 unset _sc_root _sc_nounset

@@ -8,6 +8,9 @@ import signal
 os.environ.setdefault('ROS_DOMAIN_ID', str(os.environ.get('TEST_ROS_DOMAIN_ID',
                                                           1 + os.getpid() % 100)))
 os.environ.setdefault('ROS_AUTOMATIC_DISCOVERY_RANGE', 'LOCALHOST')
+os.environ.setdefault('FASTRTPS_DEFAULT_PROFILES_FILE', os.path.join(
+    os.path.dirname(os.path.dirname(os.path.abspath(__file__))), 'config',
+    'fastdds_discovery.xml'))
 
 
 def _interrupted(signum, frame):

@@ -1,11 +1,15 @@
 """DDS stays on loopback: while the eight nodes of a session run, nothing leaves through
-another interface and no interface but lo joins the DDS discovery multicast group."""
+another interface and no interface but lo joins the DDS discovery multicast group. The
+project's Fast DDS profile (faster discovery announcements) is the one in use, and it parses."""
 import os
+import subprocess
+import sys
 import time
 
 import pytest
 
 from fault_campaign import Graph
+from ros_harness import WORKSPACE
 
 # 239.255.0.1, the RTPS discovery group, as /proc/net/igmp prints it (little-endian hex).
 DDS_GROUP = '0100FFEF'
@@ -55,3 +59,24 @@ def test_no_packet_leaves_loopback_while_the_whole_graph_runs(tmp_path):
     # alone would be several packets a second.
     leaked = {name: after[name] - before[name] for name in before}
     assert sum(leaked.values()) <= 2, f'packets sent off loopback: {leaked}'
+
+
+def start_a_node(profile):
+    """What a process that creates a node with ``profile`` as its Fast DDS profile prints."""
+    env = dict(os.environ, FASTRTPS_DEFAULT_PROFILES_FILE=str(profile))
+    run = subprocess.run([sys.executable, '-c', 'import rclpy; rclpy.init(); '
+                          'rclpy.create_node("profile_check").destroy_node(); rclpy.shutdown()'],
+                         env=env, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True,
+                         timeout=60)
+    assert run.returncode == 0, run.stdout
+    return run.stdout
+
+
+def test_the_projects_dds_profile_is_in_use_and_fast_dds_reads_it(tmp_path):
+    profile = os.path.join(WORKSPACE, 'config', 'fastdds_discovery.xml')
+    assert os.environ['FASTRTPS_DEFAULT_PROFILES_FILE'] == profile
+    assert 'XMLPARSER' not in start_a_node(profile)
+    broken = tmp_path / 'broken.xml'
+    with open(profile, encoding='utf-8') as handle:
+        broken.write_text(handle.read().replace('<sec>0</sec>', '<sec>half</sec>'))
+    assert 'Error parsing' in start_a_node(broken)
