@@ -202,13 +202,20 @@ clock_users=$(( ${#names[@]} + keyboard ))
 start_node husky_sim sim_bridge husky_sim -p "scenario:=$scenario" -p "real_time_factor:=$rtf" \
   -p "camera_enabled:=$camera" -p "seed:=$seed" -p status_period:=0.0 \
   -p "wait_for_subscribers:=$clock_users" -p start_paused:=true
+# The tool that resumes it starts now, so that its own start-up and DDS discovery overlap
+# the nodes'; it goes on once the file it waits for exists.
+go_file="$log_dir/.ready"
+rm -f "$go_file"
+python -m teleop_sessions.session_tool resume --when "$go_file" "${names[@]}" &
+helpers+=($!)
 wait_ready 60 "${names[@]}"
 wait_logged 60 intent_filter 'path lengths for'
 wait_logged 60 session_recorder 'publishers matched on every recorded topic'
 [ $human = 1 ] || wait_logged 60 sim_operator 'task:'
 [ $task = 0 ] || wait_logged 60 task_script 'task for scenario'
 [ $console = 1 ] && wait_logged 30 operator_console 'console: http'
-python -m teleop_sessions.session_tool resume "${names[@]}"
+touch "$go_file"
+wait "${helpers[-1]}"
 if [ $console = 1 ]; then
   echo "[session] console operator: open $(cat "$session/console.url") in a browser;" \
     "$( [ $task = 1 ] && echo 'the session ends when the task is complete, or at' )" \

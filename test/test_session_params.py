@@ -108,4 +108,6 @@ def test_a_value_out_of_range_stops_the_session_at_start_naming_it(session, tmp_
     run = run_session(out, bad, name='range')
     assert run.returncode == 1
     assert 'intent_filter stopped while starting' in run.stderr
+    # Everything it had started stops on SIGINT, also the tool waiting to resume the clock.
+    assert 'did not stop within' not in run.stderr
     assert "parameter 'beta'" in run.stderr and 'expected [-1.0, 100.0]' in run.stderr

@@ -1,7 +1,7 @@
 # Shared by run_graph.sh and run_session.sh (sourced): start nodes as background processes
 # with their logs, and stop them all cleanly. Needs $root, $log_dir and $quiet set; the
 # parameter files in $extra_params (--params-file FILE ...), if set, go to every node.
-pids=() names=()
+pids=() names=() helpers=()
 [ -n "${extra_params+set}" ] || extra_params=()
 
 # start_node NAME PACKAGE EXECUTABLE [ros args...]: the installed executable with its
@@ -41,8 +41,10 @@ stop_pids() {
   done
 }
 
+# stop_all: the nodes, and the helper processes (not nodes) listed in $helpers.
 stop_all() {
   trap - INT TERM EXIT
+  [ ${#helpers[@]} -gt 0 ] && stop_pids "${helpers[@]}"
   [ ${#pids[@]} -gt 0 ] && stop_pids "${pids[@]}"
   wait 2>/dev/null || true
 }

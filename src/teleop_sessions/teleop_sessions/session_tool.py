@@ -119,50 +119,67 @@ def _graph_endpoints(node, names):
     return out
 
 
-def resume(nodes=(), timeout=20.0):
+def resume(nodes=(), timeout=20.0, when=None, when_timeout=300.0):
     """Resume a paused husky_sim (its sim/pause service) once DDS has matched every
     endpoint of ``nodes`` with every peer the graph shows among them: a message sent before
     would be lost. The expected peers come from this tool's own view of the graph, since a
     node's own view can lag behind its peers'. After ``timeout`` s it resumes anyway,
-    saying what is not matched."""
+    saying what is not matched. With ``when`` (a path), it first waits for that file to
+    exist (up to ``when_timeout`` s): started beside the nodes, the tool's own start-up
+    and discovery overlap theirs."""
     import rclpy
+    from rclpy.executors import ExternalShutdownException
     from std_srvs.srv import SetBool, Trigger
     from teleop_common.node_runner import MATCHED_SERVICE
     rclpy.init()
     node = rclpy.create_node('session_resume')
     try:
-        deadline = time.monotonic() + timeout
         clients = {name: node.create_client(Trigger, f'/{name}/{MATCHED_SERVICE}')
                    for name in nodes}
+        pause = node.create_client(SetBool, 'sim/pause')
+        if when is not None:
+            given_up = time.monotonic() + when_timeout
+            while not os.path.exists(when):
+                if not rclpy.ok():          # rclpy's own SIGINT handler shut it down
+                    raise KeyboardInterrupt
+                if time.monotonic() > given_up:
+                    raise OSError(f'{when} did not appear within {when_timeout:g} s')
+                time.sleep(0.05)
+        deadline = time.monotonic() + timeout
         missing = list(clients)
         while missing and time.monotonic() < deadline:
-            answers = {name: _ask(node, client) for name, client in clients.items()}
+            answers = _ask(node, clients)
             missing = unmatched(_graph_endpoints(node, set(clients)), answers)
             if missing:
                 time.sleep(0.1)
         if missing:
             print(f'[session] resuming after {timeout:g} s with endpoints DDS has not matched: '
                   + '; '.join(missing), file=sys.stderr)
-        client = node.create_client(SetBool, 'sim/pause')
-        if not client.wait_for_service(timeout_sec=timeout):
+        if not pause.wait_for_service(timeout_sec=timeout):
             raise OSError(f'no sim/pause service after {timeout} s')
-        future = client.call_async(SetBool.Request(data=False))
+        future = pause.call_async(SetBool.Request(data=False))
         rclpy.spin_until_future_complete(node, future, timeout_sec=timeout)
         if not future.done() or not future.result().success:
             raise OSError('the simulator did not resume')
+    except ExternalShutdownException:
+        raise KeyboardInterrupt from None
     finally:
         node.destroy_node()
         rclpy.try_shutdown()
 
 
-def _ask(node, client):
-    """A node's endpoints_matched counts, or None (no service yet, no answer in 2 s)."""
+def _ask(node, clients, timeout=1.0):
+    """{name: its endpoints_matched counts, or None (no service yet, no answer within
+    ``timeout`` s)} for the clients {name: client}, asked all at once: a request whose
+    answer is lost (the service seen before its reply path is matched) costs one wait."""
     import rclpy
-    if not client.service_is_ready():
-        return None
-    future = client.call_async(client.srv_type.Request())
-    rclpy.spin_until_future_complete(node, future, timeout_sec=2.0)
-    return json.loads(future.result().message) if future.done() else None
+    futures = {name: client.call_async(client.srv_type.Request())
+               for name, client in clients.items() if client.service_is_ready()}
+    deadline = time.monotonic() + timeout
+    while not all(f.done() for f in futures.values()) and time.monotonic() < deadline:
+        rclpy.spin_once(node, timeout_sec=0.05)
+    return {name: json.loads(futures[name].result().message)
+            if name in futures and futures[name].done() else None for name in clients}
 
 
 def _typed(value):
@@ -204,6 +221,9 @@ def main(argv=None):
         elif argv[:2] == ['scenario', 'legs'] and len(argv) == 4:
             # scenario legs FILE SEED: the goals of the task's legs (nothing: no task).
             print(' '.join(task_legs(argv[2], argv[3])))
+        elif argv[:2] == ['resume', '--when'] and len(argv) >= 3:
+            # resume --when FILE [NODE ...]: the same, once FILE exists.
+            resume(argv[3:], when=argv[2])
         elif argv[:1] == ['resume']:
             # resume [NODE ...]: start simulated time once those nodes' endpoints match.
             resume(argv[1:])
@@ -212,7 +232,8 @@ def main(argv=None):
         elif argv[:2] == ['params', 'add'] and len(argv) > 3:
             print('\n'.join(add_params(argv[2], argv[3:])))
         else:
-            print('usage: session_tool prepare SCENARIO SEED DIR [k=v ...] | resume [NODE ...] | '
+            print('usage: session_tool prepare SCENARIO SEED DIR [k=v ...] | '
+                  'resume [--when FILE] [NODE ...] | '
                   'scenario check FILE | scenario legs FILE SEED | params check FILE... | '
                   'params add DIR FILE...',
                   file=sys.stderr)
@@ -223,6 +244,8 @@ def main(argv=None):
     except (ScenarioError, OSError, KeyError) as exc:
         print(exc, file=sys.stderr)
         return 1
+    except KeyboardInterrupt:       # a session stopped while it started (resume --when)
+        return 130
     return 0
 
 
