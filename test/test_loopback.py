@@ -1,6 +1,7 @@
 """DDS stays on loopback: while the eight nodes of a session run, nothing leaves through
 another interface and no interface but lo joins the DDS discovery multicast group. The
-project's Fast DDS profile (faster discovery announcements) is the one in use, and it parses."""
+project's Fast DDS profile (faster discovery announcements) is the one env.sh sets unless
+you have one, and it parses."""
 import os
 import subprocess
 import sys
@@ -72,9 +73,27 @@ def start_a_node(profile):
     return run.stdout
 
 
-def test_the_projects_dds_profile_is_in_use_and_fast_dds_reads_it(tmp_path):
+def profile_after_env_sh(mine=None):
+    """FASTRTPS_DEFAULT_PROFILES_FILE once scripts/env.sh is sourced, with ``mine`` set
+    before (or nothing)."""
+    env = {k: v for k, v in os.environ.items() if k != 'FASTRTPS_DEFAULT_PROFILES_FILE'}
+    if mine:
+        env['FASTRTPS_DEFAULT_PROFILES_FILE'] = mine
+    run = subprocess.run(['bash', '-c', 'source scripts/env.sh && '
+                          'echo "$FASTRTPS_DEFAULT_PROFILES_FILE"'], cwd=WORKSPACE, env=env,
+                         capture_output=True, text=True, timeout=60)
+    assert run.returncode == 0, run.stderr
+    return run.stdout.strip()
+
+
+def test_env_sh_gives_fast_dds_the_projects_profile_unless_you_have_one(tmp_path):
     profile = os.path.join(WORKSPACE, 'config', 'fastdds_discovery.xml')
-    assert os.environ['FASTRTPS_DEFAULT_PROFILES_FILE'] == profile
+    assert profile_after_env_sh() == profile
+    assert profile_after_env_sh('/home/me/my_fastdds.xml') == '/home/me/my_fastdds.xml'
+
+
+def test_fast_dds_reads_the_projects_profile_and_names_a_broken_one(tmp_path):
+    profile = os.path.join(WORKSPACE, 'config', 'fastdds_discovery.xml')
     assert 'XMLPARSER' not in start_a_node(profile)
     broken = tmp_path / 'broken.xml'
     with open(profile, encoding='utf-8') as handle:
