@@ -12,6 +12,8 @@ import pytest
 from fault_campaign import Graph
 from ros_harness import WORKSPACE
 
+PROFILE = os.path.join(WORKSPACE, 'config', 'fastdds_discovery.xml')
+
 # 239.255.0.1, the RTPS discovery group, as /proc/net/igmp prints it (little-endian hex).
 DDS_GROUP = '0100FFEF'
 
@@ -86,16 +88,14 @@ def profile_after_env_sh(mine=None):
     return run.stdout.strip()
 
 
-def test_env_sh_gives_fast_dds_the_projects_profile_unless_you_have_one(tmp_path):
-    profile = os.path.join(WORKSPACE, 'config', 'fastdds_discovery.xml')
-    assert profile_after_env_sh() == profile
+def test_env_sh_gives_fast_dds_the_projects_profile_unless_you_have_one():
+    assert profile_after_env_sh() == PROFILE
     assert profile_after_env_sh('/home/me/my_fastdds.xml') == '/home/me/my_fastdds.xml'
 
 
 def test_fast_dds_reads_the_projects_profile_and_names_a_broken_one(tmp_path):
-    profile = os.path.join(WORKSPACE, 'config', 'fastdds_discovery.xml')
-    assert 'XMLPARSER' not in start_a_node(profile)
+    assert 'XMLPARSER' not in start_a_node(PROFILE)
     broken = tmp_path / 'broken.xml'
-    with open(profile, encoding='utf-8') as handle:
+    with open(PROFILE, encoding='utf-8') as handle:
         broken.write_text(handle.read().replace('<sec>0</sec>', '<sec>half</sec>'))
     assert 'Error parsing' in start_a_node(broken)
