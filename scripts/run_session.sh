@@ -120,12 +120,15 @@ if [ ${#params[@]} -gt 0 ]; then
 fi
 # Before anything is replaced: a bad scenario must not cost the last session of that name.
 python -m teleop_sessions.session_tool scenario check "$scenario" || exit 2
+legs=$(python -m teleop_sessions.session_tool scenario legs "$scenario" "$seed")
+if [ $human = 0 ] && [ -z "$legs" ]; then
+  echo "run_session.sh: scenario $scenario_name has no task for the simulated operator" \
+       "(add one, or drive it yourself: --keyboard or --console)" >&2
+  exit 2
+fi
 # A person is given the scenario's task by the task_script node, which names the true goal.
 task=0
-if [ $human = 1 ] && [ $free = 0 ] && \
-   [ -n "$(python -m teleop_sessions.session_tool scenario legs "$scenario" "$seed")" ]; then
-  task=1
-fi
+[ $human = 1 ] && [ $free = 0 ] && [ -n "$legs" ] && task=1
 cd "$root"
 name=${name:-$scenario_name-$( [ $human = 1 ] && echo human || echo "$profile")-$mi-s$seed}
 mkdir -p "$out"

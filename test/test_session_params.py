@@ -111,3 +111,27 @@ def test_a_value_out_of_range_stops_the_session_at_start_naming_it(session, tmp_
     # Everything it had started stops on SIGINT, also the tool waiting to resume the clock.
     assert 'did not stop within' not in run.stderr
     assert "parameter 'beta'" in run.stderr and 'expected [-1.0, 100.0]' in run.stderr
+
+
+def test_a_node_that_stops_at_start_stops_the_session_whichever_node_is_waited_for(session,
+                                                                                  tmp_path):
+    # The operator fails while the script waits for the recorder, which would go on waiting
+    # for the operator's publishers: the session must say who stopped, not time out on it.
+    out, _ = session
+    bad = tmp_path / 'rate.yaml'
+    bad.write_text('sim_operator:\n  ros__parameters:\n    rate: 500.0\n')
+    run = run_session(out, bad, name='rate')
+    assert run.returncode == 1
+    assert 'sim_operator stopped while starting' in run.stderr
+    assert "parameter 'rate'" in run.stderr
+    assert 'did not log' not in run.stderr and 'did not stop within' not in run.stderr
+
+
+def test_a_scenario_without_a_task_is_refused_for_the_simulated_operator(session):
+    out, _ = session
+    run = subprocess.run([os.path.join(SCRIPTS, 'run_session.sh'), '--scenario', 'erl_arena',
+                          '--mi', 'off', '--out', str(out), '--name', 'notask'],
+                         capture_output=True, text=True, timeout=600)
+    assert run.returncode == 2
+    assert 'scenario erl_arena has no task for the simulated operator' in run.stderr
+    assert not os.path.exists(os.path.join(str(out), 'notask'))

@@ -66,14 +66,15 @@ first_exited() {
   done
 }
 
-# stopped_at_start NAME: true (after saying why: the end of its log, where a node names
-# the parameter or file it refused) if the started node NAME is no longer running.
+# stopped_at_start: true (after saying why: the end of its log, where a node names the
+# parameter or file it refused) if a started node is no longer running. No node ends on its
+# own while the others start, so a node that did has failed and nothing waits for it.
 stopped_at_start() {
-  local pid
-  pid=$(pid_of "$1") || return 1
-  kill -0 "$pid" 2>/dev/null && return 1
-  echo "[graph] $1 stopped while starting; the end of $log_dir/$1.log:" >&2
-  tail -n 3 "$log_dir/$1.log" | sed 's/^/  /' >&2
+  local name
+  name=$(first_exited)
+  [ -n "$name" ] || return 1
+  echo "[graph] $name stopped while starting; the end of $log_dir/$name.log:" >&2
+  tail -n 3 "$log_dir/$name.log" | sed 's/^/  /' >&2
   return 0
 }
 
@@ -84,7 +85,7 @@ wait_ready() {
   shift
   for name in "$@"; do
     until [ -s "$log_dir/$name.log" ]; do
-      stopped_at_start "$name" && return 1
+      stopped_at_start && return 1
       if [ $SECONDS -ge $deadline ]; then
         echo "[graph] $name did not come up within the time allowed" >&2
         return 1
@@ -98,7 +99,7 @@ wait_ready() {
 wait_logged() {
   local deadline=$((SECONDS + $1))
   until grep -q -- "$3" "$log_dir/$2.log" 2>/dev/null; do
-    stopped_at_start "$2" && return 1
+    stopped_at_start && return 1
     if [ $SECONDS -ge $deadline ]; then
       echo "[graph] $2 did not log '$3' within the time allowed" >&2
       return 1
