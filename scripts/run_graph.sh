@@ -35,7 +35,8 @@ while [ $# -gt 0 ]; do
     --quiet) quiet=1; shift ;;
     --duration) duration=$2; shift 2 ;;
     --) shift; extra=("$@"); break ;;
-    -h|--help) sed -n '2,21p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
+    -h|--help) awk 'NR > 1 && !/^#/ { exit } NR > 1 { sub(/^# ?/, ""); print }' "$0"
+               exit 0 ;;
     *) echo "run_graph.sh: unknown option $1 (see --help)" >&2; exit 2 ;;
   esac
 done

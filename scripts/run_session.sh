@@ -24,7 +24,8 @@
 #                       fuzzy_intent or off, fixed otherwise)
 #   --fixed-goal NAME   goal served with --target fixed (default: the first leg's goal)
 #   --loa N             initial LOA: 0, 1 teleoperation, 2 autonomy (default 1)
-#   --rtf X             simulator real-time factor (default 4; 1 with --keyboard or --console)
+#   --rtf X             simulator real-time factor (default 4; 1 with --keyboard or --console;
+#                       0: as fast as it can)
 #   --camera on|off     render the camera (default on)
 #   --keyboard          drive yourself with the keyboard instead of the simulated operator;
 #                       the session ends at Q or when the task is complete
@@ -48,6 +49,12 @@ camera=true keyboard=0 console=0 free=0 port=8080 duration=0 name='' out=$root/s
 params=()
 while [ $# -gt 0 ]; do
   case $1 in
+    --scenario|--profile|--seed|--mi|--intent|--params|--target|--fixed-goal|--loa|--rtf|\
+    --camera|--port|--duration|--name|--out|--timeout)
+      { [ $# -ge 2 ] && [[ $2 != --* ]]; } || {
+        echo "run_session.sh: $1 needs a value (see --help)" >&2; exit 2; } ;;
+  esac
+  case $1 in
     --scenario) scenario=$2; shift 2 ;;
     --profile) profile=$2; shift 2 ;;
     --seed) seed=$2; shift 2 ;;
@@ -58,7 +65,9 @@ while [ $# -gt 0 ]; do
     --fixed-goal) fixed_goal=$2; shift 2 ;;
     --loa) loa=$2; shift 2 ;;
     --rtf) rtf=$2; shift 2 ;;
-    --camera) [ "$2" = off ] && camera=false || camera=true; shift 2 ;;
+    --camera) case $2 in on) camera=true ;; off) camera=false ;; *)
+                echo "run_session.sh: --camera expects on or off, got '$2'" >&2; exit 2 ;;
+              esac; shift 2 ;;
     --keyboard) keyboard=1; shift ;;
     --console) console=1; shift ;;
     --free) free=1; shift ;;
@@ -68,7 +77,8 @@ while [ $# -gt 0 ]; do
     --out) out=$2; shift 2 ;;
     --timeout) timeout=$2; shift 2 ;;
     --no-eval) evaluate=0; shift ;;
-    -h|--help) sed -n '2,41p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
+    -h|--help) awk 'NR > 1 && !/^#/ { exit } NR > 1 { sub(/^# ?/, ""); print }' "$0"
+               exit 0 ;;
     *) echo "run_session.sh: unknown option $1 (see --help)" >&2; exit 2 ;;
   esac
 done
@@ -90,6 +100,21 @@ if [ $keyboard = 1 ] && [ $console = 1 ]; then
 fi
 case $port$duration in *[!0-9]*) echo "run_session.sh: --port and --duration expect whole" \
   "numbers, got '$port' and '$duration'" >&2; exit 2 ;;
+esac
+case $seed in ''|*[!0-9]*) echo "run_session.sh: --seed expects a whole number >= 0, got" \
+  "'$seed'" >&2; exit 2 ;;
+esac
+case $timeout in ''|*[!0-9]*|0) echo "run_session.sh: --timeout expects a whole number of" \
+  "seconds > 0, got '$timeout'" >&2; exit 2 ;;
+esac
+case $loa in 0|1|2) ;; *)
+  echo "run_session.sh: --loa expects 0 (stop), 1 (teleoperation) or 2 (autonomy), got" \
+       "'$loa'" >&2
+  exit 2 ;;
+esac
+case $target in ''|intent|fixed) ;; *)
+  echo "run_session.sh: --target expects intent or fixed, got '$target'" >&2
+  exit 2 ;;
 esac
 # A person drives: keyboard or console.
 human=$(( keyboard || console ))

@@ -113,8 +113,8 @@ def test_a_value_out_of_range_stops_the_session_at_start_naming_it(session, tmp_
     assert "parameter 'beta'" in run.stderr and 'expected [-1.0, 100.0]' in run.stderr
 
 
-def test_a_node_that_stops_at_start_stops_the_session_whichever_node_is_waited_for(session,
-                                                                                  tmp_path):
+def test_a_node_that_stops_at_start_stops_the_session_whoever_is_waited_for(session,
+                                                                            tmp_path):
     # The operator fails while the script waits for the recorder, which would go on waiting
     # for the operator's publishers: the session must say who stopped, not time out on it.
     out, _ = session
@@ -135,3 +135,40 @@ def test_a_scenario_without_a_task_is_refused_for_the_simulated_operator(session
     assert run.returncode == 2
     assert 'scenario erl_arena has no task for the simulated operator' in run.stderr
     assert not os.path.exists(os.path.join(str(out), 'notask'))
+
+
+@pytest.mark.parametrize('args, says', [
+    (['--seed', 'abc'], "--seed expects a whole number >= 0, got 'abc'"),
+    (['--seed', '-1'], "--seed expects a whole number >= 0, got '-1'"),
+    (['--loa', '7'], "--loa expects 0 (stop), 1 (teleoperation) or 2 (autonomy), got '7'"),
+    (['--camera', 'maybe'], "--camera expects on or off, got 'maybe'"),
+    (['--target', 'goal'], "--target expects intent or fixed, got 'goal'"),
+    (['--timeout', '0'], "--timeout expects a whole number of seconds > 0, got '0'"),
+    (['--rtf', '--name', 'x'], '--rtf needs a value'),
+    (['--seed'], '--seed needs a value'),
+    (['--bogus'], 'unknown option --bogus'),
+])
+def test_a_bad_option_is_refused_naming_it_before_anything_starts(tmp_path, args, says):
+    run = subprocess.run([os.path.join(SCRIPTS, 'run_session.sh'), '--out', str(tmp_path)]
+                         + args, capture_output=True, text=True, timeout=120)
+    assert run.returncode == 2 and says in run.stderr
+    assert os.listdir(tmp_path) == []
+
+
+def test_the_help_lists_every_option_and_no_code():
+    run = subprocess.run([os.path.join(SCRIPTS, 'run_session.sh'), '--help'],
+                         capture_output=True, text=True, timeout=60)
+    assert run.returncode == 0
+    assert '--no-eval' in run.stdout and 'set -euo' not in run.stdout
+
+
+def test_a_node_that_stops_first_stops_the_others_while_they_start(session, tmp_path):
+    # The mixer fails while the operator and the simulator are still importing: they have
+    # no handler of their own yet, and must stop at once, not after 10 s and a SIGKILL.
+    out, _ = session
+    bad = tmp_path / 'mixer.yaml'
+    bad.write_text('control_mixer:\n  ros__parameters:\n    max_linear: 50.0\n')
+    run = run_session(out, bad, name='mixer')
+    assert run.returncode == 1
+    assert 'control_mixer stopped while starting' in run.stderr
+    assert 'did not stop within' not in run.stderr and 'Traceback' not in run.stderr

@@ -23,10 +23,13 @@ start_node() {
   pids+=($!) names+=("$name")
 }
 
-# stop_pids PID...: SIGINT, up to 10 s for a clean exit, then SIGKILL.
+# stop_pids PID...: SIGTERM, up to 10 s for a clean exit, then SIGKILL. Not SIGINT: a
+# script starts its background processes with SIGINT ignored, and a node hears it only once
+# it has set its own handler, a second into its start; until then SIGTERM ends it at once.
+# After that the nodes handle both alike (teleop_common.node_runner).
 stop_pids() {
   local pid
-  for pid in "$@"; do kill -INT "$pid" 2>/dev/null || true; done
+  for pid in "$@"; do kill -TERM "$pid" 2>/dev/null || true; done
   for _ in $(seq 100); do
     local alive=0
     for pid in "$@"; do kill -0 "$pid" 2>/dev/null && alive=1; done
@@ -35,7 +38,7 @@ stop_pids() {
   done
   for pid in "$@"; do
     if kill -0 "$pid" 2>/dev/null; then
-      echo "[graph] $pid did not stop within 10 s, killing it" >&2
+      echo "[graph] $(name_of "$pid") did not stop within 10 s, killing it" >&2
       kill -KILL "$pid" 2>/dev/null || true
     fi
   done
@@ -56,6 +59,15 @@ pid_of() {
     [ "${names[$i]}" = "$1" ] && { echo "${pids[$i]}"; return 0; }
   done
   return 1
+}
+
+# name_of PID: the name of a started node, or the PID of a helper.
+name_of() {
+  local i
+  for i in "${!pids[@]}"; do
+    [ "${pids[$i]}" = "$1" ] && { echo "${names[$i]}"; return 0; }
+  done
+  echo "process $1"
 }
 
 # first_exited: the name of a node that is no longer running (empty if all run).

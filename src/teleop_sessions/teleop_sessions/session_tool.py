@@ -132,15 +132,16 @@ def resume(nodes=(), timeout=20.0, when=None, when_timeout=300.0):
     from std_srvs.srv import SetBool, Trigger
     from teleop_common.node_runner import MATCHED_SERVICE
     rclpy.init()
-    node = rclpy.create_node('session_resume')
+    node = None
     try:
+        node = rclpy.create_node('session_resume')
         clients = {name: node.create_client(Trigger, f'/{name}/{MATCHED_SERVICE}')
                    for name in nodes}
         pause = node.create_client(SetBool, 'sim/pause')
         if when is not None:
             given_up = time.monotonic() + when_timeout
             while not os.path.exists(when):
-                if not rclpy.ok():          # rclpy's own SIGINT handler shut it down
+                if not rclpy.ok():          # rclpy's own SIGINT/SIGTERM handler shut it down
                     raise KeyboardInterrupt
                 if time.monotonic() > given_up:
                     raise OSError(f'{when} did not appear within {when_timeout:g} s')
@@ -163,8 +164,13 @@ def resume(nodes=(), timeout=20.0, when=None, when_timeout=300.0):
             raise OSError('the simulator did not resume')
     except ExternalShutdownException:
         raise KeyboardInterrupt from None
+    except RuntimeError:            # rclpy's errors on a context a signal shut down meanwhile
+        if rclpy.ok():
+            raise
+        raise KeyboardInterrupt from None
     finally:
-        node.destroy_node()
+        if node is not None:
+            node.destroy_node()
         rclpy.try_shutdown()
 
 
