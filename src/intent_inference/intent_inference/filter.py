@@ -140,7 +140,12 @@ class FilterParams:
                              "command_beta 0")
 
     def with_overrides(self, **overrides):
-        """A copy with some constants replaced (unknown names raise TypeError)."""
+        """A copy with some constants replaced (an unknown name raises TypeError)."""
+        known = {f.name for f in fields(self)}
+        unknown = sorted(set(overrides) - known)
+        if unknown:
+            raise TypeError(f'no filter constant {unknown[0]!r}; the constants: '
+                            f'{", ".join(sorted(known))}')
         return replace(self, **overrides)
 
 

@@ -101,7 +101,7 @@ def test_geodesic_paths_with_auto_normaliser():
         build_paths(np.array([(1.0, 1.0)]), None, 'geodesic')
     with pytest.raises(ValueError, match='unknown profile'):
         make_params('nope')
-    with pytest.raises(ValueError, match='unexpected keyword'):
+    with pytest.raises(ValueError, match="no filter constant 'w_theta'"):
         make_params('boir', w_theta=1.0)
 
 

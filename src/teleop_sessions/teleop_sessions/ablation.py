@@ -52,10 +52,9 @@ def load_entries(path):
         if not isinstance(text, str):
             raise ValueError(f'{where}: variant must be text, got {text!r}')
         try:
-            variant = Variant.parse(f'v{k}:{text}')
             # Builds the filter's constants: an unknown name or a bad value fails here,
             # not in a worker after minutes of re-runs.
-            variant.params()
+            variant = Variant.parse(f'v{k}:{text}')
         except (TypeError, ValueError) as exc:
             raise ValueError(f'{where} ({label}): {exc}') from None
         labels.add(label)

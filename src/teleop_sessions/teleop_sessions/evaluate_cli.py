@@ -157,6 +157,8 @@ def evaluate_one(path, variants, out_dir, plots, mi_variants=(), truth=None):
 
 
 def session_folders(path):
+    if not os.path.isdir(path):
+        raise ValueError(f'no session folder {path}')
     if os.path.exists(os.path.join(path, 'metadata.yaml')):
         return [path]
     return sorted(os.path.join(path, d) for d in os.listdir(path)
@@ -185,7 +187,10 @@ def main(argv=None):
         mi_variants = tuple(parse_mi_variant(v) for v in args.mi_variant)
     except ValueError as exc:
         parser.error(str(exc))
-    folders = [f for p in args.paths for f in session_folders(p)]
+    try:
+        folders = [f for p in args.paths for f in session_folders(p)]
+    except ValueError as exc:
+        parser.error(str(exc))
     if not folders:
         parser.error(f'no session bags (metadata.yaml) under {args.paths}')
     if args.truth and len(folders) != 1:

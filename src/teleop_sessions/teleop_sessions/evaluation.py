@@ -24,6 +24,13 @@ from teleop_common.scenario import leg_plan
 from . import metrics
 
 
+def _number(text, key, value, kind=float):
+    try:
+        return kind(value)
+    except ValueError:
+        raise ValueError(f'variant {text!r}: {key} expects a number, got {value!r}') from None
+
+
 @dataclass(frozen=True)
 class Variant:
     """An intent-filter configuration to re-run: a profile plus overrides."""
@@ -51,7 +58,7 @@ class Variant:
             if key in ('profile', 'path_model'):
                 kwargs[key] = value
             elif key in ('robot_radius', 'rate', 'pose_noise', 'yaw_noise'):
-                kwargs[key] = float(value)
+                kwargs[key] = _number(text, key, value)
             elif key == 'l_norm_auto':
                 kwargs[key] = value.lower() in ('1', 'true', 'yes')
             elif key in SWITCHES:
@@ -59,10 +66,15 @@ class Variant:
             elif key in ('likelihood', 'angle_model', 'tie_break'):
                 overrides.append((key, value))
             else:
-                overrides.append((key, float(value)))
+                overrides.append((key, _number(text, key, value)))
         if not name:
             raise ValueError(f'variant {text!r}: expected name:key=value,...')
-        return cls(name, overrides=tuple(overrides), **kwargs)
+        variant = cls(name, overrides=tuple(overrides), **kwargs)
+        try:
+            variant.params()
+        except ValueError as exc:
+            raise ValueError(f'variant {text!r}: {exc}') from None
+        return variant
 
     def params(self):
         """The filter constants this variant runs with; ``ValueError`` for an unknown
@@ -609,9 +621,16 @@ def parse_mi_variant(text):
         if key not in MI_KEYS:
             raise ValueError(f'MI variant {text!r}: unknown key {key!r}; expected one of '
                              f'{sorted(MI_KEYS)}')
-        kwargs[key] = MI_KEYS[key](value)
+        kind = MI_KEYS[key]
+        kwargs[key] = value if kind is str else _number(text, key, value, kind)
     if not name or 'controller' not in kwargs:
         raise ValueError(f'MI variant {text!r}: expected name:controller=...,key=value')
+    built = {k: v for k, v in kwargs.items() if k != 'task_margin'}
+    try:
+        build_controller(**built)
+        TaskClassifier(kwargs.get('task_margin', 0.1))
+    except (ValueError, OSError) as exc:
+        raise ValueError(f'MI variant {text!r}: {exc}') from None
     return name, kwargs
 
 

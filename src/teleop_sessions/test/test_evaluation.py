@@ -72,6 +72,15 @@ def test_variant_parsing():
     assert v.overrides == (('delta', 0.1),)
     with pytest.raises(ValueError):
         Variant.parse(':delta=0.1')
+    # A bad value or name is refused where the variant is given, naming it.
+    with pytest.raises(ValueError, match="'x:beta=abc': beta expects a number, got 'abc'"):
+        Variant.parse('x:beta=abc')
+    with pytest.raises(ValueError, match='beta must be >= 0'):
+        Variant.parse('x:profile=progress,beta=-1')
+    with pytest.raises(ValueError, match="no filter constant 'bta'"):
+        Variant.parse('x:profile=progress,bta=1')
+    with pytest.raises(ValueError, match='unknown profile'):
+        Variant.parse('x:profile=fast')
 
 
 def pose(t, sent=None):
@@ -151,6 +160,12 @@ def test_mi_variant_parsing():
         parse_mi_variant('x:controller=fuzzy,speed=3')
     with pytest.raises(ValueError, match='controller'):
         parse_mi_variant('x:alpha=0.1')
+    with pytest.raises(ValueError, match="controller must be one of .* got 'fuzy'"):
+        parse_mi_variant('x:controller=fuzy')
+    with pytest.raises(ValueError, match=r'alpha must be in \(0, 1\], got 2.0'):
+        parse_mi_variant('x:controller=fuzzy,alpha=2')
+    with pytest.raises(ValueError, match="init_samples expects a number, got '8.5'"):
+        parse_mi_variant('x:controller=fuzzy,init_samples=8.5')
 
 
 def test_recorded_messages_are_matched_to_the_updates_they_report():
@@ -321,3 +336,17 @@ def test_the_mi_replay_takes_the_inputs_in_the_order_they_were_sent():
     errors = [replay_mi(_mi_session(after, False), 'threshold', init_samples=1)[-1].error
               for after in (False, True)]
     assert errors == pytest.approx([0.02, 0.02])
+
+
+def test_the_evaluator_refuses_a_bad_path_or_variant_naming_it(tmp_path, capsys):
+    from teleop_sessions.evaluate_cli import main
+    for argv, says in (([str(tmp_path / 'none')], f"no session folder {tmp_path / 'none'}"),
+                       ([str(tmp_path)], 'no session bags (metadata.yaml)'),
+                       (['--variant', 'x:profile=progress,beta=-1', str(tmp_path)],
+                        'beta must be >= 0'),
+                       (['--mi-variant', 'y:controller=nope', str(tmp_path)],
+                        "got 'nope'")):
+        with pytest.raises(SystemExit) as stop:
+            main(argv)
+        assert stop.value.code == 2
+        assert says in capsys.readouterr().err
