@@ -1,4 +1,4 @@
 #!/usr/bin/env bash
 # The navigator node (mi_control). Example:
 #   scripts/run_navigator.sh --ros-args -p use_sim_time:=true
-exec "$(dirname "${BASH_SOURCE[0]}")/run_node.sh" mi_control navigator "$@"
+WRAPPER=$0 exec "$(dirname "${BASH_SOURCE[0]}")/run_node.sh" mi_control navigator "$@"

@@ -7,6 +7,21 @@ set -euo pipefail
 root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 package=$1 executable=$2
 shift 2
+case ${1:-} in
+  ''|--ros-args) ;;
+  -h|--help)
+    echo "Usage: $(basename "${WRAPPER:-$0}") [--ros-args -p name:=value ... --params-file FILE]"
+    echo "Starts $package $executable with its defaults from config/$executable.yaml."
+    echo
+    "$root/scripts/setup.sh" >/dev/null
+    # shellcheck disable=SC1091
+    source "$root/scripts/env.sh"
+    exec python -m teleop_common.describe "$executable" "$root/config" ;;
+  *)
+    echo "$(basename "${WRAPPER:-$0}"): expected --ros-args -p name:=value ... (or --help)," \
+         "got '$1'" >&2
+    exit 2 ;;
+esac
 "$root/scripts/setup.sh" >/dev/null
 # shellcheck disable=SC1091
 source "$root/scripts/env.sh"

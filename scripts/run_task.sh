@@ -2,4 +2,4 @@
 # The task a person is given (teleop_operator task_script): the scenario's legs on
 # /operator/task, the true goal on /operator/true_goal. Example:
 #   scripts/run_task.sh --ros-args -p scenario:=config/scenarios/s3b.yaml -p use_sim_time:=true
-exec "$(dirname "${BASH_SOURCE[0]}")/run_node.sh" teleop_operator task_script "$@"
+WRAPPER=$0 exec "$(dirname "${BASH_SOURCE[0]}")/run_node.sh" teleop_operator task_script "$@"

@@ -69,3 +69,16 @@ def test_run_script_starts_the_installed_node():
     log = out.stdout + out.stderr
     assert "scenario 'wall_and_boxes'" in log and 'publishing /clock 100 Hz' in log
     assert 'stopped at t=1.00 s' in log
+
+
+def test_run_script_help_describes_the_parameters_and_a_stray_argument_is_refused():
+    script = os.path.join(os.path.dirname(HERE), 'scripts', 'run_sim.sh')
+    out = subprocess.run([script, '--help'], capture_output=True, text=True, timeout=120)
+    assert out.returncode == 0, out.stderr[-2000:]
+    assert out.stdout.startswith('Usage: run_sim.sh [--ros-args')
+    assert 'real_time_factor (float, [0.0, 1000.0]; default' in out.stdout
+    out = subprocess.run([script, '-p', 'duration:=1.0'], capture_output=True, text=True,
+                         timeout=120)
+    assert out.returncode == 2
+    assert "run_sim.sh: expected --ros-args -p name:=value ... (or --help), got '-p'" \
+        in out.stderr

@@ -74,3 +74,14 @@ def test_bad_user_parameter_file_is_refused_naming_what_is_wrong(tmp_path, text,
     path.write_text(text)
     with pytest.raises(ParameterError, match=message):
         check_overrides(str(path), SPECS)
+
+
+def test_a_nodes_parameters_are_described_with_their_ranges_and_defaults(capsys):
+    from teleop_common.describe import describe, main
+    from teleop_common.paths import installed_config_dir
+    lines = describe('husky_sim', installed_config_dir()).splitlines()
+    at = lines.index('  real_time_factor (float, [0.0, 1000.0]; default 1.0)')
+    assert lines[at + 1].strip().startswith('Simulated seconds per wall second')
+    assert "  map_frame (str; default 'map')" in lines
+    assert main(['no_such_node']) == 2
+    assert "no installed node 'no_such_node'" in capsys.readouterr().err
