@@ -146,3 +146,10 @@ def test_a_replayed_session_run_through_a_new_filter_gives_the_live_beliefs(sess
     assert np.count_nonzero(diff > 1e-6) <= 0.1 * n, np.flatnonzero(diff > 1e-6)
     runs = _runs(diff > 1e-4)
     assert runs.size == 0 or runs.max() <= 4, runs
+
+
+def test_replaying_a_topic_the_bag_did_not_record_is_refused_naming_it(session):
+    run = subprocess.run([os.path.join(SCRIPTS, 'replay.sh'), session, '--topics', '/pose',
+                          '/pos'], capture_output=True, text=True, timeout=120)
+    assert run.returncode == 2
+    assert 'did not record /pos;' in run.stderr and '/pose' in run.stderr.split(';')[1]

@@ -63,12 +63,16 @@ def main(argv=None):
         parser.error('--delay must be >= 0')
     if not os.path.exists(os.path.join(args.bag, 'metadata.yaml')):
         parser.error(f'{args.bag} is not a bag folder (no metadata.yaml)')
+    recorded = {t['topic_metadata']['name']: (t['topic_metadata']['type'], t['message_count'])
+                for t in bag_info(args.bag)['topics_with_message_count']}
+    absent = [t for t in args.topics or () if t not in recorded]
+    if absent:
+        parser.error(f"{args.bag} did not record {', '.join(absent)}; it has: "
+                     + ', '.join(sorted(recorded)))
     rclpy.init()
     node = rclpy.create_node('session_replay')
     clock_pub = None if args.no_clock else node.create_publisher(
         Clock, '/clock', qos_profile(TOPICS['/clock'][1]))
-    recorded = {t['topic_metadata']['name']: (t['topic_metadata']['type'], t['message_count'])
-                for t in bag_info(args.bag)['topics_with_message_count']}
     generate_clock = clock_pub is not None and not recorded.get('/clock', (None, 0))[1]
 
     def publisher(topic, type_name):
