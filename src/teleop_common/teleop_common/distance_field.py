@@ -116,6 +116,11 @@ class PlanningGrid:
         row, col = self.cell(x, y)
         return int(self._near[0][row, col]), int(self._near[1][row, col])
 
+    def component(self, x, y):
+        """Label of the connected free space (x, y) snaps to: two points with the same
+        label are joined by a path the robot fits through."""
+        return int(self.labels[self.snapped_cell(x, y)])
+
     def centers(self):
         ys = self.origin_y + (np.arange(self.free.shape[0]) + 0.5) * self.resolution
         xs = self.origin_x + (np.arange(self.free.shape[1]) + 0.5) * self.resolution

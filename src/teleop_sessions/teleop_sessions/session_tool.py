@@ -8,7 +8,10 @@ import time
 
 import yaml
 
-from teleop_common.param_spec import check_overrides, node_defaults, ParameterError
+from teleop_common.distance_field import FieldConfig, MapUnusable, PlanningGrid
+from teleop_common.param_spec import check_overrides, file_values, node_defaults, \
+    ParameterError
+from teleop_common.paths import installed_config_dir
 from teleop_common.scenario import load_scenario, ScenarioError
 
 from teleop_common.scenario import leg_plan
@@ -53,6 +56,23 @@ def copy_scenario(source, directory):
         data['world']['map'] = 'map.yaml'
     with open(os.path.join(directory, 'scenario.yaml'), 'w', encoding='utf-8') as handle:
         yaml.safe_dump(data, handle, sort_keys=False)
+
+
+def unreachable_goals(scenario):
+    """A line for each goal the robot cannot drive to from its start on the map the
+    simulator publishes, as the planners inflate it: such a leg is given up after
+    ``leg_give_up`` seconds of driving, and its intent figures mean nothing."""
+    sim = file_values(os.path.join(installed_config_dir(), 'husky_sim.yaml'), 'husky_sim')
+    grid = scenario.world.rasterise(sim['map_resolution'])
+    try:
+        planning = PlanningGrid(grid, FieldConfig())
+    except MapUnusable as exc:
+        return [str(exc)]
+    start = scenario.spec.robot.start
+    home = planning.component(start.x, start.y)
+    return [f'goal {name} ({x}, {y}) cannot be reached from robot.start: no free path '
+            f'{2 * FieldConfig().robot_radius:g} m wide joins them on the map'
+            for name, x, y in scenario.goals if planning.component(x, y) != home]
 
 
 def check_params(paths):
@@ -223,7 +243,8 @@ def main(argv=None):
                        [f'fixed_goal={goal}' if p == 'fixed_goal=' else p for p in argv[4:]])
             print(goal)
         elif argv[:2] == ['scenario', 'check'] and len(argv) == 3:
-            load_scenario(argv[2])
+            for line in unreachable_goals(load_scenario(argv[2])):
+                print(f'[session] warning: {line}', file=sys.stderr)
         elif argv[:2] == ['scenario', 'legs'] and len(argv) == 4:
             # scenario legs FILE SEED: the goals of the task's legs (nothing: no task).
             print(' '.join(task_legs(argv[2], argv[3])))

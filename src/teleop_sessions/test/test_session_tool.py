@@ -53,3 +53,20 @@ def test_an_endpoint_is_matched_once_it_has_every_peer_the_graph_shows():
     del graph['sim']
     assert unmatched(graph, answers) == ['sim: not in the graph yet',
                                          'mixer: no endpoints_matched answer']
+
+
+def test_a_goal_the_robot_cannot_drive_to_is_named_before_the_session(tmp_path, capsys):
+    s1b = os.path.join(SCENARIOS, 's1b.yaml')
+    assert main(['scenario', 'check', s1b]) == 0
+    assert capsys.readouterr().err == ''
+    spec = yaml.safe_load(open(s1b, encoding='utf-8'))
+    # A wall across the room, short of the east side by 0.6 m: too narrow for the robot
+    # round C's side; then by 2 m, which it fits through.
+    for gap, cut_off in ((0.6, True), (2.0, False)):
+        spec['world']['boxes'] = [{'center': [-gap / 2, 0.0], 'size': [14.0 - gap, 0.3]}]
+        walled = tmp_path / 'walled.yaml'
+        walled.write_text(yaml.safe_dump(spec))
+        assert main(['scenario', 'check', str(walled)]) == 0
+        err = capsys.readouterr().err
+        assert ('goal A (-4.0, 3.5) cannot be reached from robot.start' in err) == cut_off
+        assert err.count('cannot be reached') == (3 if cut_off else 0)
