@@ -101,30 +101,27 @@ def test_a_bad_scenario_is_refused_before_the_session_of_its_name_is_replaced(se
     assert os.path.exists(os.path.join(path, 'evaluation.json'))
 
 
-def test_a_value_out_of_range_stops_the_session_at_start_naming_it(session, tmp_path):
+# A value out of range stops its node at start, and the session at once, naming it:
+# the filter fails once the others are up; the operator while the script waits for the
+# recorder (which would go on waiting for the operator's publishers); the mixer while the
+# others are still importing, with no signal handler of their own yet (stopped by SIGTERM:
+# a script's background processes ignore SIGINT).
+@pytest.mark.parametrize('node, value, says', [
+    ('intent_filter', 'beta: 200.0', "parameter 'beta': Invalid parameter value (200.0)"),
+    ('sim_operator', 'rate: 500.0', "parameter 'rate': Invalid parameter value (500.0)"),
+    ('control_mixer', 'max_linear: 50.0', "parameter 'max_linear': Invalid parameter"),
+])
+def test_a_value_out_of_range_stops_the_session_at_start_naming_it(session, tmp_path, node,
+                                                                   value, says):
     out, _ = session
     bad = tmp_path / 'range.yaml'
-    bad.write_text('intent_filter:\n  ros__parameters:\n    beta: 200.0\n')
+    bad.write_text(f'{node}:\n  ros__parameters:\n    {value}\n')
     run = run_session(out, bad, name='range')
     assert run.returncode == 1
-    assert 'intent_filter stopped while starting' in run.stderr
-    # Everything it had started stops on SIGINT, also the tool waiting to resume the clock.
-    assert 'did not stop within' not in run.stderr
-    assert "parameter 'beta'" in run.stderr and 'expected [-1.0, 100.0]' in run.stderr
-
-
-def test_a_node_that_stops_at_start_stops_the_session_whoever_is_waited_for(session,
-                                                                            tmp_path):
-    # The operator fails while the script waits for the recorder, which would go on waiting
-    # for the operator's publishers: the session must say who stopped, not time out on it.
-    out, _ = session
-    bad = tmp_path / 'rate.yaml'
-    bad.write_text('sim_operator:\n  ros__parameters:\n    rate: 500.0\n')
-    run = run_session(out, bad, name='rate')
-    assert run.returncode == 1
-    assert 'sim_operator stopped while starting' in run.stderr
-    assert "parameter 'rate'" in run.stderr
-    assert 'did not log' not in run.stderr and 'did not stop within' not in run.stderr
+    assert f'{node} stopped while starting' in run.stderr and says in run.stderr
+    # Everything it had started stops cleanly, also the tool waiting to resume the clock.
+    for sign in ('did not log', 'did not stop within', 'Traceback'):
+        assert sign not in run.stderr
 
 
 def test_a_scenario_without_a_task_is_refused_for_the_simulated_operator(session):
@@ -160,15 +157,3 @@ def test_the_help_lists_every_option_and_no_code():
                          capture_output=True, text=True, timeout=60)
     assert run.returncode == 0
     assert '--no-eval' in run.stdout and 'set -euo' not in run.stdout
-
-
-def test_a_node_that_stops_first_stops_the_others_while_they_start(session, tmp_path):
-    # The mixer fails while the operator and the simulator are still importing: they have
-    # no handler of their own yet, and must stop at once, not after 10 s and a SIGKILL.
-    out, _ = session
-    bad = tmp_path / 'mixer.yaml'
-    bad.write_text('control_mixer:\n  ros__parameters:\n    max_linear: 50.0\n')
-    run = run_session(out, bad, name='mixer')
-    assert run.returncode == 1
-    assert 'control_mixer stopped while starting' in run.stderr
-    assert 'did not stop within' not in run.stderr and 'Traceback' not in run.stderr
