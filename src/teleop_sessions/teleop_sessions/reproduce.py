@@ -485,17 +485,31 @@ def main(argv=None):
     os.makedirs(results, exist_ok=True)
     every = trials(range(args.first_seed, args.first_seed + args.seeds),
                    range(3, 3 + args.mi_seeds), scenarios)
-    if args.only:
-        every = [t for t in every if args.only in t['name']]
-    todo = [t for t in every if args.force or not os.path.exists(
+    # --only chooses what is recorded; the tables are always of every trial.
+    selected = [t for t in every if args.only in t['name']] if args.only else every
+    if not selected:
+        parser.error(f'--only {args.only!r}: no trial name contains it (names look like '
+                     f"{every[0]['name']!r})" if args.only and every else 'no trials to run')
+    todo = [t for t in selected if args.force or not os.path.exists(
         os.path.join(out_dir, t['name'], 'metadata.yaml'))]
-    print(f'{len(every)} trials, {len(todo)} to run, {args.workers} at a time, real-time '
+    print(f'{len(selected)} trials, {len(todo)} to run, {args.workers} at a time, real-time '
           f'factor {args.rtf}', flush=True)
     failed = run_all(root, out_dir, todo, args.workers, args.domain, args.rtf) if todo else []
     intent_names = [t['name'] for t in every if t['mi'] == 'off']
-    tuning = [] if args.scenarios else _session_paths(
-        out_dir, [t['name'] for t in every if t['mi'] == 'off' and t['seed'] <= 2])
+    tuning_names = [] if args.scenarios else [
+        t['name'] for t in every if t['mi'] == 'off' and t['seed'] <= 2]
+    tuning = _session_paths(out_dir, tuning_names)
     mi_names = [t['name'] for t in every if t['mi'] != 'off']
+    # Not recorded because --only left them out (a failed trial is listed, and the tables
+    # are of the others, as without --only).
+    missing = [t['name'] for t in every if t['name'] not in failed
+               and not os.path.exists(os.path.join(out_dir, t['name'], 'metadata.yaml'))]
+    if (tuning_names or mi_names) and missing:
+        print(f'{len(missing)} of the {len(every)} trials are not recorded (such as '
+              f'{missing[0]}): no table written, since it would be of some trials only; '
+              'run without --only to record them'
+              + (f'; {len(failed)} trials failed: {failed}' if failed else ''), flush=True)
+        return 1 if failed else 0
     written = ['mi_table.md'] if mi_names else []
     if tuning:
         written[:0] = ['intent_table.md', 'intent_ablation.md']
@@ -516,7 +530,7 @@ def main(argv=None):
     if mi_names:
         mi_table(out_dir, mi_names, results)
     with open(os.path.join(results, 'trials.json'), 'w', encoding='utf-8') as handle:
-        json.dump({'trials': len(every), 'failed': failed}, handle, indent=1)
+        json.dump({'trials': len(selected), 'failed': failed}, handle, indent=1)
     print(f'wrote {", ".join(written + ["trials.json"])} in {results}'
           + (f'; {len(failed)} trials failed: {failed}' if failed else ''), flush=True)
     return 1 if failed else 0

@@ -96,3 +96,23 @@ def test_the_grid_holds_each_profiles_default_and_a_change_of_each_constant_it_s
     assert all(len(set(values)) > 1 for grid in reproduce.SEARCH.values()
                for name, values in grid.items() if name != 'near_radius')
     assert any(v.l_norm_auto for v in variants) and not all(v.l_norm_auto for v in variants)
+
+
+def test_only_records_a_subset_and_never_tables_it_alone(tmp_path, monkeypatch, capsys):
+    asked = []
+    monkeypatch.setattr(reproduce, 'run_all',
+                        lambda root, out, todo, *rest: asked.extend(todo) or [])
+    results = tmp_path / 'results'
+    argv = ['--root', str(tmp_path), '--out', str(tmp_path / 'sessions'), '--results',
+            str(results), '--seeds', '2', '--mi-seeds', '0']
+    # The S1B trials are recorded, but the tables would be of S1B alone: none is written.
+    assert reproduce.main(argv + ['--only', 's1b-']) == 0
+    assert [t['name'] for t in asked] == [f's1b-{p}-s{k}' for p in reproduce.PROFILES
+                                          for k in (1, 2)]
+    assert not results.exists() or list(results.iterdir()) == []
+    assert 'no table written, since it would be of some trials only' in capsys.readouterr().out
+    # A text no trial name holds is refused, showing what names look like.
+    with pytest.raises(SystemExit):
+        reproduce.main(argv + ['--only', 's9'])
+    assert "--only 's9': no trial name contains it (names look like 's1a-" in \
+        capsys.readouterr().err
