@@ -169,6 +169,9 @@ def main(argv=None):
         return 2
     paths, names = [], {}
     for folder in args.sessions:
+        if not os.path.isdir(folder):
+            print(f'error: no folder {folder}', file=sys.stderr)
+            return 2
         found = trial_paths(folder)
         if not found:
             print(f'error: no intent trials in {folder}', file=sys.stderr)

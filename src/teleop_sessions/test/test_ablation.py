@@ -106,3 +106,11 @@ def test_trial_paths_keep_recorded_intent_trials_only(tmp_path):
     (tmp_path / 's1b-expert-s3.run.log').write_text('')
     assert [os.path.basename(p) for p in trial_paths(str(tmp_path))] == \
         ['my_room-brisk2-s4', 's1b-expert-s3', 's2-novice-s1']
+
+
+def test_a_sessions_folder_that_is_missing_or_holds_no_trial_is_refused(tmp_path, capsys):
+    from teleop_sessions.ablation import main
+    assert main(['--config', CONFIG, '--sessions', str(tmp_path / 'none')]) == 2
+    assert f"no folder {tmp_path / 'none'}" in capsys.readouterr().err
+    assert main(['--config', CONFIG, '--sessions', str(tmp_path)]) == 2
+    assert f'no intent trials in {tmp_path}' in capsys.readouterr().err
