@@ -22,6 +22,7 @@ import numpy as np
 from scipy.sparse import coo_matrix
 from scipy.sparse.csgraph import dijkstra
 
+from teleop_common.cli import positive
 from teleop_common.map_io import load_map_yaml
 from teleop_common.paths import resolve_config_path
 
@@ -120,9 +121,9 @@ def node_callback_times(goals, paths, positions, markers):
 
 def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument('--goals', type=int, nargs='+', default=[3, 10, 100, 1000])
-    parser.add_argument('--updates', type=int, default=2000, help='updates timed per N')
-    parser.add_argument('--baseline-seconds', type=float, default=20.0,
+    parser.add_argument('--goals', type=positive(int), nargs='+', default=[3, 10, 100, 1000])
+    parser.add_argument('--updates', type=positive(int), default=2000, help='updates timed per N')
+    parser.add_argument('--baseline-seconds', type=positive(float), default=20.0,
                         help='time budget of the planner-per-goal baseline per N')
     args = parser.parse_args(argv)
     rng = np.random.default_rng(7)

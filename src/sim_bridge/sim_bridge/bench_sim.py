@@ -16,6 +16,7 @@ import sys
 import time
 
 from ament_index_python.packages import get_package_prefix
+from teleop_common.cli import positive
 from teleop_common.paths import resolve_config_path
 from teleop_common.scenario import load_scenario
 
@@ -77,8 +78,9 @@ def step_cost(world, as_mesh, steps):
 
 def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument('--repeats', type=int, default=3, help='runs per row (median kept)')
-    parser.add_argument('--duration', type=float, default=20.0,
+    parser.add_argument('--repeats', type=positive(int), default=3,
+                        help='runs per row (median kept)')
+    parser.add_argument('--duration', type=positive(float), default=20.0,
                         help='simulated seconds per run')
     args = parser.parse_args(argv)
     rows = []

@@ -85,3 +85,15 @@ def test_a_nodes_parameters_are_described_with_their_ranges_and_defaults(capsys)
     assert "  map_frame (str; default 'map')" in lines
     assert main(['no_such_node']) == 2
     assert "no installed node 'no_such_node'" in capsys.readouterr().err
+
+
+def test_a_count_or_a_duration_must_be_above_zero():
+    import argparse
+    from teleop_common.cli import positive
+    assert positive(int)('3') == 3 and positive(float)('0.5') == 0.5
+    for kind, text, says in ((int, '0', 'expected a whole number above 0'),
+                             (int, '2.5', "expected a whole number, got '2.5'"),
+                             (float, '-1', 'expected a number above 0'),
+                             (float, 'inf', 'expected a number above 0')):
+        with pytest.raises(argparse.ArgumentTypeError, match=says):
+            positive(kind)(text)

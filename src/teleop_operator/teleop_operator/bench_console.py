@@ -31,6 +31,7 @@ from playwright.sync_api import sync_playwright
 import rclpy
 from rclpy.executors import SingleThreadedExecutor
 from sensor_msgs.msg import CompressedImage
+from teleop_common.cli import positive
 from teleop_common.contract import topic_qos
 from teleop_common.ros_convert import to_stamp
 
@@ -178,9 +179,9 @@ def row(name, values, base, target):
 
 def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument('--keys', type=int, default=200, help='key presses per path')
-    parser.add_argument('--frames', type=int, default=200, help='camera frames per path')
-    parser.add_argument('--rate', type=float, default=10.0, help='camera rate (Hz)')
+    parser.add_argument('--keys', type=positive(int), default=200, help='key presses per path')
+    parser.add_argument('--frames', type=positive(int), default=200, help='camera frames per path')
+    parser.add_argument('--rate', type=positive(float), default=10.0, help='camera rate (Hz)')
     args = parser.parse_args(argv)
     chromium = shutil.which('chromium')
     if chromium is None:

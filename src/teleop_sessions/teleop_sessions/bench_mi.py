@@ -20,6 +20,7 @@ from geometry_msgs.msg import Twist
 import numpy as np
 import rclpy
 from rclpy.executors import SingleThreadedExecutor
+from teleop_common.cli import positive
 from teleop_common.contract import topic_qos
 
 # The bare pair uses the operator command's QoS, as the mixer's input does.
@@ -153,8 +154,9 @@ def row(name, lat, base):
 
 def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument('--count', type=int, default=1000, help='commands per path')
-    parser.add_argument('--period', type=float, default=0.01, help='seconds between commands')
+    parser.add_argument('--count', type=positive(int), default=1000, help='commands per path')
+    parser.add_argument('--period', type=positive(float), default=0.01,
+                        help='seconds between commands')
     parser.add_argument('--relay', action='store_true', help=argparse.SUPPRESS)
     args = parser.parse_args(argv)
     if args.relay:
