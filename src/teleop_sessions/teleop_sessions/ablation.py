@@ -15,6 +15,8 @@ import sys
 import numpy as np
 import yaml
 
+from teleop_common.cli import positive
+
 from .evaluation import intent_scores, Variant
 from .metrics import wilcoxon_text
 from .session_data import load_session
@@ -156,7 +158,7 @@ def main(argv=None):
     parser.add_argument('--config', default=os.path.join(
         os.environ.get('SHARED_CONTROL_ROOT', '.'), 'config', 'intent_ablation.yaml'))
     parser.add_argument('--out', help='Markdown file to write (default: print)')
-    parser.add_argument('--workers', type=int, default=os.cpu_count() or 2)
+    parser.add_argument('--workers', type=positive(int), default=os.cpu_count() or 2)
     parser.add_argument('--grid', action='store_true',
                         help='also run the grid search of reproduce_thesis_table.sh on the '
                         'tuning trials and say where the first variant stands in it (about '

@@ -20,6 +20,8 @@ import time
 
 import numpy as np
 
+from teleop_common.cli import positive
+
 from . import ablation
 from .evaluation import evaluate, intent_scores, mi_agreement, mi_metrics, replay_mi, Variant
 from .metrics import wilcoxon_text
@@ -453,7 +455,7 @@ def main(argv=None):
     parser.add_argument('--root', default=os.environ.get('SHARED_CONTROL_ROOT', '.'))
     parser.add_argument('--out', help='session folder (default <root>/sessions/thesis)')
     parser.add_argument('--results', help='tables folder (default <root>/docs/results)')
-    parser.add_argument('--workers', type=int, default=os.cpu_count() or 2)
+    parser.add_argument('--workers', type=positive(int), default=os.cpu_count() or 2)
     parser.add_argument('--seeds', type=int, default=5, help='seeds per profile and row')
     parser.add_argument('--first-seed', type=int, default=1,
                         help='first intent seed (above 2: a further held-out set, no tuning '

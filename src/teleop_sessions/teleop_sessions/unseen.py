@@ -22,6 +22,8 @@ import sys
 import numpy as np
 import yaml
 
+from teleop_common.cli import positive
+
 from .evaluation import evaluate, Variant
 from .metrics import wilcoxon_text
 from .reproduce import _ms, _progress, PROFILES, run_all, THESIS
@@ -209,7 +211,7 @@ def main(argv=None):
                         '(default 3 4 5)')
     parser.add_argument('--operators', help='operators file (config/unseen_operators.yaml): '
                         'the thesis scenarios with these operators instead of generated maps')
-    parser.add_argument('--workers', type=int, default=os.cpu_count() or 2)
+    parser.add_argument('--workers', type=positive(int), default=os.cpu_count() or 2)
     parser.add_argument('--rtf', type=float, default=6.0)
     parser.add_argument('--domain', type=int, default=160, help='first ROS_DOMAIN_ID used')
     args = parser.parse_args(argv)
