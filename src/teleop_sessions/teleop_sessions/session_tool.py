@@ -64,14 +64,15 @@ def unreachable_goals(scenario):
     ``leg_give_up`` seconds of driving, and its intent figures mean nothing."""
     sim = file_values(os.path.join(installed_config_dir(), 'husky_sim.yaml'), 'husky_sim')
     grid = scenario.world.rasterise(sim['map_resolution'])
+    cfg = FieldConfig()
     try:
-        planning = PlanningGrid(grid, FieldConfig())
+        planning = PlanningGrid(grid, cfg)
     except MapUnusable as exc:
         return [str(exc)]
     start = scenario.spec.robot.start
     home = planning.component(start.x, start.y)
     return [f'goal {name} ({x}, {y}) cannot be reached from robot.start: no free path '
-            f'{2 * FieldConfig().robot_radius:g} m wide joins them on the map'
+            f'{2 * cfg.robot_radius:g} m wide joins them on the map'
             for name, x, y in scenario.goals if planning.component(x, y) != home]
 
 
