@@ -20,10 +20,25 @@ pytestmark = pytest.mark.skipif(CHROMIUM is None, reason='no chromium (scripts/s
                                 'installs it with apt)')
 
 
-def test_a_console_session_is_recorded_and_evaluated(tmp_path):
+def short_s1b(tmp_path, legs):
+    """The s1b room with a task of ``legs``, written to a scenario file in ``tmp_path``."""
+    spec = yaml.safe_load(open(os.path.join(WORKSPACE, 'config', 'scenarios', 's1b.yaml'),
+                               encoding='utf-8'))
+    spec['task'] = {'legs': legs}
+    scenario = tmp_path / 'short.yaml'
+    scenario.write_text(yaml.safe_dump(spec))
+    return scenario
+
+
+def test_a_console_session_is_recorded_evaluated_and_ends_with_its_task(tmp_path):
     session = tmp_path / 'human'
+    # s1b's task (B for 10 s, then A), ended 3 s after the change; --duration only bounds
+    # the test.
+    scenario = short_s1b(tmp_path, [{'goal': 'B', 'until': {'time': 10.0}},
+                                    {'goal': 'A', 'until': {'time': 3.0}}])
+    began = time.monotonic()
     run = subprocess.Popen([os.path.join(WORKSPACE, 'scripts', 'run_session.sh'), '--console',
-                            '--port', '0', '--duration', '20', '--scenario', 's1b',
+                            '--port', '0', '--duration', '120', '--scenario', str(scenario),
                             '--mi', 'fuzzy_intent', '--out', str(tmp_path), '--name', 'human'],
                            stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
     url_file = session / 'console.url'
@@ -55,6 +70,9 @@ def test_a_console_session_is_recorded_and_evaluated(tmp_path):
             run.kill()
     assert run.returncode == 0, output[-3000:]
     assert 'console operator: open http://127.0.0.1:' in output
+    assert 'the session ends when the task is complete' in output
+    assert 'task complete at t=13.' in output
+    assert time.monotonic() - began < 120
     with Reader(session) as reader:
         typestore = get_typestore(Stores.ROS2_JAZZY)
         commands, clicks, truth, told = [], [], [], []
@@ -75,41 +93,29 @@ def test_a_console_session_is_recorded_and_evaluated(tmp_path):
     with open(session / 'evaluation.json', encoding='utf-8') as handle:
         evaluation = json.load(handle)
     assert evaluation['session']['profile'] == 'human'
-    # s1b: B for 10 s, then A; the session ran past the change, so both legs are scored.
+    # B for 10 s, then A: both legs are scored.
     assert truth == [1, 0]
-    assert told[-2:] == ['Leg 1/2: drive to B', 'Leg 2/2: drive to A']
+    assert [text for i, text in enumerate(told) if text not in told[:i]][-3:] == [
+        'Leg 1/2: drive to B', 'Leg 2/2: drive to A',
+        'Task complete (2 legs): stop the robot']
     live = evaluation['intent']['live']
     assert live['accuracy'] is not None and len(live['segments']) == 2
 
 
-def test_a_console_session_ends_when_the_task_is_complete_and_free_driving_has_no_task(
-        tmp_path):
-    spec = yaml.safe_load(open(os.path.join(WORKSPACE, 'config', 'scenarios', 's1b.yaml'),
-                               encoding='utf-8'))
-    spec['task'] = {'legs': [{'goal': 'C', 'until': {'time': 3.0}}]}
-    scenario = tmp_path / 'short.yaml'
-    scenario.write_text(yaml.safe_dump(spec))
-    runs = {}
-    # The task ends 3 s in; without it the session runs its whole duration.
-    for name, extra in (('task', []), ('free', ['--free'])):
-        began = time.monotonic()
-        run = subprocess.run([os.path.join(WORKSPACE, 'scripts', 'run_session.sh'), '--console',
-                              '--port', '0', '--duration', '8', '--scenario', str(scenario),
-                              '--mi', 'off', '--camera', 'off', '--out', str(tmp_path),
-                              '--name', name] + extra,
-                             stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True,
-                             timeout=240)
-        assert run.returncode == 0, run.stdout[-3000:]
-        runs[name] = (run.stdout, time.monotonic() - began)
-    output, _ = runs['task']
-    assert 'the session ends when the task is complete' in output
-    assert 'task complete at t=3.' in output
-    free_output, free_took = runs['free']
-    assert 'task_script' not in free_output
-    assert free_took >= 8
-    with open(tmp_path / 'task' / 'evaluation.json', encoding='utf-8') as handle:
-        scored = json.load(handle)
+def test_a_free_console_session_has_no_task_and_runs_its_whole_duration(tmp_path):
+    scenario = short_s1b(tmp_path, [{'goal': 'C', 'until': {'time': 3.0}}])
+    began = time.monotonic()
+    run = subprocess.run([os.path.join(WORKSPACE, 'scripts', 'run_session.sh'), '--console',
+                          '--port', '0', '--duration', '8', '--scenario', str(scenario),
+                          '--mi', 'off', '--camera', 'off', '--out', str(tmp_path),
+                          '--name', 'free', '--free'],
+                         stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True,
+                         timeout=240)
+    assert run.returncode == 0, run.stdout[-3000:]
+    # The scenario's task would end 3 s in.
+    assert 'task_script' not in run.stdout
+    assert 'task complete' not in run.stdout
+    assert time.monotonic() - began >= 8
     with open(tmp_path / 'free' / 'evaluation.json', encoding='utf-8') as handle:
         unscored = json.load(handle)
-    assert scored['intent']['live']['accuracy'] is not None
     assert unscored['intent']['live']['accuracy'] is None
