@@ -15,7 +15,9 @@ import time
 import numpy as np
 
 from .bag import BagInUse
-from .evaluation import _onsets, DEFAULT_VARIANTS, evaluate, parse_mi_variant, \
+from teleop_common.map_io import load_map_yaml, MapError
+
+from .evaluation import _onsets, DEFAULT_VARIANTS, evaluate, NoMap, parse_mi_variant, \
     truth_from_file, TruthError, Variant
 from .plots import belief_plot, mi_plot
 from .reproduce import _ms, THESIS
@@ -130,9 +132,11 @@ def summary_lines(report):
     return out
 
 
-def evaluate_one(path, variants, out_dir, plots, mi_variants=(), truth=None):
+def evaluate_one(path, variants, out_dir, plots, mi_variants=(), truth=None, grid=None):
     start = time.perf_counter()
     session = load_session(path)
+    if grid is not None:
+        session.grid = grid
     if truth:
         session.truth = truth_from_file(truth, session)
     report, runs, segs = evaluate(session, variants, mi_variants=mi_variants)
@@ -181,7 +185,17 @@ def main(argv=None):
     parser.add_argument('--truth', help="a YAML list of {t, goal}: the true goal from t s "
                         "after the session's start, for one session without a simulated "
                         "operator (a person, a real robot); replaces any recorded truth")
+    parser.add_argument('--map', dest='map_file', metavar='MAP_YAML',
+                        help='a map_server map (YAML and image) to plan the paths on, for '
+                        'bags recorded without /map (a real robot, another tool); replaces '
+                        'any recorded map')
     args = parser.parse_args(argv)
+    grid = None
+    if args.map_file:
+        try:
+            grid = load_map_yaml(args.map_file)
+        except MapError as exc:
+            parser.error(f'--map: {exc}')
     try:
         variants = tuple(Variant.parse(v) for v in args.variant) or DEFAULT_VARIANTS
         mi_variants = tuple(parse_mi_variant(v) for v in args.mi_variant)
@@ -197,18 +211,25 @@ def main(argv=None):
         parser.error(f'--truth is for one session, got {len(folders)}')
     if args.truth and not os.path.isfile(args.truth):
         parser.error(f'--truth: no file {args.truth}')
-    reports, total_sim, total_compute, skipped = [], 0.0, 0.0, []
+    reports, total_sim, total_compute, skipped, failed = [], 0.0, 0.0, [], []
     for k, folder in enumerate(folders):
         out = os.path.join(args.out, os.path.basename(folder)) if args.out else folder
         try:
             report, compute, wall = evaluate_one(folder, variants, out, not args.no_plots,
-                                                 mi_variants, args.truth)
+                                                 mi_variants, args.truth, grid)
         except TruthError as exc:
             print(f'evaluate: --truth {exc}', file=sys.stderr)
             return 2
         except BagInUse as exc:
             print(f'[evaluate] skipped: {exc}', file=sys.stderr, flush=True)
             skipped.append(folder)
+            continue
+        except ValueError as exc:
+            # A bag this evaluation cannot use; the others are still evaluated.
+            hint = ('; give the map with --map MAP_YAML (or only variants with '
+                    'path_model=euclidean)') if isinstance(exc, NoMap) else ''
+            print(f'[evaluate] not evaluated: {exc}{hint}', file=sys.stderr, flush=True)
+            failed.append(folder)
             continue
         reports.append(report)
         total_sim += report['duration']
@@ -230,7 +251,8 @@ def main(argv=None):
     speed = total_sim / max(total_compute, 1e-9)
     print(f'[evaluate] {len(reports)} session(s), {total_sim:.1f} s simulated, evaluated '
           f'in {total_compute:.2f} s without plots: {speed:.0f}x real time'
-          + (f'; {len(skipped)} still being recorded, skipped' if skipped else ''))
+          + (f'; {len(skipped)} still being recorded, skipped' if skipped else '')
+          + (f'; {len(failed)} could not be evaluated' if failed else ''))
     if len(folders) > 1:
         base = args.out or (args.paths[0] if len(args.paths) == 1 else '.')
         with open(os.path.join(base, 'summary.json'), 'w', encoding='utf-8') as handle:
@@ -248,7 +270,7 @@ def main(argv=None):
                   f'{np.std(accuracy):.1f} % over {len(accuracy)} sessions')
         if table:
             print('[evaluate] per scenario (written to summary.md):\n' + '\n'.join(table))
-    return 0
+    return 1 if failed else 0
 
 
 if __name__ == '__main__':

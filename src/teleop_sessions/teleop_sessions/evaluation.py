@@ -277,6 +277,9 @@ def _paths(session, xy, path_model, robot_radius, l_norm_auto, l_norm, cache=Non
     key = (path_model, robot_radius, l_norm_auto, l_norm, np.asarray(xy).tobytes())
     if cache is not None and key in cache:
         return cache[key]
+    if session.grid is None and path_model != 'euclidean':
+        raise NoMap(f'{session.path}: no /map in the bag, and path_model {path_model} plans '
+                    'on the map')
     paths = build_paths(np.asarray(xy), session.grid, path_model,
                         FieldConfig(robot_radius=robot_radius), l_norm_auto, l_norm)
     if cache is not None:
@@ -466,6 +469,10 @@ def _onsets(session):
 
 class TruthError(ValueError):
     """A truth file that cannot be used, naming the file and the entry."""
+
+
+class NoMap(ValueError):
+    """A session without a map, asked for a path model that plans on one."""
 
 
 def truth_from_file(path, session):

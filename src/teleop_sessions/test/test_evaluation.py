@@ -350,3 +350,71 @@ def test_the_evaluator_refuses_a_bad_path_or_variant_naming_it(tmp_path, capsys)
             main(argv)
         assert stop.value.code == 2
         assert says in capsys.readouterr().err
+
+
+def _foreign_bag(path):
+    """A rosbag2 MCAP bag written by another tool (rosbags' writer): the intent filter's
+    goals and the poses of a robot driving from (0, -4) straight at C (4, 3.5), no /map,
+    no session or scenario file."""
+    from rosbags.rosbag2 import StoragePlugin, Writer
+    from rosbags.typesys import get_typestore, Stores
+    store = get_typestore(Stores.ROS2_JAZZY)
+    types = store.types
+    pose_type, goals_type = 'geometry_msgs/msg/PoseStamped', 'geometry_msgs/msg/PoseArray'
+    heading = math.atan2(7.5, 4.0)
+
+    def header(t):
+        return types['std_msgs/msg/Header'](
+            stamp=types['builtin_interfaces/msg/Time'](sec=int(t), nanosec=round(t % 1 * 1e9)),
+            frame_id='map')
+
+    def pose(x, y, yaw=0.0):
+        return types['geometry_msgs/msg/Pose'](
+            position=types['geometry_msgs/msg/Point'](x=x, y=y, z=0.0),
+            orientation=types['geometry_msgs/msg/Quaternion'](
+                x=0.0, y=0.0, z=math.sin(yaw / 2), w=math.cos(yaw / 2)))
+    with Writer(path, version=8, storage_plugin=StoragePlugin.MCAP) as writer:
+        goals = writer.add_connection('/intent/goals', goals_type, typestore=store)
+        poses = writer.add_connection('/pose', pose_type, typestore=store)
+        start = 100.0
+        writer.write(goals, int(start * 1e9), store.serialize_cdr(types[goals_type](
+            header=header(start), poses=[pose(x, 3.5) for x in (-4.0, 0.0, 4.0)]), goals_type))
+        for k in range(300):
+            t, s = start + 0.05 * k, min(0.4 * 0.05 * k, 7.0)
+            writer.write(poses, int(t * 1e9), store.serialize_cdr(types[pose_type](
+                header=header(t), pose=pose(s * math.cos(heading),
+                                            -4.0 + s * math.sin(heading), heading)),
+                pose_type))
+
+
+def test_a_bag_without_a_map_is_refused_naming_it_and_evaluated_with_one(tmp_path, capsys):
+    import cv2
+    import json
+    import yaml
+    from teleop_sessions.evaluate_cli import main
+    bag = tmp_path / 'robot'
+    _foreign_bag(str(bag))
+    # The S1 room as a map_server map: 14 x 10 m at 0.1 m, walls round it.
+    image = np.full((100, 140), 254, dtype=np.uint8)
+    image[[0, -1], :] = image[:, [0, -1]] = 0
+    cv2.imwrite(str(tmp_path / 'room.png'), image)
+    (tmp_path / 'room.yaml').write_text(yaml.safe_dump({
+        'image': 'room.png', 'resolution': 0.1, 'origin': [-7.0, -5.0, 0.0], 'negate': 0,
+        'occupied_thresh': 0.65, 'free_thresh': 0.196}))
+    (tmp_path / 'truth.yaml').write_text('[{t: 0.0, goal: G3}]\n')
+    assert main([str(bag), '--no-plots', '--out', str(tmp_path / 'none')]) == 1
+    said = capsys.readouterr().err
+    assert f'{bag}: no /map in the bag' in said and '--map MAP_YAML' in said
+    assert not (tmp_path / 'none').exists()
+    # Straight-line distances need no map; the map plans the geodesic paths.
+    for argv, out in ((['--variant', 'straight:path_model=euclidean'], 'straight'),
+                      (['--map', str(tmp_path / 'room.yaml')], 'mapped')):
+        assert main([str(bag), '--no-plots', '--truth', str(tmp_path / 'truth.yaml'),
+                     '--out', str(tmp_path / out)] + argv) == 0
+    with open(tmp_path / 'mapped' / 'robot' / 'evaluation.json', encoding='utf-8') as handle:
+        report = json.load(handle)
+    assert report['intent']['progress']['accuracy'] > 80
+    assert report['intent']['progress']['segments'][0]['goal'] == 'G3'
+    with pytest.raises(SystemExit) as stop:
+        main([str(bag), '--map', str(tmp_path / 'missing.yaml')])
+    assert stop.value.code == 2 and 'missing.yaml' in capsys.readouterr().err
