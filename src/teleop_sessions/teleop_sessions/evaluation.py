@@ -175,7 +175,7 @@ def replay_intent(session, variant, rate=None, cache=None, span=None):
                 est.set_goals(current)
                 est.set_paths(_paths(session, xy, variant.path_model, variant.robot_radius,
                                      variant.l_norm_auto, params.l_norm, cache), current)
-            if current is None or frame != 'map':
+            if current is None or frame != session.map_frame:
                 continue
             if noise is not None:
                 x, y, yaw = noise(x, y, yaw)
@@ -186,7 +186,7 @@ def replay_intent(session, variant, rate=None, cache=None, span=None):
                 estimates.append(update.estimate)
         elif kind == 'click' and current is not None:
             x, y, stamp, frame = payload
-            est.click(x, y, stamp, frame == 'map')
+            est.click(x, y, stamp, frame == session.map_frame)
         elif kind == 'loa':
             est.loa(payload[0], t, payload[1])
         elif kind == 'command':
@@ -728,7 +728,7 @@ def _click_wait(session, segs, xy):
     radius = PROFILES['progress'].click_radius
     clicks = []
     for kind, t, payload in session.events:
-        if kind == 'click' and payload[3] == 'map':
+        if kind == 'click' and payload[3] == session.map_frame:
             x, y, stamp, _ = payload
             # Counted from its stamp as the filter counts it (a stamp it clamps: arrival).
             clicks.append((stamp if _stamp_kept(stamp, t, t) else t,

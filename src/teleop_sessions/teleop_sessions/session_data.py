@@ -61,6 +61,9 @@ class Session:
     collisions: int = 0
     collision_times: list = field(default_factory=list)   # log time of each new contact
     grid: OccupancyMap = None
+    # The live filter's map_frame, as its goal sets were stamped: the frame the poses and
+    # clicks it took are in.
+    map_frame: str = 'map'
     start: float = 0.0
     end: float = 0.0
     repaired: int = 0
@@ -185,6 +188,8 @@ def load_session(path):
                                           msg.header.frame_id)))
         elif topic == '/intent/goals':
             xy = np.array([(p.position.x, p.position.y) for p in msg.poses])
+            if not s.goal_sets and msg.header.frame_id:
+                s.map_frame = msg.header.frame_id
             s.goal_sets.append([_seconds(msg.header.stamp), None, xy])
             s.mi_inputs.append(('goals', t, xy, sent))
         elif topic == '/intent/goal_names':

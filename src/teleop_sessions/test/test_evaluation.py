@@ -354,8 +354,9 @@ def test_the_evaluator_refuses_a_bad_path_or_variant_naming_it(tmp_path, capsys)
 
 def _foreign_bag(path):
     """A rosbag2 MCAP bag written by another tool (rosbags' writer): the intent filter's
-    goals and the poses of a robot driving from (0, -4) straight at C (4, 3.5), no /map,
-    no session or scenario file."""
+    goals and the poses of a robot driving from (0, -4) straight at C (4, 3.5), in a map
+    frame called ``world`` (the filter's map_frame); no /map, no session or scenario
+    file."""
     from rosbags.rosbag2 import StoragePlugin, Writer
     from rosbags.typesys import get_typestore, Stores
     store = get_typestore(Stores.ROS2_JAZZY)
@@ -366,7 +367,7 @@ def _foreign_bag(path):
     def header(t):
         return types['std_msgs/msg/Header'](
             stamp=types['builtin_interfaces/msg/Time'](sec=int(t), nanosec=round(t % 1 * 1e9)),
-            frame_id='map')
+            frame_id='world')
 
     def pose(x, y, yaw=0.0):
         return types['geometry_msgs/msg/Pose'](
