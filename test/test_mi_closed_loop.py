@@ -13,14 +13,17 @@ from ros_harness import CLOCK, LATCHED, NodeProcess, Probe, SENSOR, stamp_second
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 CONFIG = os.path.join(os.path.dirname(HERE), 'config', 'scenarios')
-RTF = 2.0
+RTF = 4.0
+# The test operator's steering loop runs at 20 Hz of wall time: where it steers, the
+# simulator runs slower, so that the loop closes at 10 Hz of simulated time.
+STEERING_RTF = 2.0
 
 
 class Graph:
     """The nodes of one closed-loop run and a probe watching them."""
 
-    def __init__(self, scenario, loa, expert, mi=None, intent=False):
-        sim = {'scenario': scenario, 'camera_enabled': False, 'real_time_factor': RTF}
+    def __init__(self, scenario, loa, expert, mi=None, intent=False, rtf=RTF):
+        sim = {'scenario': scenario, 'camera_enabled': False, 'real_time_factor': rtf}
         sim_time = {'use_sim_time': True}
         self.procs = [NodeProcess('sim_bridge', 'husky_sim', sim),
                       NodeProcess('mi_control', 'expert_planner',
@@ -151,7 +154,7 @@ def test_conflict_for_control(graphs, intent_aware):
     scenario = os.path.join(HERE, 'scenarios', 'mi_conflict.yaml')
     a, b = (8.0, -4.0), (-4.0, 4.5)
     g = graphs(scenario, loa=1, expert={'target_source': 'fixed', 'fixed_goal': 'A'},
-               mi='fuzzy_intent' if intent_aware else 'fuzzy', intent=True)
+               mi='fuzzy_intent' if intent_aware else 'fuzzy', intent=True, rtf=STEERING_RTF)
     g.run(6.0, operator=lambda: steer_toward(g.pose.last.pose, a))
     assert [loa for _, loa in g.loa_log] == [1]
     turned = g.now()
