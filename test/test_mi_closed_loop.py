@@ -14,8 +14,9 @@ from ros_harness import CLOCK, LATCHED, NodeProcess, Probe, SENSOR, stamp_second
 HERE = os.path.dirname(os.path.abspath(__file__))
 CONFIG = os.path.join(os.path.dirname(HERE), 'config', 'scenarios')
 RTF = 4.0
-# The test operator's steering loop runs at 20 Hz of wall time: where it steers, the
-# simulator runs slower, so that the loop closes at 10 Hz of simulated time.
+# The test operator's steering loop runs at 20 Hz of wall time: where the outcome depends
+# on its steering (the conflict for control), the simulator runs slower, so that the loop
+# closes at 10 Hz of simulated time.
 STEERING_RTF = 2.0
 
 
