@@ -140,12 +140,9 @@ done
 "$root/scripts/setup.sh" >/dev/null
 # shellcheck disable=SC1091
 source "$root/scripts/env.sh"
-if [ ${#params[@]} -gt 0 ]; then
-  python -m teleop_sessions.session_tool params check "${params[@]}" || exit 2
-fi
-# Before anything is replaced: a bad scenario must not cost the last session of that name.
-python -m teleop_sessions.session_tool scenario check "$scenario" || exit 2
-legs=$(python -m teleop_sessions.session_tool scenario legs "$scenario" "$seed")
+# Before anything is replaced: a bad scenario or parameter file must not cost the last
+# session of that name.
+legs=$(python -m teleop_sessions.session_tool check "$scenario" "$seed" "${params[@]}") || exit 2
 if [ $human = 0 ] && [ -z "$legs" ]; then
   echo "run_session.sh: scenario $scenario_name has no task for the simulated operator" \
        "(add one, or drive it yourself: --keyboard or --console)" >&2

@@ -8,7 +8,6 @@ import time
 
 import yaml
 
-from teleop_common.distance_field import FieldConfig, MapUnusable, PlanningGrid
 from teleop_common.param_spec import check_overrides, file_values, node_defaults, \
     ParameterError
 from teleop_common.paths import installed_config_dir
@@ -25,9 +24,8 @@ def first_goal(scenario_path, seed):
     return scenario.goals[leg_plan(scenario, int(seed))[0][0]][0]
 
 
-def task_legs(scenario_path, seed):
-    """The goal names of the task's legs, in order (empty without a task)."""
-    scenario = load_scenario(scenario_path)
+def task_legs(scenario, seed):
+    """The goal names of a loaded scenario's task legs, in order (empty without a task)."""
     if scenario.task is None:
         return []
     return [scenario.goals[goal][0] for goal, _, _ in leg_plan(scenario, int(seed))]
@@ -62,6 +60,8 @@ def unreachable_goals(scenario):
     """A line for each goal the robot cannot drive to from its start on the map the
     simulator publishes, as the planners inflate it: such a leg is given up after
     ``leg_give_up`` seconds of driving, and its intent figures mean nothing."""
+    # Imported here: scipy's is half a second of every other subcommand's start.
+    from teleop_common.distance_field import FieldConfig, MapUnusable, PlanningGrid
     sim = file_values(os.path.join(installed_config_dir(), 'husky_sim.yaml'), 'husky_sim')
     grid = scenario.world.rasterise(sim['map_resolution'])
     cfg = FieldConfig()
@@ -243,27 +243,28 @@ def main(argv=None):
             write_info(os.path.join(argv[3], 'session.yaml'),
                        [f'fixed_goal={goal}' if p == 'fixed_goal=' else p for p in argv[4:]])
             print(goal)
-        elif argv[:2] == ['scenario', 'check'] and len(argv) == 3:
-            for line in unreachable_goals(load_scenario(argv[2])):
+        elif argv[:1] == ['check'] and len(argv) >= 3:
+            # check SCENARIO SEED [PARAMS_FILE ...]: everything a session is refused for
+            # before it starts (one process: each costs a second of imports), a warning
+            # for goals it cannot drive to; prints the goals of the task's legs (nothing:
+            # no task).
+            check_params(argv[3:])
+            scenario = load_scenario(argv[1])
+            for line in unreachable_goals(scenario):
                 print(f'[session] warning: {line}', file=sys.stderr)
-        elif argv[:2] == ['scenario', 'legs'] and len(argv) == 4:
-            # scenario legs FILE SEED: the goals of the task's legs (nothing: no task).
-            print(' '.join(task_legs(argv[2], argv[3])))
+            print(' '.join(task_legs(scenario, argv[2])))
         elif argv[:2] == ['resume', '--when'] and len(argv) >= 3:
             # resume --when FILE [NODE ...]: the same, once FILE exists.
             resume(argv[3:], when=argv[2])
         elif argv[:1] == ['resume']:
             # resume [NODE ...]: start simulated time once those nodes' endpoints match.
             resume(argv[1:])
-        elif argv[:2] == ['params', 'check'] and len(argv) > 2:
-            check_params(argv[2:])
         elif argv[:2] == ['params', 'add'] and len(argv) > 3:
             print('\n'.join(add_params(argv[2], argv[3:])))
         else:
             print('usage: session_tool prepare SCENARIO SEED DIR [k=v ...] | '
                   'resume [--when FILE] [NODE ...] | '
-                  'scenario check FILE | scenario legs FILE SEED | params check FILE... | '
-                  'params add DIR FILE...',
+                  'check SCENARIO SEED [PARAMS_FILE ...] | params add DIR FILE...',
                   file=sys.stderr)
             return 2
     except ParameterError as exc:

@@ -5,6 +5,7 @@ import os
 
 import yaml
 
+from teleop_common.scenario import load_scenario
 from teleop_sessions.session_tool import main, task_legs, unmatched, write_info
 
 SCENARIOS = os.path.join(os.path.dirname(__file__), '..', '..', '..', 'config', 'scenarios')
@@ -21,16 +22,17 @@ def test_session_info_types(tmp_path):
 
 def test_the_legs_of_a_task_and_none_without_one(tmp_path, capsys):
     s1b = os.path.join(SCENARIOS, 's1b.yaml')
-    assert task_legs(s1b, 1) == ['B', 'A']
-    s4b = os.path.join(SCENARIOS, 's4b.yaml')
+    assert task_legs(load_scenario(s1b), 1) == ['B', 'A']
+    s4b = load_scenario(os.path.join(SCENARIOS, 's4b.yaml'))
     assert len(task_legs(s4b, 1)) == 2 and task_legs(s4b, 1) != task_legs(s4b, 2)
     spec = yaml.safe_load(open(s1b, encoding='utf-8'))
     del spec['task']
     free = tmp_path / 'free.yaml'
     free.write_text(yaml.safe_dump(spec))
-    assert task_legs(str(free), 1) == []
-    assert main(['scenario', 'legs', s1b, '1']) == 0
-    assert capsys.readouterr().out == 'B A\n'
+    assert task_legs(load_scenario(str(free)), 1) == []
+    for scenario, legs in ((s1b, 'B A\n'), (str(free), '\n')):
+        assert main(['check', scenario, '1']) == 0
+        assert capsys.readouterr().out == legs
 
 
 def test_an_endpoint_is_matched_once_it_has_every_peer_the_graph_shows():
@@ -57,7 +59,7 @@ def test_an_endpoint_is_matched_once_it_has_every_peer_the_graph_shows():
 
 def test_a_goal_the_robot_cannot_drive_to_is_named_before_the_session(tmp_path, capsys):
     s1b = os.path.join(SCENARIOS, 's1b.yaml')
-    assert main(['scenario', 'check', s1b]) == 0
+    assert main(['check', s1b, '1']) == 0
     assert capsys.readouterr().err == ''
     spec = yaml.safe_load(open(s1b, encoding='utf-8'))
     # A wall across the room, short of the east side by 0.6 m: too narrow for the robot
@@ -66,7 +68,7 @@ def test_a_goal_the_robot_cannot_drive_to_is_named_before_the_session(tmp_path, 
         spec['world']['boxes'] = [{'center': [-gap / 2, 0.0], 'size': [14.0 - gap, 0.3]}]
         walled = tmp_path / 'walled.yaml'
         walled.write_text(yaml.safe_dump(spec))
-        assert main(['scenario', 'check', str(walled)]) == 0
+        assert main(['check', str(walled), '1']) == 0
         err = capsys.readouterr().err
         assert ('goal A (-4.0, 3.5) cannot be reached from robot.start' in err) == cut_off
         assert err.count('cannot be reached') == (3 if cut_off else 0)
