@@ -14,9 +14,9 @@ import time
 
 import numpy as np
 
-from .bag import BagInUse
 from teleop_common.map_io import load_map_yaml, MapError
 
+from .bag import BagInUse
 from .evaluation import _onsets, DEFAULT_VARIANTS, evaluate, NoMap, parse_mi_variant, \
     truth_from_file, TruthError, Variant
 from .plots import belief_plot, mi_plot

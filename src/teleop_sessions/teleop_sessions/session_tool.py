@@ -248,7 +248,8 @@ def main(argv=None):
             # before it starts (one process: each costs a second of imports), a warning
             # for goals it cannot drive to; prints the goals of the task's legs (nothing:
             # no task).
-            check_params(argv[3:])
+            if argv[3:]:
+                check_params(argv[3:])
             scenario = load_scenario(argv[1])
             for line in unreachable_goals(scenario):
                 print(f'[session] warning: {line}', file=sys.stderr)
