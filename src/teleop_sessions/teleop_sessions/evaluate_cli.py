@@ -161,10 +161,16 @@ def evaluate_one(path, variants, out_dir, plots, mi_variants=(), truth=None, gri
 
 
 def session_folders(path):
+    if os.path.isfile(path):
+        raise ValueError(f"{path} is a file: give the bag's folder (the one with "
+                         'metadata.yaml)')
     if not os.path.isdir(path):
         raise ValueError(f'no session folder {path}')
     if os.path.exists(os.path.join(path, 'metadata.yaml')):
         return [path]
+    if any(name.endswith('.mcap') for name in os.listdir(path)):
+        raise ValueError(f'{path} has .mcap files but no metadata.yaml, so it is not a '
+                         'rosbag2 bag (`ros2 bag reindex` writes one)')
     return sorted(os.path.join(path, d) for d in os.listdir(path)
                   if os.path.exists(os.path.join(path, d, 'metadata.yaml')))
 

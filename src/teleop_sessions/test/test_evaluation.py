@@ -340,8 +340,13 @@ def test_the_mi_replay_takes_the_inputs_in_the_order_they_were_sent():
 
 def test_the_evaluator_refuses_a_bad_path_or_variant_naming_it(tmp_path, capsys):
     from teleop_sessions.evaluate_cli import main
+    loose = tmp_path / 'loose'
+    loose.mkdir()
+    (loose / 'robot_0.mcap').write_bytes(b'')
     for argv, says in (([str(tmp_path / 'none')], f"no session folder {tmp_path / 'none'}"),
                        ([str(tmp_path)], 'no session bags (metadata.yaml)'),
+                       ([str(loose / 'robot_0.mcap')], "is a file: give the bag's folder"),
+                       ([str(loose)], 'has .mcap files but no metadata.yaml'),
                        (['--variant', 'x:profile=progress,beta=-1', str(tmp_path)],
                         'beta must be >= 0'),
                        (['--mi-variant', 'y:controller=nope', str(tmp_path)],
