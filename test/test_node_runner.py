@@ -1,12 +1,16 @@
 """run_node's signal handling, in a process of its own: a SIGINT or SIGTERM that arrives
 while a callback runs lets the callback finish, then the node shuts down with code 0; a
-teardown that hangs ends after TEARDOWN_TIMEOUT, saying so."""
+teardown that hangs ends after TEARDOWN_TIMEOUT, saying so; a node stuck in a callback is
+killed by the scripts' stop_pids, its log showing where it was stuck."""
+import os
 import subprocess
 import sys
 import textwrap
 import time
 
 from teleop_common.node_runner import TEARDOWN_TIMEOUT
+
+from ros_harness import WORKSPACE
 
 NODE = textwrap.dedent('''
     import os, signal, sys, time
@@ -73,3 +77,50 @@ def test_a_teardown_that_hangs_ends_the_process_and_names_the_step():
     # Without a hang the watchdog says nothing.
     code, out = run()
     assert code == 0 and 'did not finish' not in out, out
+
+
+STUCK = textwrap.dedent('''
+    import sys, time
+    from rclpy.node import Node
+    from teleop_common.node_runner import run_node
+
+    class Stuck(Node):
+        def __init__(self):
+            super().__init__('stuck')
+            self.create_timer(0.01, self.wait_forever)
+
+        def wait_forever(self):
+            print('in the callback', flush=True)
+            while {stuck}:
+                time.sleep(0.1)     # as a call that never returns
+
+    sys.exit(run_node(Stuck, 'stuck'))
+''')
+
+
+def stop_with_the_scripts(tmp_path, stuck):
+    """Start the node as the scripts do, stop it with graph.sh's stop_pids (1 s allowed);
+    returns (what the script said, the node's log)."""
+    log = tmp_path / 'stuck.log'
+    script = f'''
+        root={WORKSPACE} log_dir={tmp_path} quiet=1 stop_wait=1
+        source {WORKSPACE}/scripts/lib/graph.sh
+        {sys.executable} -c "$1" > {log} 2>&1 &
+        pids+=($!) names+=(stuck)
+        until grep -q 'in the callback' {log}; do sleep 0.1; done
+        stop_pids "${{pids[@]}}"
+    '''
+    run = subprocess.run(['bash', '-c', script, 'stop', STUCK.format(stuck=stuck)],
+                         capture_output=True, text=True, timeout=60, env=dict(os.environ))
+    assert run.returncode == 0, run.stderr
+    return run.stderr, log.read_text()
+
+
+def test_a_node_that_does_not_stop_is_killed_and_its_log_shows_where_it_was(tmp_path):
+    said, log = stop_with_the_scripts(tmp_path, True)
+    assert 'stuck did not stop within 1 s, killing it' in said
+    assert f'the end of {tmp_path}/stuck.log' in said
+    assert 'most recent call first' in log and 'in wait_forever' in log, log
+    # A node that stops is not killed, and writes no stacks.
+    said, log = stop_with_the_scripts(tmp_path, False)
+    assert said == '' and 'most recent call first' not in log, (said, log)

@@ -23,25 +23,35 @@ start_node() {
   pids+=($!) names+=("$name")
 }
 
-# stop_pids PID...: SIGTERM, up to 10 s for a clean exit, then SIGKILL. Not SIGINT: a
-# script starts its background processes with SIGINT ignored, and a node hears it only once
-# it has set its own handler, a second into its start; until then SIGTERM ends it at once.
-# After that the nodes handle both alike (teleop_common.node_runner).
+# stop_pids PID...: SIGTERM, up to $stop_wait s (default 10) for a clean exit, then SIGKILL.
+# Not SIGINT: a script starts its background processes with SIGINT ignored, and a node hears
+# it only once it has set its own handler, a second into its start; until then SIGTERM ends
+# it at once. After that the nodes handle both alike (teleop_common.node_runner). A node
+# that does not stop is first sent SIGUSR1, on which it writes where each of its threads is
+# to its log, so that a hang can be found afterwards.
 stop_pids() {
-  local pid
+  local pid name stuck=()
   for pid in "$@"; do kill -TERM "$pid" 2>/dev/null || true; done
-  for _ in $(seq 100); do
+  for _ in $(seq $(( ${stop_wait:-10} * 10 ))); do
     local alive=0
     for pid in "$@"; do kill -0 "$pid" 2>/dev/null && alive=1; done
     [ $alive = 0 ] && return 0
     sleep 0.1
   done
   for pid in "$@"; do
-    if kill -0 "$pid" 2>/dev/null; then
-      echo "[graph] $(name_of "$pid") did not stop within 10 s, killing it" >&2
-      kill -KILL "$pid" 2>/dev/null || true
+    kill -0 "$pid" 2>/dev/null || continue
+    name=$(name_of "$pid")
+    if pid_of "$name" > /dev/null; then
+      kill -USR1 "$pid" 2>/dev/null || true
+      echo "[graph] $name did not stop within ${stop_wait:-10} s, killing it (where its" \
+        "threads were: the end of $log_dir/$name.log)" >&2
+    else
+      echo "[graph] $name did not stop within ${stop_wait:-10} s, killing it" >&2
     fi
+    stuck+=("$pid")
   done
+  [ ${#stuck[@]} -gt 0 ] && sleep 0.5      # time to write the stacks
+  for pid in "${stuck[@]}"; do kill -KILL "$pid" 2>/dev/null || true; done
 }
 
 # stop_all: the nodes, and the helper processes (not nodes) listed in $helpers.

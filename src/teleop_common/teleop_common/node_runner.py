@@ -6,11 +6,14 @@ its way out (the control mixer's final zero command) before it is destroyed and 
 shut down. The handler does not raise: a KeyboardInterrupt raised in the middle of a
 message conversion comes out of pybind11 as a RuntimeError and would kill the node.
 A start-up error (bad parameter, bad file) is logged as fatal and gives exit code 1.
+SIGUSR1 writes the stack of every thread to stderr (the node's log in a session): the
+scripts send it to a node that did not stop, before they kill it.
 Once ``on_shutdown`` has run (a bag closed, a last command sent), the DDS teardown gets
 ``TEARDOWN_TIMEOUT`` seconds: the process then exits with its code, saying which step hung.
 Every node serves ``~/endpoints_matched`` (std_srvs/Trigger: :func:`matched_counts`), which
 a session asks before simulated time starts.
 """
+import faulthandler
 import json
 import os
 import signal
@@ -66,6 +69,7 @@ def run_node(factory, name, args=None, spin=None):
     rclpy.init(args=args, signal_handler_options=SignalHandlerOptions.NO)
     for signum in (signal.SIGINT, signal.SIGTERM):
         signal.signal(signum, lambda *_: stop.set())
+    faulthandler.register(signal.SIGUSR1, all_threads=True)
     node = None
     code = 0
     try:
