@@ -1,6 +1,7 @@
 """run_node's signal handling, in a process of its own: a SIGINT or SIGTERM that arrives
 while a callback runs lets the callback finish, then the node shuts down with code 0; a
-teardown that hangs ends after TEARDOWN_TIMEOUT, saying so; a node stuck in a callback is
+teardown that hangs ends after TEARDOWN_TIMEOUT, saying so (and one that holds the GIL
+after TEARDOWN_BACKSTOP more, with every thread's stack); a node stuck in a callback is
 killed by the scripts' stop_pids, its log showing where it was stuck."""
 import os
 import subprocess
@@ -8,12 +9,12 @@ import sys
 import textwrap
 import time
 
-from teleop_common.node_runner import TEARDOWN_TIMEOUT
+from teleop_common.node_runner import TEARDOWN_BACKSTOP, TEARDOWN_TIMEOUT
 
 from ros_harness import WORKSPACE
 
 NODE = textwrap.dedent('''
-    import os, signal, sys, time
+    import ctypes, os, signal, sys, time
     from rclpy.node import Node
     from teleop_common.node_runner import run_node
 
@@ -35,7 +36,10 @@ NODE = textwrap.dedent('''
             print('shutdown after', self.steps, 'steps', flush=True)
 
         def destroy_node(self):
-            if {hang}:
+            if {hang} == 'gil':
+                # As a middleware call that blocks in C and keeps the GIL.
+                ctypes.PyDLL(None).sleep(120)
+            elif {hang}:
                 time.sleep(120)     # as a middleware that never returns
             super().destroy_node()
 
@@ -77,6 +81,17 @@ def test_a_teardown_that_hangs_ends_the_process_and_names_the_step():
     # Without a hang the watchdog says nothing.
     code, out = run()
     assert code == 0 and 'did not finish' not in out, out
+
+
+def test_a_teardown_that_hangs_holding_the_gil_ends_the_process_showing_where():
+    started = time.monotonic()
+    code, out = run(hang="'gil'")
+    took = time.monotonic() - started
+    # The watchdog thread cannot run; faulthandler's C thread writes the stacks and exits.
+    assert code == 1, out
+    assert 'shutdown after 4 steps' in out, out
+    assert 'in destroy_node' in out and 'in run_node' in out, out
+    assert TEARDOWN_TIMEOUT + TEARDOWN_BACKSTOP <= took < 60, took
 
 
 STUCK = textwrap.dedent('''
