@@ -2,7 +2,8 @@
 while a callback runs lets the callback finish, then the node shuts down with code 0; a
 teardown that hangs ends after TEARDOWN_TIMEOUT, saying so (and one that holds the GIL
 after TEARDOWN_BACKSTOP more, with every thread's stack); a node stuck in a callback is
-killed by the scripts' stop_pids, its log showing where it was stuck."""
+killed by the scripts' stop_pids, its log showing where it was stuck; one whose shutdown work
+fails exits with code 1, and stop_pids names it."""
 import os
 import subprocess
 import sys
@@ -109,11 +110,15 @@ STUCK = textwrap.dedent('''
             while {stuck}:
                 time.sleep(0.1)     # as a call that never returns
 
+        def on_shutdown(self):
+            if {fails}:
+                raise OSError('the bag could not be closed')
+
     sys.exit(run_node(Stuck, 'stuck'))
 ''')
 
 
-def stop_with_the_scripts(tmp_path, stuck):
+def stop_with_the_scripts(tmp_path, stuck, fails=False):
     """Start the node as the scripts do, stop it with graph.sh's stop_pids (1 s allowed);
     returns (what the script said, the node's log)."""
     log = tmp_path / 'stuck.log'
@@ -125,7 +130,7 @@ def stop_with_the_scripts(tmp_path, stuck):
         until grep -q 'in the callback' {log}; do sleep 0.1; done
         stop_pids "${{pids[@]}}"
     '''
-    run = subprocess.run(['bash', '-c', script, 'stop', STUCK.format(stuck=stuck)],
+    run = subprocess.run(['bash', '-c', script, 'stop', STUCK.format(stuck=stuck, fails=fails)],
                          capture_output=True, text=True, timeout=60, env=dict(os.environ))
     assert run.returncode == 0, run.stderr
     return run.stderr, log.read_text()
@@ -139,3 +144,10 @@ def test_a_node_that_does_not_stop_is_killed_and_its_log_shows_where_it_was(tmp_
     # A node that stops is not killed, and writes no stacks.
     said, log = stop_with_the_scripts(tmp_path, False)
     assert said == '' and 'most recent call first' not in log, (said, log)
+
+
+def test_a_node_whose_shutdown_fails_is_named_with_its_log(tmp_path):
+    said, log = stop_with_the_scripts(tmp_path, False, fails=True)
+    assert f'stuck exited with code 1 as it stopped; see {tmp_path}/stuck.log' in said, said
+    assert 'shutdown failed' in log and 'the bag could not be closed' in log, log
+    assert 'did not finish' not in log, log

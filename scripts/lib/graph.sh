@@ -28,14 +28,16 @@ start_node() {
 # it only once it has set its own handler, a second into its start; until then SIGTERM ends
 # it at once. After that the nodes handle both alike (teleop_common.node_runner). A node
 # that does not stop is first sent SIGUSR1, on which it writes where each of its threads is
-# to its log, so that a hang can be found afterwards.
+# to its log, so that a hang can be found afterwards. A node that exits with an error as it
+# stops (its shutdown work failed, or its DDS teardown hung) is named, with its log.
 stop_pids() {
-  local pid name stuck=()
+  local pid name code stuck=() running=()
+  for pid in "$@"; do kill -0 "$pid" 2>/dev/null && running+=("$pid"); done
   for pid in "$@"; do kill -TERM "$pid" 2>/dev/null || true; done
   for _ in $(seq $(( ${stop_wait:-10} * 10 ))); do
     local alive=0
     for pid in "$@"; do kill -0 "$pid" 2>/dev/null && alive=1; done
-    [ $alive = 0 ] && return 0
+    [ $alive = 0 ] && break
     sleep 0.1
   done
   for pid in "$@"; do
@@ -52,6 +54,20 @@ stop_pids() {
   done
   [ ${#stuck[@]} -gt 0 ] && sleep 0.5      # time to write the stacks
   for pid in "${stuck[@]}"; do kill -KILL "$pid" 2>/dev/null || true; done
+  for pid in "${running[@]}"; do
+    [[ " ${stuck[*]} " == *" $pid "* ]] && continue
+    code=0
+    wait "$pid" 2>/dev/null || code=$?
+    # 127: not a child of this shell; 130, 143: ended by the signal before its handler.
+    case $code in 0|127|130|143) continue ;; esac
+    name=$(name_of "$pid")
+    if pid_of "$name" > /dev/null; then
+      echo "[graph] $name exited with code $code as it stopped; see $log_dir/$name.log" >&2
+    else
+      echo "[graph] $name exited with code $code as it stopped" >&2
+    fi
+  done
+  return 0
 }
 
 # stop_all: the nodes, and the helper processes (not nodes) listed in $helpers.

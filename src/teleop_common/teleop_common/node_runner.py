@@ -5,7 +5,8 @@ checks between callbacks, so the context is still valid and a node can still pub
 its way out (the control mixer's final zero command) before it is destroyed and rclpy is
 shut down. The handler does not raise: a KeyboardInterrupt raised in the middle of a
 message conversion comes out of pybind11 as a RuntimeError and would kill the node.
-A start-up error (bad parameter, bad file) is logged as fatal and gives exit code 1.
+A start-up error (bad parameter, bad file) is logged as fatal and gives exit code 1, as
+does shutdown work that raises (logged; the DDS teardown still runs).
 SIGUSR1 writes the stack of every thread to stderr (the node's log in a session): the
 scripts send it to a node that did not stop, before they kill it.
 Once ``on_shutdown`` has run (a bag closed, a last command sent), the DDS teardown gets
@@ -22,6 +23,7 @@ import os
 import signal
 import sys
 import threading
+import traceback
 
 import rclpy
 from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
@@ -95,7 +97,12 @@ def run_node(factory, name, args=None, spin=None):
         if node is not None:
             shutdown = getattr(node, 'on_shutdown', None)
             if shutdown is not None and node.context.ok():
-                shutdown()
+                try:
+                    shutdown()
+                except Exception:   # the teardown still runs; the exit code says it failed
+                    rclpy.logging.get_logger(name).error(
+                        f'shutdown failed:\n{traceback.format_exc()}')
+                    code = 1
         step = ['destroying the node']
         # An exception on its way out (a crash) must not end as exit code 0.
         failed = code if sys.exc_info()[0] is None else 1
