@@ -11,9 +11,9 @@ SIGUSR1 writes the stack of every thread to stderr (the node's log in a session)
 scripts send it to a node that did not stop, before they kill it.
 Once ``on_shutdown`` has run (a bag closed, a last command sent), the DDS teardown gets
 ``TEARDOWN_TIMEOUT`` seconds: the process then exits with its code, saying which step hung.
-A step that blocks in C holding the GIL (Fast DDS deleting a participant, seen at the end of
-sessions here) also stops that watchdog thread; faulthandler's own thread then
-writes every thread's stack ``TEARDOWN_BACKSTOP`` s later and exits with code 1.
+A step that blocks in C holding the GIL (rclpy's ``destroy_node`` in the middleware, seen
+at the end of sessions here) also stops that watchdog thread; faulthandler's own thread
+then writes every thread's stack ``TEARDOWN_BACKSTOP`` s later and exits with code 1.
 Every node serves ``~/endpoints_matched`` (std_srvs/Trigger: :func:`matched_counts`), which
 a session asks before simulated time starts.
 """
@@ -36,6 +36,7 @@ _WAKE_PERIOD = 0.1
 # s: destroying the node and shutting rclpy down can block in the middleware (Fast DDS can,
 # after a peer was killed); a user's Ctrl-C must still end the process.
 TEARDOWN_TIMEOUT = 5.0
+# s after TEARDOWN_TIMEOUT: the watchdog's turn first, as it keeps the exit code.
 TEARDOWN_BACKSTOP = 1.0
 MATCHED_SERVICE = 'endpoints_matched'
 # Every node has these; nothing in a session depends on their first messages.
