@@ -3,10 +3,10 @@ stopped run still stops the node processes it started."""
 import os
 import signal
 
-# Chosen before any ROS context exists: tests never join domain 0 (a user's graph) and two
-# test runs on one host (different PIDs) are unlikely to share a domain.
-os.environ.setdefault('ROS_DOMAIN_ID', str(os.environ.get('TEST_ROS_DOMAIN_ID',
-                                                          1 + os.getpid() % 100)))
+# Chosen before any ROS context exists, whatever the shell's ROS_DOMAIN_ID (a user's graph,
+# or empty): tests never join a user's domain, and two test runs on one host (different
+# PIDs) are unlikely to share one. TEST_ROS_DOMAIN_ID chooses it.
+os.environ['ROS_DOMAIN_ID'] = os.environ.get('TEST_ROS_DOMAIN_ID') or str(1 + os.getpid() % 100)
 os.environ.setdefault('ROS_AUTOMATIC_DISCOVERY_RANGE', 'LOCALHOST')
 os.environ.setdefault('FASTRTPS_DEFAULT_PROFILES_FILE', os.path.join(
     os.path.dirname(os.path.dirname(os.path.abspath(__file__))), 'config',
