@@ -9,6 +9,7 @@ root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 "$root/scripts/setup.sh" >/dev/null
 # shellcheck disable=SC1091
 source "$root/scripts/env.sh"
-export ROS_DOMAIN_ID=${ROS_DOMAIN_ID:-$((150 + $$ % 50))}
+# A domain of its own, whatever the shell's: malformed messages must not reach a user's graph.
+export ROS_DOMAIN_ID=${TEST_ROS_DOMAIN_ID:-$((150 + $$ % 50))}
 cd "$root/test"
 exec python fault_campaign.py "$@"
