@@ -55,11 +55,11 @@ stop_pids() {
   [ ${#stuck[@]} -gt 0 ] && sleep 0.5      # time to write the stacks
   for pid in "${stuck[@]}"; do kill -KILL "$pid" 2>/dev/null || true; done
   for pid in "${running[@]}"; do
-    [[ " ${stuck[*]} " == *" $pid "* ]] && continue
     code=0
     wait "$pid" 2>/dev/null || code=$?
-    # 127: not a child of this shell; 130, 143: ended by the signal before its handler.
-    case $code in 0|127|130|143) continue ;; esac
+    # 127: not a child of this shell; 130, 143: ended by the signal before its handler;
+    # 137: killed above, already named.
+    case $code in 0|127|130|137|143) continue ;; esac
     name=$(name_of "$pid")
     if pid_of "$name" > /dev/null; then
       echo "[graph] $name exited with code $code as it stopped; see $log_dir/$name.log" >&2
