@@ -2,6 +2,9 @@
 stopped run still stops the node processes it started."""
 import os
 import signal
+import sys
+
+import pytest
 
 # Chosen before any ROS context exists, whatever the shell's ROS_DOMAIN_ID (a user's graph,
 # or empty): tests never join a user's domain, and two test runs on one host (different
@@ -21,3 +24,14 @@ def _interrupted(signum, frame):
 # finally stops the node processes it started, which run in sessions of their own and
 # would otherwise be left running.
 signal.signal(signal.SIGTERM, _interrupted)
+
+
+@pytest.fixture(autouse=True, scope='module')
+def no_node_left_running(request):
+    """Fail the module whose tests left a node process running, and stop it."""
+    yield
+    harness = sys.modules.get('ros_harness')
+    left = harness.stop_left_running() if harness else []
+    if left:
+        pytest.fail(f'{request.module.__name__} left node processes running (now stopped): '
+                    f'{", ".join(left)}', pytrace=False)

@@ -174,8 +174,16 @@ def still_alive(pids, timeout):
     return [pid for pid in pids if alive(pid)]
 
 
+STARTED = []
+
+
 class NodeProcess:
-    """A node started from its installed executable, output captured to files."""
+    """A node started from its installed executable, output captured to files.
+
+    Every one started is kept in ``STARTED``: a node runs in a session of its own, so one
+    a test failed to stop (a fixture that raised after starting it) would outlive the run;
+    ``stop_left_running`` stops those.
+    """
 
     def __init__(self, package, name, params=None, extra_args=(), env=None):
         args = [executable(package, name), '--ros-args']
@@ -189,6 +197,7 @@ class NodeProcess:
                                      stderr=subprocess.STDOUT, env={**os.environ, **(env or {})},
                                      start_new_session=True)
         self.name = name
+        STARTED.append(self)
 
     def output(self):
         self._out.flush()
@@ -210,6 +219,18 @@ class NodeProcess:
                 raise AssertionError(f'{self.name} did not stop within {timeout} s of '
                                      f'{signal.Signals(sig).name}:\n{self.output()[-3000:]}')
         return self.proc.returncode
+
+
+def stop_left_running():
+    """Stop every node process started here that is still running; return their names."""
+    left = [node for node in STARTED if node.proc.poll() is None]
+    for node in left:
+        try:
+            node.stop(timeout=5.0)
+        except AssertionError:
+            pass  # killed: the caller names it either way
+    STARTED.clear()
+    return [node.name for node in left]
 
 
 def steer_toward(pose, target, speed=0.4):

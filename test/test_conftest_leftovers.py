@@ -1,0 +1,47 @@
+"""A test module that leaves a node process running fails, names it, and it is stopped."""
+import os
+import shutil
+import subprocess
+import sys
+
+from ros_harness import alive
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+
+INNER = '''
+from ros_harness import NodeProcess
+
+
+def test_starts_the_mixer():
+    node = NodeProcess('mi_control', 'control_mixer')
+    with open({pid_file!r}, 'w') as handle:
+        handle.write(str(node.proc.pid))
+    {stop}
+'''
+
+
+def run_inner(tmp_path, stop):
+    """Run a one-test module with the workspace conftest; its result and the node's pid."""
+    shutil.copy(os.path.join(HERE, 'conftest.py'), tmp_path / 'conftest.py')
+    pid_file = tmp_path / 'pid'
+    (tmp_path / 'test_inner.py').write_text(
+        INNER.format(pid_file=str(pid_file), stop='node.stop()' if stop else 'pass'))
+    env = {**os.environ, 'PYTHONPATH': HERE + os.pathsep + os.environ.get('PYTHONPATH', '')}
+    run = subprocess.run([sys.executable, '-m', 'pytest', '-p', 'no:cacheprovider', '-q',
+                          str(tmp_path / 'test_inner.py')], cwd=tmp_path, env=env,
+                         capture_output=True, text=True, timeout=120)
+    return run, int(pid_file.read_text())
+
+
+def test_a_node_left_running_fails_the_module_and_is_stopped(tmp_path):
+    run, pid = run_inner(tmp_path, stop=False)
+    assert run.returncode != 0, run.stdout
+    assert 'test_inner left node processes running (now stopped): control_mixer' in run.stdout
+    assert not alive(pid)
+
+
+def test_a_node_its_test_stopped_passes(tmp_path):
+    run, pid = run_inner(tmp_path, stop=True)
+    assert run.returncode == 0, run.stdout + run.stderr
+    assert 'left node processes running' not in run.stdout
+    assert not alive(pid)
