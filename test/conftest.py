@@ -1,5 +1,6 @@
-"""Workspace tests: every DDS participant in this run uses one domain of its own, and a
-stopped run still stops the node processes it started."""
+"""Workspace tests: every DDS participant in this run uses one domain of its own, a
+stopped run still stops the node processes it started, and a module that leaves one
+running fails."""
 import os
 import signal
 import sys
