@@ -76,12 +76,34 @@ def unreachable_goals(scenario):
             for name, x, y in scenario.goals if planning.component(x, y) != home]
 
 
+# (node, parameter, the control mixer's limit it must stay within): the mixer drops every
+# command beyond its limits (counted in its log), so a source set faster drives in fits.
+COMMAND_LIMITS = tuple(
+    ('sim_operator', f'{profile}.{field}', limit)
+    for profile in ('expert', 'novice', 'distracted')
+    for field, limit in (('speed', 'max_linear'), ('max_angular', 'max_angular'))) + (
+    ('navigator', 'v_max', 'max_linear'), ('navigator', 'w_max', 'max_angular'),
+    ('operator_console', 'max_linear', 'max_linear'),
+    ('operator_console', 'max_angular', 'max_angular'))
+
+
 def check_params(paths):
     """Check users' parameter files against the nodes' parameters (raises ParameterError
-    naming the file and the parameter)."""
-    defaults = node_defaults()
+    naming the file and the parameter); returns every node's values with the files'
+    over the defaults, later files winning."""
+    values = node_defaults()
     for path in paths:
-        check_overrides(path, defaults)
+        for node, changed in check_overrides(path, values).items():
+            values[node].update(changed)
+    return values
+
+
+def commands_beyond_the_mixer(values):
+    """A line for each command source set faster than the control mixer lets through."""
+    mixer = values['control_mixer']
+    return [f'{node} {name} {values[node][name]:g} is above control_mixer {limit} '
+            f'{mixer[limit]:g}: the mixer drops every command beyond it'
+            for node, name, limit in COMMAND_LIMITS if values[node][name] > mixer[limit]]
 
 
 def add_params(directory, paths):
@@ -248,10 +270,9 @@ def main(argv=None):
             # before it starts (one process: each costs a second of imports), a warning
             # for goals it cannot drive to; prints the goals of the task's legs (nothing:
             # no task).
-            if argv[3:]:
-                check_params(argv[3:])
+            warnings = commands_beyond_the_mixer(check_params(argv[3:]))
             scenario = load_scenario(argv[1])
-            for line in unreachable_goals(scenario):
+            for line in warnings + unreachable_goals(scenario):
                 print(f'[session] warning: {line}', file=sys.stderr)
             print(' '.join(task_legs(scenario, argv[2])))
         elif argv[:2] == ['resume', '--when'] and len(argv) >= 3:

@@ -72,3 +72,27 @@ def test_a_goal_the_robot_cannot_drive_to_is_named_before_the_session(tmp_path, 
         err = capsys.readouterr().err
         assert ('goal A (-4.0, 3.5) cannot be reached from robot.start' in err) == cut_off
         assert err.count('cannot be reached') == (3 if cut_off else 0)
+
+
+def test_a_command_source_set_faster_than_the_mixer_allows_is_named(tmp_path, capsys):
+    s1b = os.path.join(SCENARIOS, 's1b.yaml')
+    fast = tmp_path / 'fast.yaml'
+    fast.write_text('sim_operator:\n  ros__parameters:\n    novice: {speed: 1.5}\n')
+    assert main(['check', s1b, '1', str(fast)]) == 0
+    assert capsys.readouterr().err.splitlines() == [
+        '[session] warning: sim_operator novice.speed 1.5 is above control_mixer max_linear 1: '
+        'the mixer drops every command beyond it']
+    # A later file wins, as ROS applies them.
+    slow = tmp_path / 'slow.yaml'
+    slow.write_text('sim_operator:\n  ros__parameters:\n    novice: {speed: 0.3}\n')
+    assert main(['check', s1b, '1', str(fast), str(slow)]) == 0
+    assert capsys.readouterr().err == ''
+    # A slower mixer: every source above it is named, the novice (0.38 m/s) is not.
+    mixer = tmp_path / 'mixer.yaml'
+    mixer.write_text('control_mixer:\n  ros__parameters:\n    max_linear: 0.39\n')
+    assert main(['check', s1b, '1', str(mixer)]) == 0
+    named = [line.split(' is above')[0] for line in capsys.readouterr().err.splitlines()]
+    assert named == ['[session] warning: sim_operator expert.speed 0.4',
+                     '[session] warning: sim_operator distracted.speed 0.4',
+                     '[session] warning: navigator v_max 0.4',
+                     '[session] warning: operator_console max_linear 0.8']
