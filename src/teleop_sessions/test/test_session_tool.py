@@ -95,4 +95,5 @@ def test_a_command_source_set_faster_than_the_mixer_allows_is_named(tmp_path, ca
     assert named == ['[session] warning: sim_operator expert.speed 0.4',
                      '[session] warning: sim_operator distracted.speed 0.4',
                      '[session] warning: navigator v_max 0.4',
-                     '[session] warning: operator_console max_linear 0.8']
+                     '[session] warning: operator_console max_linear 0.8',
+                     '[session] warning: keyboard_teleop linear 0.4']
