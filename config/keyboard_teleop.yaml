@@ -5,6 +5,8 @@ keyboard_teleop:
     scenario: ''
     linear: 0.4
     angular: 0.8
+    max_linear: 1.0
+    max_angular: 2.0
     rate: 20.0
     key_timeout: 0.6
     map_frame: map

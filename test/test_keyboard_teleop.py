@@ -79,6 +79,21 @@ def test_refuses_to_run_without_a_terminal():
     assert proc.returncode != 0 and 'needs a terminal' in proc.stdout + proc.stderr
 
 
+def test_a_starting_speed_above_its_cap_is_refused_at_start():
+    def start(*params):
+        args = [executable('teleop_operator', 'keyboard_teleop'), '--ros-args']
+        for param in params:
+            args += ['-p', param]
+        return subprocess.run(args, stdin=subprocess.PIPE, capture_output=True, text=True,
+                              timeout=30)
+    refused = start('linear:=0.8', 'max_linear:=0.6')
+    assert refused.returncode == 1
+    assert "parameter 'linear': 0.8 m/s is above max_linear (0.6 m/s)" in refused.stderr
+    # Within its cap it gets as far as asking for a terminal.
+    allowed = start('linear:=0.6', 'max_linear:=0.6')
+    assert 'max_linear' not in allowed.stderr and 'needs a terminal' in allowed.stderr
+
+
 def test_ready_waits_for_the_listener_not_for_any_subscriber():
     recorder = Probe('recorder_like')
     cmd = recorder.subscribe('/teleop/cmd_vel', Twist, RELIABLE)

@@ -17,7 +17,7 @@ from geometry_msgs.msg import PointStamped, PoseArray, Twist
 from rclpy.clock import Clock, ClockType
 from rclpy.node import Node
 from teleop_common.node_runner import run_node
-from teleop_common.param_spec import Param
+from teleop_common.param_spec import Param, ParameterError
 from teleop_common.paths import resolve_config_path
 from teleop_common.ros_params import declare_parameters
 from teleop_common.scenario import load_scenario
@@ -36,6 +36,10 @@ PARAMS = (
           'goals from /intent/goals).'),
     Param('linear', float, 'Starting linear speed (m/s).', 0.05, 2.0),
     Param('angular', float, 'Starting turn rate (rad/s).', 0.1, 4.0),
+    Param('max_linear', float, 'Fastest linear speed the + key steps up to (m/s); the '
+          'control mixer drops commands above its own max_linear.', 0.05, 2.0),
+    Param('max_angular', float, 'Fastest turn rate the + key steps up to (rad/s); the '
+          'control mixer drops commands above its own max_angular.', 0.1, 4.0),
     Param('rate', float, 'Commands per (wall) second while driving.', 1.0, 100.0),
     Param('key_timeout', float, 'A drive key holds this long (wall s); covers the delay '
           'before key repeat starts.', 0.05, 5.0),
@@ -54,10 +58,15 @@ class KeyboardTeleopNode(Node):
         super().__init__(NODE_NAME, context=context)
         p = declare_parameters(self, PARAMS)
         self.params = p
+        for start, top, unit in (('linear', 'max_linear', 'm/s'),
+                                 ('angular', 'max_angular', 'rad/s')):
+            if p[start] > p[top]:
+                raise ParameterError(f"parameter '{start}': {p[start]} {unit} is above "
+                                     f"{top} ({p[top]} {unit})")
         self.stream = stream if stream is not None else sys.stdin
         if not self.stream.isatty():
             raise ValueError('keyboard_teleop needs a terminal on its standard input')
-        self.keys = KeyMap(p['linear'], p['angular'])
+        self.keys = KeyMap(p['linear'], p['angular'], p['max_linear'], p['max_angular'])
         self.goals, self.goal_names = [], []
         if p['scenario']:
             scenario = load_scenario(resolve_config_path(p['scenario']))

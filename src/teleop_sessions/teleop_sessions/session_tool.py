@@ -85,7 +85,8 @@ COMMAND_LIMITS = tuple(
     ('navigator', 'v_max', 'max_linear'), ('navigator', 'w_max', 'max_angular'),
     ('operator_console', 'max_linear', 'max_linear'),
     ('operator_console', 'max_angular', 'max_angular'),
-    ('keyboard_teleop', 'linear', 'max_linear'), ('keyboard_teleop', 'angular', 'max_angular'))
+    ('keyboard_teleop', 'max_linear', 'max_linear'),
+    ('keyboard_teleop', 'max_angular', 'max_angular'))
 
 
 def check_params(paths):

@@ -96,4 +96,4 @@ def test_a_command_source_set_faster_than_the_mixer_allows_is_named(tmp_path, ca
                      '[session] warning: sim_operator distracted.speed 0.4',
                      '[session] warning: navigator v_max 0.4',
                      '[session] warning: operator_console max_linear 0.8',
-                     '[session] warning: keyboard_teleop linear 0.4']
+                     '[session] warning: keyboard_teleop max_linear 1']
