@@ -1,5 +1,6 @@
 """Small helpers for scripts/run_session.sh (python -m teleop_sessions.session_tool ...)."""
 from collections import Counter
+import fnmatch
 import json
 import os
 import shutil
@@ -76,12 +77,11 @@ def unreachable_goals(scenario):
             for name, x, y in scenario.goals if planning.component(x, y) != home]
 
 
-# (node, parameter, the control mixer's limit it must stay within): the mixer drops every
-# command beyond its limits (counted in its log), so a source set faster drives in fits.
-COMMAND_LIMITS = tuple(
-    ('sim_operator', f'{profile}.{field}', limit)
-    for profile in ('expert', 'novice', 'distracted')
-    for field, limit in (('speed', 'max_linear'), ('max_angular', 'max_angular'))) + (
+# (node, parameter (a pattern: every operator profile's), the control mixer's limit it must
+# stay within): the mixer drops every command beyond its limits (counted in its log), so a
+# source set faster drives in fits.
+COMMAND_LIMITS = (
+    ('sim_operator', '*.speed', 'max_linear'), ('sim_operator', '*.max_angular', 'max_angular'),
     ('navigator', 'v_max', 'max_linear'), ('navigator', 'w_max', 'max_angular'),
     ('operator_console', 'max_linear', 'max_linear'),
     ('operator_console', 'max_angular', 'max_angular'),
@@ -105,7 +105,9 @@ def commands_beyond_the_mixer(values):
     mixer = values['control_mixer']
     return [f'{node} {name} {values[node][name]:g} is above control_mixer {limit} '
             f'{mixer[limit]:g}: the mixer drops every command beyond it'
-            for node, name, limit in COMMAND_LIMITS if values[node][name] > mixer[limit]]
+            for node, pattern, limit in COMMAND_LIMITS
+            for name in fnmatch.filter(values[node], pattern)
+            if values[node][name] > mixer[limit]]
 
 
 def add_params(directory, paths):
