@@ -68,6 +68,14 @@ class Param:
         return value
 
 
+def require_at_most(values, name, bound, unit):
+    """Raise :class:`ParameterError` when parameter ``name`` is above parameter ``bound``
+    (a starting speed above its top speed, say), naming both."""
+    if values[name] > values[bound]:
+        raise ParameterError(f"parameter '{name}': {values[name]} {unit} is above {bound} "
+                             f'({values[bound]} {unit})')
+
+
 def _flatten(prefix, tree, out):
     for key, value in tree.items():
         name = f'{prefix}.{key}' if prefix else str(key)

@@ -4,7 +4,7 @@ import os
 import pytest
 
 from teleop_common.param_spec import check_overrides, defaults_for, file_values, \
-    node_defaults, Param, ParameterError
+    node_defaults, Param, ParameterError, require_at_most
 
 CONFIG = os.path.join(os.path.dirname(__file__), '..', '..', '..', 'config')
 
@@ -97,3 +97,10 @@ def test_a_count_or_a_duration_must_be_above_zero():
                              (float, 'inf', 'expected a number above 0')):
         with pytest.raises(argparse.ArgumentTypeError, match=says):
             positive(kind)(text)
+
+
+def test_a_start_above_its_top_is_refused_naming_both():
+    require_at_most({'start': 0.4, 'top': 0.4}, 'start', 'top', 'm/s')
+    with pytest.raises(ParameterError, match=r"parameter 'start': 0.5 m/s is above top "
+                                             r"\(0.4 m/s\)"):
+        require_at_most({'start': 0.5, 'top': 0.4}, 'start', 'top', 'm/s')

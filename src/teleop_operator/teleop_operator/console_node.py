@@ -28,7 +28,7 @@ from teleop_common.contract import LOA, topic_qos
 from teleop_common.laser import scan_problem
 from teleop_common.drops import Drops
 from teleop_common.node_runner import run_node
-from teleop_common.param_spec import Param, ParameterError
+from teleop_common.param_spec import Param, ParameterError, require_at_most
 from teleop_common.ros_convert import from_stamp, msg_to_occupancy, now_seconds, planar_pose
 from teleop_common.ros_params import declare_parameters
 
@@ -80,9 +80,7 @@ class ConsoleNode(Node):
         super().__init__(NODE_NAME, context=context)
         p = declare_parameters(self, PARAMS)
         self.params = p
-        if p['start_linear'] > p['max_linear']:
-            raise ParameterError(f"parameter 'start_linear': {p['start_linear']} m/s is above "
-                                 f"max_linear ({p['max_linear']} m/s)")
+        require_at_most(p, 'start_linear', 'max_linear', 'm/s')
         if not is_loopback(p['host']) and not p['allow_remote']:
             raise ParameterError(f"parameter 'host': {p['host']!r} is not a loopback address; "
                                  'set allow_remote:=true to listen there')

@@ -17,7 +17,7 @@ from geometry_msgs.msg import PointStamped, PoseArray, Twist
 from rclpy.clock import Clock, ClockType
 from rclpy.node import Node
 from teleop_common.node_runner import run_node
-from teleop_common.param_spec import Param, ParameterError
+from teleop_common.param_spec import Param, require_at_most
 from teleop_common.paths import resolve_config_path
 from teleop_common.ros_params import declare_parameters
 from teleop_common.scenario import load_scenario
@@ -58,11 +58,8 @@ class KeyboardTeleopNode(Node):
         super().__init__(NODE_NAME, context=context)
         p = declare_parameters(self, PARAMS)
         self.params = p
-        for start, top, unit in (('linear', 'max_linear', 'm/s'),
-                                 ('angular', 'max_angular', 'rad/s')):
-            if p[start] > p[top]:
-                raise ParameterError(f"parameter '{start}': {p[start]} {unit} is above "
-                                     f"{top} ({p[top]} {unit})")
+        require_at_most(p, 'linear', 'max_linear', 'm/s')
+        require_at_most(p, 'angular', 'max_angular', 'rad/s')
         self.stream = stream if stream is not None else sys.stdin
         if not self.stream.isatty():
             raise ValueError('keyboard_teleop needs a terminal on its standard input')
