@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
-# Runs every benchmark - simulator, intent filter, MI (mixer latency, fuzzy engine), the
-# operator console - and writes docs/results/benchmarks.md: each figure beside its baseline
-# from the same run, medians and 99th percentiles, with the machine described. Takes about
-# 12 minutes; run it on an otherwise idle machine (the figures are timings).
+# Runs every benchmark - simulator, intent filter, MI (mixer latency, fuzzy engine), offline
+# evaluation, the operator console - and writes docs/results/benchmarks.md: each figure
+# beside its baseline from the same run, medians and 99th percentiles, with the machine
+# described. Takes about 15 minutes; run it on an otherwise idle machine (the figures are
+# timings).
 # Usage: scripts/bench_all.sh [output.md]
 set -euo pipefail
 root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
@@ -12,6 +13,7 @@ trap 'rm -rf "$tmp"' EXIT
 sections=(sim "The simulator (scripts/bench_sim.sh)"
           intent "The intent filter (scripts/bench_intent.sh)"
           mi "Mixed-Initiative control (scripts/bench_mi.sh)"
+          eval "Offline evaluation (scripts/bench_eval.sh)"
           console "The operator console in headless chromium (scripts/bench_console.sh)")
 for ((k = 0; k < ${#sections[@]}; k += 2)); do
   name=${sections[k]}

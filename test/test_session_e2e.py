@@ -351,3 +351,21 @@ def test_the_intent_table_rows_are_the_evaluators_figures_and_the_bound_its_clic
     assert rows[1][7] == '2/2'                 # live = offline, both held-out trials
     assert f'waiting for the clicks bounds it at {100 - share:.1f} %' in text
     assert (results / 'intent_accuracy.png').stat().st_size > 0
+
+
+def test_the_evaluation_benchmark_times_the_recorded_session(session):
+    """scripts/bench_eval.sh on a given session: a row with every figure, the messages it
+    reads counted as rosbags counts the evaluation's topics."""
+    from teleop_sessions.session_data import NEEDED
+    path, _ = session
+    run = subprocess.run([os.path.join(SCRIPTS, 'bench_eval.sh'), path, '--repeats', '1'],
+                         capture_output=True, text=True, timeout=300)
+    assert run.returncode == 0, run.stdout[-2000:] + run.stderr[-2000:]
+    rows = [line for line in run.stdout.splitlines() if line.startswith('| e2e |')]
+    assert len(rows) == 1, run.stdout
+    cells = [c.strip() for c in rows[0].strip('|').split('|')]
+    assert len(cells) == 12 and all(cells), cells
+    with Reader(path) as reader:
+        expected = sum(c.msgcount for c in reader.connections if c.topic in NEEDED)
+    assert int(cells[2]) == expected
+    assert cells[8].endswith('x') and float(cells[8][:-1]) > 1

@@ -10,6 +10,7 @@ No rclpy here.
 from dataclasses import dataclass
 import math
 
+import cv2
 import numpy as np
 from scipy import ndimage
 import skfmm
@@ -42,6 +43,19 @@ class FieldConfig:
                              f'{self.unreachable_length}')
 
 
+def clearance_cells(free):
+    """Exact Euclidean distance, in cells, from each cell to the nearest cell that is not
+    ``free`` (a huge value where every cell is free).
+
+    OpenCV's exact transform (Felzenszwalb and Huttenlocher) rather than scipy's: it is
+    about ten times faster on the 2024 x 2024 ERL arena, which every node and every offline
+    evaluation inflates, and where no cell is blocked it says so (scipy's has no zero to
+    measure from and returns distances to a corner)."""
+    cells = cv2.distanceTransform(np.asarray(free, dtype=np.uint8), cv2.DIST_L2,
+                                  cv2.DIST_MASK_PRECISE)
+    return cells.astype(np.float64)
+
+
 class MapUnusable(ValueError):
     """A map with no free space to plan in."""
 
@@ -57,8 +71,7 @@ class PlanningGrid:
         if blocked.all():
             raise MapUnusable('the map has no free cell (all occupied or unknown)')
         if cfg.robot_radius > 0:
-            clearance = ndimage.distance_transform_edt(~blocked) * grid.resolution
-            blocked = clearance <= cfg.robot_radius
+            blocked = clearance_cells(~blocked) * grid.resolution <= cfg.robot_radius
         factor = max(1, int(round(cfg.resolution / grid.resolution))) if cfg.resolution else 1
         if factor > 1:
             # A coarse cell is blocked when most of its fine cells are: "any" would narrow

@@ -3,10 +3,13 @@ import math
 
 import numpy as np
 import pytest
+from scipy import ndimage
 
-from teleop_common.distance_field import DistanceFields, EuclideanPaths, FieldConfig, \
-    MapUnusable, PlanningGrid
-from teleop_common.map_io import OccupancyMap
+from teleop_common import distance_field
+from teleop_common.distance_field import clearance_cells, DistanceFields, EuclideanPaths, \
+    FieldConfig, MapUnusable, PlanningGrid
+from teleop_common.map_io import load_map_yaml, OccupancyMap
+from teleop_common.paths import resolve_config_path
 
 RES = 0.1
 OPEN = FieldConfig(robot_radius=0.0, resolution=0.0)
@@ -87,6 +90,34 @@ def test_a_pocket_joined_only_at_its_corners_is_unreachable_not_an_error():
     cfg = FieldConfig(robot_radius=0.0, resolution=0.0, unreachable_length=500.0)
     fields = DistanceFields.build(grid, [(7.05, 5.05), (2.0, 2.0)], cfg)
     assert fields.unreachable == [0] and fields.lookup(1.0, 1.0)[0] == 500.0
+
+
+def test_clearance_is_the_exact_euclidean_distance_to_a_blocked_cell():
+    rng = np.random.default_rng(3)
+    for _ in range(200):
+        free = rng.random(tuple(rng.integers(1, 90, 2))) > rng.uniform(0.0, 0.3)
+        free.flat[rng.integers(free.size)] = False
+        assert clearance_cells(free) == pytest.approx(ndimage.distance_transform_edt(free),
+                                                      abs=1e-5)
+    assert clearance_cells(np.ones((5, 7), dtype=bool)).min() > 1e6    # nothing blocked
+
+
+def test_inflation_on_the_arena_is_the_same_as_with_scipys_transform(monkeypatch):
+    grid = load_map_yaml(resolve_config_path('config/maps/erl_arena.yaml'))
+    for radius in (0.3, 0.45):
+        cfg = FieldConfig(robot_radius=radius)
+        ours = PlanningGrid(grid, cfg)
+        with monkeypatch.context() as patch:
+            patch.setattr(distance_field, 'clearance_cells', ndimage.distance_transform_edt)
+            reference = PlanningGrid(grid, cfg)
+        assert (ours.origin_x, ours.origin_y) == (reference.origin_x, reference.origin_y)
+        assert np.array_equal(ours.free, reference.free)
+
+
+def test_a_room_without_walls_is_not_inflated():
+    planning = PlanningGrid(OccupancyMap(room(4.0, 3.0), RES, 0.0, 0.0),
+                            FieldConfig(robot_radius=0.5, resolution=0.0))
+    assert planning.free.shape == (30, 40) and planning.free.all()
 
 
 def test_robot_in_an_inflated_cell_snaps_to_free_space():

@@ -152,8 +152,8 @@ def replay_intent(session, variant, rate=None, cache=None, span=None):
     """Re-run the filter on the session's poses, clicks and LOA changes, starting where the
     live filter started (each /intent/goals stamp). Returns an :class:`IntentRun` of the
     updates within ``span`` (one of :func:`goal_set_spans`; default: the last goal set, the
-    whole session when it had one). ``cache`` (a dict) shares path models between
-    variants that need the same one."""
+    whole session when it had one). ``cache`` (a dict) shares path models, and the
+    events in the filter's order, between variants that need the same."""
     if not session.goal_sets:
         raise ValueError(f'{session.path}: no /intent/goals in the bag (was the intent '
                          'filter running?)')
@@ -164,9 +164,8 @@ def replay_intent(session, variant, rate=None, cache=None, span=None):
     pending = list(session.goal_sets)
     current = None
     times, beliefs, estimates = [], [], []
-    events = session.events if params.command_beta > 0 else \
-        [e for e in session.events if e[0] != 'command']
-    for kind, t, payload in in_time_order(events, est.click_latency):
+    for kind, t, payload in _ordered_events(session, params.command_beta > 0,
+                                            est.click_latency, cache):
         if kind == 'pose':
             (stamp, x, y, yaw), frame, sent = payload
             while pending and stamp >= pending[0][0]:
@@ -269,6 +268,20 @@ def in_time_order(events, click_latency):
         return list(events)
     order = sorted(range(len(events)), key=lambda k: moved.get(k, k))
     return [events[k] for k in order]
+
+
+def _ordered_events(session, commands, click_latency, cache=None):
+    """The session's events (the operator's commands too if ``commands``) in the order the
+    filter takes them (:func:`in_time_order`); ``cache`` (a dict) keeps them for the next
+    variant."""
+    key = ('events', commands, click_latency)
+    if cache is not None and key in cache:
+        return cache[key]
+    events = session.events if commands else [e for e in session.events if e[0] != 'command']
+    ordered = in_time_order(events, click_latency)
+    if cache is not None:
+        cache[key] = ordered
+    return ordered
 
 
 def _paths(session, xy, path_model, robot_radius, l_norm_auto, l_norm, cache=None):
