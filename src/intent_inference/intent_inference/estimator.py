@@ -51,6 +51,7 @@ PATH_MODELS = ('geodesic', 'euclidean')
 # below any difference between a wall clock and simulated time).
 CLICK_MAX_SKEW = 5.0
 MAX_PENDING_CLICKS = 100     # clicks waiting for their update; the oldest goes beyond
+CLICK_LATENCY = 0.2          # s: the default wait for the poses a click joins (see above)
 # s: an operator command older than this is stale (the control mixer's source timeout):
 # a publisher that stopped is not taken to hold its last command forever.
 COMMAND_TIMEOUT = 0.5
@@ -204,7 +205,7 @@ class IntentEstimator:
     late click) is counted in ``adjusted``.
     """
 
-    def __init__(self, params=None, rate=None, on_reject=None, click_latency=0.2):
+    def __init__(self, params=None, rate=None, on_reject=None, click_latency=CLICK_LATENCY):
         self.params = params or FilterParams()
         self.rate = rate if rate is not None else self.params.rate
         if not (math.isfinite(self.rate) and 0 < self.rate <= 1000):

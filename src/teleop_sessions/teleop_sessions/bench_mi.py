@@ -1,11 +1,16 @@
 """MI benchmark: operator-to-robot command latency through the control mixer over real DDS,
-against a bare publisher -> subscriber pair and a bare relay process in the same run; and
-the cost of one fuzzy decision (numpy engine against pyfuzzylite's ``process()``).
+and click-to-belief latency through the intent filter, against a bare publisher ->
+subscriber pair and a bare relay process in the same run; and the cost of one fuzzy
+decision (numpy engine against pyfuzzylite's ``process()``).
 
 The probe publishes /teleop/cmd_vel and listens on /cmd_vel (where the simulator listens),
 with the mixer running as its own process. Each command carries its sequence number in
-its speed, so every arrival is matched to its send time on one clock. Run through
-``scripts/bench_mi.sh``.
+its speed, so every arrival is matched to its send time on one clock. For the clicks the
+intent filter runs as its own process on a scenario's goals and map, the probe
+publishing the map and a robot standing at the start (poses at 20 Hz): each click on a
+goal is timed to the first belief in which that goal's probability rose, which is the
+update that took the click (without a click a goal's probability does not rise while the
+robot stands still and another goal was clicked last). Run through ``scripts/bench_mi.sh``.
 """
 import argparse
 import os
@@ -16,12 +21,17 @@ import threading
 import time
 
 from ament_index_python.packages import get_package_prefix
-from geometry_msgs.msg import Twist
+from geometry_msgs.msg import PointStamped, PoseStamped, Twist
+from nav_msgs.msg import OccupancyGrid
 import numpy as np
 import rclpy
 from rclpy.executors import SingleThreadedExecutor
+from std_msgs.msg import Float32MultiArray
 from teleop_common.cli import positive
 from teleop_common.contract import topic_qos
+from teleop_common.paths import resolve_config_path
+from teleop_common.ros_convert import occupancy_to_msg, yaw_to_quaternion
+from teleop_common.scenario import load_scenario
 
 # The bare pair uses the operator command's QoS, as the mixer's input does.
 QOS = topic_qos('teleop/cmd_vel')
@@ -97,6 +107,96 @@ def measure(send_topic, receive_topic, count, period):
         receiver.close()
 
 
+class ClickProbe(Endpoint):
+    """The intent filter's surroundings: its map, a robot standing at the start and clicks;
+    records each belief's arrival time."""
+
+    def __init__(self, scenario):
+        super().__init__('bench_clicker')
+        node = self.node
+        self.beliefs = []
+        self._lock = threading.Lock()
+        grid = scenario.world.rasterise(0.05)
+        self.map = node.create_publisher(OccupancyGrid, 'map', topic_qos('map'))
+        self.map.publish(occupancy_to_msg(grid, 'map'))
+        self.pose = node.create_publisher(PoseStamped, 'pose', topic_qos('pose'))
+        self.click = node.create_publisher(PointStamped, 'clicked_point',
+                                           topic_qos('clicked_point'))
+        self._start = scenario.start
+        node.create_subscription(Float32MultiArray, 'intent/belief', self._on_belief,
+                                 topic_qos('intent/belief'))
+        node.create_timer(0.05, self._publish_pose)
+
+    def _publish_pose(self):
+        msg = PoseStamped()
+        msg.header.frame_id = 'map'
+        msg.header.stamp = self.node.get_clock().now().to_msg()
+        x, y, yaw = self._start
+        msg.pose.position.x, msg.pose.position.y = x, y
+        msg.pose.orientation = yaw_to_quaternion(yaw)
+        self.pose.publish(msg)
+
+    def _on_belief(self, msg):
+        with self._lock:
+            self.beliefs.append((time.perf_counter(), np.asarray(msg.data, dtype=float)))
+
+    def belief_after(self, sent, goal, before, timeout):
+        """Arrival time of the first belief after ``sent`` that raised ``goal`` above
+        ``before`` (its probability in the last belief before the click), or None."""
+        deadline = time.perf_counter() + timeout
+        while time.perf_counter() < deadline:
+            with self._lock:
+                for arrived, belief in self.beliefs:
+                    if arrived > sent and belief[goal] > before * (1 + 1e-3):
+                        return arrived
+            time.sleep(0.001)
+        return None
+
+    def last_belief(self):
+        with self._lock:
+            return self.beliefs[-1][1] if self.beliefs else None
+
+
+def click_latencies(count, period, scenario_path):
+    """Latencies (s) of ``count`` clicks, ``period`` s apart plus a random part of a
+    second (so that they fall at every phase of the filter's update period), on the
+    scenario's goals in turn, to the belief that took each."""
+    scenario = load_scenario(scenario_path)
+    exe = os.path.join(get_package_prefix('intent_inference'), 'lib', 'intent_inference',
+                       'intent_filter')
+    proc = subprocess.Popen([exe, '--ros-args', '-p', f'scenario:={scenario_path}'],
+                            stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    probe = ClickProbe(scenario)
+    goals = [(x, y) for _, x, y in scenario.goals]
+    rng = np.random.default_rng(0)
+    try:
+        deadline = time.perf_counter() + 60
+        while probe.last_belief() is None or probe.click.get_subscription_count() == 0:
+            if time.perf_counter() > deadline or proc.poll() is not None:
+                raise RuntimeError('no belief from intent_filter (or no click subscriber)')
+            time.sleep(0.05)
+        latencies = []
+        for seq in range(count + 1):
+            goal = seq % len(goals)
+            before = probe.last_belief()[goal]
+            msg = PointStamped()
+            msg.header.frame_id = 'map'
+            msg.header.stamp = probe.node.get_clock().now().to_msg()
+            msg.point.x, msg.point.y = goals[goal]
+            sent = time.perf_counter()
+            probe.click.publish(msg)
+            arrived = probe.belief_after(sent, goal, before, 2.0)
+            if arrived is not None and seq > 0:       # the first only starts the pattern
+                latencies.append(arrived - sent)
+            wait = period + rng.uniform(0.0, 1.0)
+            time.sleep(max(wait - (time.perf_counter() - sent), 0.0))
+        return latencies
+    finally:
+        probe.close()
+        proc.send_signal(subprocess.signal.SIGINT)
+        proc.wait(timeout=10)
+
+
 def relay_main():
     """A bare relay: /bench/relay_in -> /bench/relay_out, nothing else."""
     rclpy.init()
@@ -157,6 +257,11 @@ def main(argv=None):
     parser.add_argument('--count', type=positive(int), default=1000, help='commands per path')
     parser.add_argument('--period', type=positive(float), default=0.01,
                         help='seconds between commands')
+    parser.add_argument('--clicks', type=positive(int), default=60, help='clicks timed')
+    parser.add_argument('--click-period', type=positive(float), default=1.0,
+                        help='seconds between clicks')
+    parser.add_argument('--scenario', default='config/scenarios/s1a.yaml',
+                        help='the goals and map the intent filter runs on, for the clicks')
     parser.add_argument('--relay', action='store_true', help=argparse.SUPPRESS)
     args = parser.parse_args(argv)
     if args.relay:
@@ -173,6 +278,8 @@ def main(argv=None):
         direct = measure('bench/direct', 'bench/direct', args.count, args.period)
         relay = measure('bench/relay_in', 'bench/relay_out', args.count, args.period)
         mixer = measure('teleop/cmd_vel', 'cmd_vel', args.count, args.period)
+        clicks = click_latencies(args.clicks, args.click_period,
+                                 resolve_config_path(args.scenario))
     finally:
         for proc in procs:
             proc.send_signal(subprocess.signal.SIGINT)
@@ -184,6 +291,8 @@ def main(argv=None):
     print(row('direct publisher -> subscriber (1 hop)', direct, direct))
     print(row('bare Python relay process (2 hops)', relay, direct))
     print(row('/teleop/cmd_vel -> control_mixer -> /cmd_vel (2 hops)', mixer, direct))
+    print(row('/clicked_point -> intent_filter -> /intent/belief, the update that takes the '
+              'click (2 hops)', clicks, direct))
     ours, ours99, vectorised, theirs, batched = fuzzy_costs(5000)
     print()
     print('| fuzzy decision, intent-aware rule base | median (us) | against pyfuzzylite |')

@@ -11,8 +11,8 @@ import numpy as np
 import yaml
 
 from teleop_common.distance_field import FieldConfig
-from intent_inference.estimator import build_paths, CLICK_MAX_SKEW, filter_overrides, \
-    FROM_PROFILE, IntentEstimator, make_params, PATH_MODELS
+from intent_inference.estimator import build_paths, CLICK_LATENCY, CLICK_MAX_SKEW, \
+    filter_overrides, FROM_PROFILE, IntentEstimator, make_params, PATH_MODELS
 from intent_inference.filter import PROFILES, select_goal, SWITCHES
 from intent_inference.goals import GoalSet
 from mi_control.mi_core import build_controller, MISampler, TaskClassifier
@@ -42,6 +42,7 @@ class Variant:
     robot_radius: float = None   # m; None: the robot description's planning radius
     l_norm_auto: bool = False
     rate: float = None           # updates per second; None: the profile's
+    click_latency: float = None  # s; None: the filter's default (CLICK_LATENCY)
     # Localisation error to test against: Gaussian noise (standard deviations, m and rad)
     # added to every recorded pose, drawn from the session's name, so a re-run repeats.
     pose_noise: float = 0.0
@@ -50,14 +51,14 @@ class Variant:
     @classmethod
     def parse(cls, text):
         """'name:key=value,key=value' (keys: profile, path_model, robot_radius, l_norm_auto,
-        rate, pose_noise, yaw_noise or any filter constant)."""
+        rate, click_latency, pose_noise, yaw_noise or any filter constant)."""
         name, _, rest = text.partition(':')
         kwargs, overrides = {}, []
         for item in filter(None, rest.split(',')):
             key, _, value = item.partition('=')
             if key in ('profile', 'path_model'):
                 kwargs[key] = value
-            elif key in ('robot_radius', 'rate', 'pose_noise', 'yaw_noise'):
+            elif key in ('robot_radius', 'rate', 'click_latency', 'pose_noise', 'yaw_noise'):
                 kwargs[key] = _number(text, key, value)
             elif key == 'l_norm_auto':
                 kwargs[key] = value.lower() in ('1', 'true', 'yes')
@@ -84,6 +85,9 @@ class Variant:
                              f'{self.path_model!r}')
         if self.rate is not None and not self.rate > 0:
             raise ValueError(f'rate must be positive, got {self.rate}')
+        if self.click_latency is not None and not 0 <= self.click_latency <= CLICK_MAX_SKEW:
+            raise ValueError(f'click_latency must be in [0, {CLICK_MAX_SKEW}] s, got '
+                             f'{self.click_latency}')
         for name in ('pose_noise', 'yaw_noise'):
             if not (math.isfinite(getattr(self, name)) and getattr(self, name) >= 0):
                 raise ValueError(f'{name} must be a finite number >= 0, got '
@@ -97,9 +101,16 @@ class Variant:
             parts.append('L_norm auto')
         if self.rate:
             parts.append(f'{self.rate:g} Hz')
+        if self.latency != CLICK_LATENCY:
+            parts.append(f'click latency {self.latency:g} s')
         if self.pose_noise or self.yaw_noise:
             parts.append(f'pose noise {self.pose_noise:g} m, {self.yaw_noise:g} rad')
         return ', '.join(parts)
+
+    @property
+    def latency(self):
+        """The seconds a click waits for the poses it joins."""
+        return CLICK_LATENCY if self.click_latency is None else self.click_latency
 
     def noise(self, session):
         """A function adding this variant's pose noise to (x, y, yaw), or None without."""
@@ -159,7 +170,7 @@ def replay_intent(session, variant, rate=None, cache=None, span=None):
                          'filter running?)')
     span = span or goal_set_spans(session)[-1]
     params = variant.params()
-    est = IntentEstimator(params, rate or variant.rate)
+    est = IntentEstimator(params, rate or variant.rate, click_latency=variant.latency)
     noise = variant.noise(session)
     pending = list(session.goal_sets)
     current = None
@@ -699,7 +710,8 @@ def evaluate(session, variants=DEFAULT_VARIANTS, mi_controller=None, mi_variants
                                     **intent_metrics(live, segs)}
         diff = np.abs(live.beliefs - reference.beliefs[matched]).max(axis=1) \
             if len(live.times) else np.zeros(0)
-        late = late_clicks(session.events, IntentEstimator().click_latency)
+        late = late_clicks(session.events,
+                           getattr(live_variant(session), 'latency', CLICK_LATENCY))
         # Updates published after a click's stamp and before it arrived (the recorder's
         # receive time, plus the most the live filter may get it later) could not know it.
         blind = np.zeros(len(diff), dtype=bool)
@@ -792,9 +804,11 @@ def live_variant(session):
             if base else {}), **values, 'profile': profile}
     overrides, l_norm_auto = filter_overrides(p)
     rate = p.get('update_rate', FROM_PROFILE)
+    latency = p.get('click_latency')
     return Variant('live', profile=profile, path_model=p.get('path_model', 'geodesic'),
                    overrides=tuple(sorted(overrides.items())), l_norm_auto=l_norm_auto,
-                   rate=None if rate == FROM_PROFILE else float(rate))
+                   rate=None if rate == FROM_PROFILE else float(rate),
+                   click_latency=None if latency is None else float(latency))
 
 
 def _same_run(a, b):
@@ -803,7 +817,8 @@ def _same_run(a, b):
     pa, pb = a.params(), b.params()
 
     def rest(v, params):
-        return replace(v, name='', profile='', overrides=(), rate=v.rate or params.rate)
+        return replace(v, name='', profile='', overrides=(), rate=v.rate or params.rate,
+                       click_latency=v.latency)
     return pa == pb and rest(a, pa) == rest(b, pb)
 
 

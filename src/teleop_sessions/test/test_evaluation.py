@@ -224,7 +224,7 @@ def test_live_variant_takes_the_filter_settings_of_the_sessions_parameter_files(
         'intent_filter:\n  ros__parameters:\n    beta: 3.0\n    delta: -1.0\n'
         '    l_norm: 0.0\n    update_rate: 20.0\n    tie_break: nearest\n'
         '    path_model: euclidean\n    profile: boir\n    turn_releases: \'false\'\n'
-        '    click_restarts: \'\'\n')
+        '    click_restarts: \'\'\n    click_latency: 0.0\n')
     info = {'intent_profile': 'progress'}
     plain = live_variant(Session(str(tmp_path), info, None))
     assert plain == Variant('progress', profile='progress')
@@ -235,8 +235,9 @@ def test_live_variant_takes_the_filter_settings_of_the_sessions_parameter_files(
     # stays session.yaml's (run_session.sh's --intent wins over a file).
     info['params_files'] = ['params/01-op.yaml', 'params/02-f.yaml']
     live = live_variant(Session(str(tmp_path), info, None))
-    assert (live.profile, live.path_model, live.rate, live.l_norm_auto) == \
-        ('progress', 'euclidean', 20.0, True)
+    assert (live.profile, live.path_model, live.rate, live.l_norm_auto, live.latency) == \
+        ('progress', 'euclidean', 20.0, True, 0.0)
+    assert plain.latency == 0.2 and 'click latency 0 s' in live.describe()
     assert dict(live.overrides) == {'beta': 3.0, 'tie_break': 'nearest', 'turn_releases': False}
     assert live.params().beta == 3.0 and live.params().delta == plain.params().delta
     assert plain.params().turn_releases and not live.params().turn_releases
@@ -424,3 +425,27 @@ def test_a_bag_without_a_map_is_refused_naming_it_and_evaluated_with_one(tmp_pat
     with pytest.raises(SystemExit) as stop:
         main([str(bag), '--map', str(tmp_path / 'missing.yaml')])
     assert stop.value.code == 2 and 'missing.yaml' in capsys.readouterr().err
+
+
+def test_a_click_waits_for_the_poses_its_click_latency_says():
+    """The re-run takes the live node's click_latency: a click stamped 5.1 s joins the
+    update of 5.25 s with no wait, the one of 5.5 s with the default 0.2 s."""
+    from types import SimpleNamespace
+    from teleop_sessions.evaluation import replay_intent
+    goals = [('A', 5.0, 0.0), ('B', 0.0, 5.0), ('C', -5.0, 0.0)]
+    s = Session('click', {}, SimpleNamespace(goals=goals))
+    t = np.arange(0.0, 8.0, 0.05)
+    events = [('pose', stamp, ((stamp, 0.2 * stamp, 0.0, 0.0), 'map', None)) for stamp in t]
+    events.insert(int(np.searchsorted(t, 5.12)), ('click', 5.12, (-5.0, 0.0, 5.1, 'map')))
+    s.events = events
+    s.goal_sets = [[0.0, ('A', 'B', 'C'), np.array([g[1:] for g in goals])]]
+    runs = {latency: replay_intent(s, Variant('e', path_model='euclidean',
+                                              click_latency=latency))
+            for latency in (0.0, None)}
+    for latency, first in ((0.0, 5.25), (None, 5.5)):
+        run = runs[latency]
+        c = run.beliefs[:, 2]
+        rose = run.times[1:][np.diff(c) > 0.05]
+        assert rose[0] == pytest.approx(first), latency
+    with pytest.raises(ValueError, match='click_latency'):
+        Variant.parse('x:click_latency=6')
