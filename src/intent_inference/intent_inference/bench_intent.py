@@ -10,7 +10,10 @@ For N goals (3, 10, 100, 1000 by default) at random free places of the arena:
   Dijkstra: one search per goal per update, as the original called move_base's planner
   once per goal per update; and the honest one, a single search from the robot's cell per
   update, which gives all N path lengths at once.
-Medians and 99th percentiles. Run through ``scripts/bench_intent.sh``.
+Then, for 10 goals, the same against the map's size: square crops of the arena about its
+centre (``--map-sizes``, in cells of the map, up to the whole 2024 x 2024): planning grid
+preparation, field build per goal, update and both baselines. Medians and 99th
+percentiles. Run through ``scripts/bench_intent.sh``.
 """
 import argparse
 import math
@@ -23,7 +26,7 @@ from scipy.sparse import coo_matrix
 from scipy.sparse.csgraph import dijkstra
 
 from teleop_common.cli import positive
-from teleop_common.map_io import load_map_yaml
+from teleop_common.map_io import load_map_yaml, OccupancyMap
 from teleop_common.paths import resolve_config_path
 
 from teleop_common.distance_field import DistanceFields, FieldConfig, PlanningGrid
@@ -85,6 +88,68 @@ def time_calls(fn, args_list):
     return out
 
 
+def baselines(planning, graph, goal_xy, positions, seconds):
+    """Per update (s): one Dijkstra search per goal (the original's planner call per goal),
+    and one search from the robot giving every goal's length; median over the updates that
+    fit in ``seconds`` (at least 3), and their count."""
+    goal_nodes = [planning.snap[planning.cell(x, y)] for x, y in goal_xy]
+    per_goal, single = [], []
+    budget_end = time.perf_counter() + seconds
+    for x, y, _ in positions:
+        robot = planning.snap[planning.cell(x, y)]
+        start = time.perf_counter()
+        for goal in goal_nodes:
+            dijkstra(graph, indices=robot)[goal]
+        per_goal.append(time.perf_counter() - start)
+        start = time.perf_counter()
+        dijkstra(graph, indices=robot)[goal_nodes]
+        single.append(time.perf_counter() - start)
+        if len(per_goal) >= 3 and time.perf_counter() > budget_end:
+            break
+    return statistics.median(per_goal), statistics.median(single), len(per_goal)
+
+
+def progress_updates(goals, fields, positions):
+    """Times (s) of the default profile's estimator update along ``positions``."""
+    est = IntentEstimator(make_params('progress'), rate=50.0)
+    est.set_goals(goals)
+    est.set_paths(Paths(fields, 25.0), goals)
+    return time_calls(est.pose, [(x, y, yaw, 0.02 * k) for k, (x, y, yaw) in enumerate(positions)])
+
+
+def crop(grid, size):
+    """The ``size`` x ``size`` cells of ``grid`` about its centre (all of it if smaller)."""
+    h, w = grid.data.shape
+    r0, c0 = max((h - size) // 2, 0), max((w - size) // 2, 0)
+    data = grid.data[r0:r0 + size, c0:c0 + size]
+    return OccupancyMap(data, grid.resolution, grid.origin_x + c0 * grid.resolution,
+                        grid.origin_y + r0 * grid.resolution)
+
+
+def by_map_size(grid, cfg, sizes, n, updates, seconds, rng):
+    """Rows of the map-size table."""
+    rows = []
+    for size in sizes:
+        part = crop(grid, size)
+        start = time.perf_counter()
+        planning = PlanningGrid(part, cfg)
+        prep = time.perf_counter() - start
+        goals = GoalSet.from_points(random_free_points(planning, n, rng))
+        start = time.perf_counter()
+        fields = DistanceFields.build(part, goals.xy, cfg, planning)
+        build = time.perf_counter() - start
+        positions = trajectory(planning, updates, rng)
+        update = statistics.median(progress_updates(goals, fields, positions))
+        per_goal, single, runs = baselines(planning, grid_graph(planning), goals.xy,
+                                           positions, seconds)
+        rows.append(dict(cells=part.data.shape, free=planning.free_count, prep=prep,
+                         per_goal=build / n, update=update, base=per_goal, single=single,
+                         runs=runs))
+        print(f'  {size} cells: {planning.free_count} free planning cells, progress update '
+              f'{update * 1e6:.0f} us', flush=True)
+    return rows
+
+
 def node_callback_times(goals, paths, positions, markers):
     """The intent_filter node's /pose callback, in process, on a fabricated stream."""
     import rclpy
@@ -125,6 +190,10 @@ def main(argv=None):
     parser.add_argument('--updates', type=positive(int), default=2000, help='updates timed per N')
     parser.add_argument('--baseline-seconds', type=positive(float), default=20.0,
                         help='time budget of the planner-per-goal baseline per N')
+    parser.add_argument('--map-sizes', type=positive(int), nargs='*',
+                        default=[256, 512, 1024, 2024],
+                        help='square crops of the arena (cells) for the map-size table; '
+                        'none to leave it out')
     args = parser.parse_args(argv)
     rng = np.random.default_rng(7)
     map_path = resolve_config_path('config/maps/erl_arena.yaml')
@@ -147,32 +216,20 @@ def main(argv=None):
         positions = trajectory(planning, args.updates, rng)
         obs = [(angle_observation(x, y, yaw, goals.xy), fields.lookup(x, y), 0.25 * k)
                for k, (x, y, yaw) in enumerate(positions)]
-        step, update = {}, {}
-        for profile in ('boir', 'progress'):
-            step[profile] = time_calls(GoalFilter(goals.xy, make_params(profile)).update, obs)
-            est = IntentEstimator(make_params(profile), rate=50.0)
-            est.set_goals(goals)
-            est.set_paths(Paths(fields, 25.0), goals)
-            update[profile] = time_calls(est.pose, [(x, y, yaw, 0.02 * k)
-                                                    for k, (x, y, yaw) in enumerate(positions)])
+        step = {profile: time_calls(GoalFilter(goals.xy, make_params(profile)).update, obs)
+                for profile in ('boir', 'progress')}
+        est = IntentEstimator(make_params('boir'), rate=50.0)
+        est.set_goals(goals)
+        est.set_paths(Paths(fields, 25.0), goals)
+        update = {'boir': time_calls(est.pose, [(x, y, yaw, 0.02 * k)
+                                                for k, (x, y, yaw) in enumerate(positions)]),
+                  'progress': progress_updates(goals, fields, positions)}
         paths = Paths(fields, 25.0)
         callback = node_callback_times(goals, paths, positions[:500], False)
         callback_markers = node_callback_times(goals, paths, positions[:200], True) \
             if n <= 100 else None
-        goal_nodes = [planning.snap[planning.cell(x, y)] for x, y in goals.xy]
-        baseline, single = [], []
-        budget_end = time.perf_counter() + args.baseline_seconds
-        for x, y, _ in positions:
-            robot = planning.snap[planning.cell(x, y)]
-            start = time.perf_counter()
-            for goal in goal_nodes:
-                dijkstra(graph, indices=robot)[goal]
-            baseline.append(time.perf_counter() - start)
-            start = time.perf_counter()
-            dijkstra(graph, indices=robot)[goal_nodes]
-            single.append(time.perf_counter() - start)
-            if len(baseline) >= 3 and time.perf_counter() > budget_end:
-                break
+        baseline, single, runs = baselines(planning, graph, goals.xy, positions,
+                                           args.baseline_seconds)
         row = dict(n=n, build=build, per_goal=build / n,
                    step=statistics.median(step['boir']),
                    step_p=statistics.median(step['progress']),
@@ -182,19 +239,20 @@ def main(argv=None):
                    update_p99=percentile(update['progress'], 99),
                    cb=statistics.median(callback), cb99=percentile(callback, 99),
                    cbm=statistics.median(callback_markers) if callback_markers else None,
-                   base=statistics.median(baseline), base_runs=len(baseline),
-                   single=statistics.median(single))
+                   base=baseline, base_runs=runs, single=single)
         rows.append(row)
         print(f'  N={n}: fields {build:.2f} s, progress update {row["update_p"] * 1e6:.0f} us, '
               f'baselines {row["base"] * 1e3:.1f} / {row["single"] * 1e3:.1f} ms '
-              f'({len(baseline)} updates)', flush=True)
+              f'({runs} updates)', flush=True)
+    sizes = by_map_size(grid, cfg, args.map_sizes, 10, min(args.updates, 1000),
+                        min(args.baseline_seconds, 5.0), rng) if args.map_sizes else []
     print()
     print('| N | field build (s) | per goal (ms) | filter step boir / progress median '
           '(p99 progress) (us) | update boir / progress median (p99 progress) (us) '
           '| node callback median / p99 (us) | markers published too (us) '
           '| baseline: planner per goal (ms/update) | baseline: one search per update '
-          '(ms/update) | speed-up vs one search |')
-    print('|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|')
+          '(ms/update) | speed-up vs planner per goal | speed-up vs one search |')
+    print('|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|')
     for r in rows:
         markers = f'{r["cbm"] * 1e6:.0f}' if r['cbm'] is not None else '-'
         print(f'| {r["n"]} | {r["build"]:.2f} | {r["per_goal"] * 1e3:.1f} | '
@@ -202,7 +260,8 @@ def main(argv=None):
               f'{r["update"] * 1e6:.0f} / {r["update_p"] * 1e6:.0f} '
               f'({r["update_p99"] * 1e6:.0f}) | {r["cb"] * 1e6:.0f} / {r["cb99"] * 1e6:.0f} | '
               f'{markers} | {r["base"] * 1e3:.1f} (median of {r["base_runs"]}) | '
-              f'{r["single"] * 1e3:.1f} | {r["single"] / r["update_p"]:.0f}x |')
+              f'{r["single"] * 1e3:.1f} | {r["base"] / r["update_p"]:.0f}x | '
+              f'{r["single"] / r["update_p"]:.0f}x |')
     print()
     print('Robot path: 1 m/s through free space, one update per 2 cm. Update: field lookups + '
           'angles + filter step (IntentEstimator.pose; progress also ranks tied goals). '
@@ -210,6 +269,22 @@ def main(argv=None):
           'goal on change) published; markers are published at marker_rate (2 Hz by '
           'default), their cost is the column beside. Baselines: Dijkstra on the same '
           'graph, no early exit (an A* with early exit would do about half).')
+    if sizes:
+        print()
+        print('| map (cells) | planning grid free cells | planning grid prepared (s) | field '
+              'build per goal (ms) | update, progress, median (us) | baseline: planner per '
+              'goal (ms/update) | baseline: one search per update (ms/update) | speed-up vs '
+              'planner per goal | speed-up vs one search |')
+        print('|---|---:|---:|---:|---:|---:|---:|---:|---:|')
+        for r in sizes:
+            print(f'| {r["cells"][1]} x {r["cells"][0]} | {r["free"]} | {r["prep"]:.2f} | '
+                  f'{r["per_goal"] * 1e3:.1f} | {r["update"] * 1e6:.0f} | '
+                  f'{r["base"] * 1e3:.1f} (median of {r["runs"]}) | {r["single"] * 1e3:.2f} | '
+                  f'{r["base"] / r["update"]:.0f}x | {r["single"] / r["update"]:.0f}x |')
+        print()
+        print('Map size: 10 goals; square crops of the arena about its centre, at its 0.025 m '
+              'cells (planning grid at 0.1 m); the update reads one cell per field, whatever '
+              'the map\'s size.')
     return 0
 
 
