@@ -5,13 +5,15 @@ Per session, the median of ``--repeats`` runs in this process of:
 - the baseline: rosbags opening the bag and deserialising every message of the topics the
   evaluation reads;
 - the evaluator's reader (``load_session``: the bag, session.yaml, the scenario, the map);
-- one intent filter re-run with the live node's profile, its path model built, and what
-  building that model from the map adds (the planning grid; the fields from the cache);
+- one intent filter re-run with the live node's profile, its path model built and the
+  events in its order, and what building those adds (the planning grid, the fields
+  loaded from the cache, the events ordered);
 - the whole default report (``evaluate``: four filter profiles, the live comparison, the
   MI metrics and, for a session with an MI, its open-loop re-run);
-and, as a user runs it, ``scripts/evaluate.sh SESSION --no-plots`` in a fresh process
-(median of as many runs): the time it reports (bag to report) and the process's wall
-time, which adds Python's start-up and imports. Run through ``scripts/bench_eval.sh``.
+and, as a user runs it, what ``scripts/evaluate.sh SESSION --no-plots`` runs after its
+set-up check (``python -m teleop_sessions.evaluate_cli``) in a fresh process (median of
+as many runs): the time it reports (bag to report) and the process's wall time, which
+adds Python's start-up and imports. Run through ``scripts/bench_eval.sh``.
 """
 import argparse
 import os
@@ -104,9 +106,10 @@ def main(argv=None):
     print(f'Medians of {args.repeats} runs; target >= {TARGET:.0f}x real time (SPEC section 6)')
     print()
     print('| session | simulated (s) | messages read | baseline: rosbags reads them (ms) | '
-          'evaluator reads the session (ms) | path models built (ms) | one filter re-run '
-          '(ms) | whole report (ms) | whole report, x real time | evaluate.sh, fresh '
-          'process: reported (ms) | x real time | process wall with start-up (s) |')
+          'evaluator reads the session (ms) | building path models, ordering events (ms) | '
+          'one filter re-run (ms) | whole report (ms) | whole report, x real time | '
+          'evaluate_cli, fresh process: reported (ms) | x real time | process wall with '
+          'start-up (s) |')
     print('|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|')
     for r in rows:
         whole = r['load'] + r['report']
