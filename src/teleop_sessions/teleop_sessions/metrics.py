@@ -8,7 +8,6 @@ from dataclasses import dataclass
 import math
 
 import numpy as np
-from scipy import stats
 
 RECOGNITION_HOLD = 1.0    # s the estimate must stay right to count as recognition
 
@@ -142,7 +141,10 @@ def first_after(events, t, window):
 def wilcoxon_text(a, b):
     """The paired Wilcoxon signed-rank p of ``a`` against ``b`` as text, '-' with fewer
     than two pairs or none that differ."""
+    # Imported here: scipy.stats takes 0.7 s to import, and only the tables need it, not
+    # the evaluation a session ends with.
+    from scipy.stats import wilcoxon
     a, b = np.asarray(a, dtype=float), np.asarray(b, dtype=float)
     if len(a) < 2 or np.allclose(a, b):
         return '-'
-    return f'{stats.wilcoxon(a, b).pvalue:.3g}'
+    return f'{wilcoxon(a, b).pvalue:.3g}'
