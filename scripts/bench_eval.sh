@@ -6,8 +6,16 @@
 # Usage: scripts/bench_eval.sh [SESSION_DIR ...] [--repeats N]
 set -euo pipefail
 root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
-given=0
-for arg; do [ -d "$arg" ] && given=1; done
+given=0           # session folders (or --help) given: nothing to record
+skip=0
+for arg; do
+  if [ $skip = 1 ]; then skip=0; continue; fi
+  case $arg in
+    --repeats) skip=1 ;;
+    --repeats=*) ;;
+    -h|--help|[!-]*) given=1 ;;
+  esac
+done
 if [ $given = 0 ]; then
   tmp=$(mktemp -d)
   trap 'rm -rf "$tmp"' EXIT

@@ -353,9 +353,10 @@ def test_the_intent_table_rows_are_the_evaluators_figures_and_the_bound_its_clic
     assert (results / 'intent_accuracy.png').stat().st_size > 0
 
 
-def test_the_evaluation_benchmark_times_the_recorded_session(session):
+def test_the_evaluation_benchmark_times_the_recorded_session(session, tmp_path):
     """scripts/bench_eval.sh on a given session: a row with every figure, the messages it
-    reads counted as rosbags counts the evaluation's topics."""
+    reads counted as rosbags counts the evaluation's topics; a folder that is not a
+    session is refused, named, before anything is recorded or timed."""
     from teleop_sessions.session_data import NEEDED
     path, _ = session
     run = subprocess.run([os.path.join(SCRIPTS, 'bench_eval.sh'), path, '--repeats', '1'],
@@ -369,3 +370,7 @@ def test_the_evaluation_benchmark_times_the_recorded_session(session):
         expected = sum(c.msgcount for c in reader.connections if c.topic in NEEDED)
     assert int(cells[2]) == expected
     assert cells[8].endswith('x') and float(cells[8][:-1]) > 1
+    bad = subprocess.run([os.path.join(SCRIPTS, 'bench_eval.sh'), str(tmp_path), '--repeats',
+                          '1'], capture_output=True, text=True, timeout=120)
+    assert bad.returncode == 2 and f'{tmp_path} is not a recorded session' in bad.stderr
+    assert '[bench_eval] recording' not in bad.stderr

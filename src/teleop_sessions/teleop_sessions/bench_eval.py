@@ -95,10 +95,14 @@ def measure(path, repeats):
 
 def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument('sessions', nargs='+', help='recorded session folders')
+    parser.add_argument('sessions', nargs='+', help='recorded session folders '
+                        '(scripts/bench_eval.sh records two when none is given)')
     parser.add_argument('--repeats', type=positive(int), default=5,
                         help='runs per figure (the median is given)')
     args = parser.parse_args(argv)
+    for path in args.sessions:
+        if not os.path.isfile(os.path.join(path, 'metadata.yaml')):
+            parser.error(f'{path} is not a recorded session (no metadata.yaml in it)')
     rows = []
     for path in args.sessions:
         print(f'[bench_eval] timing {path}', file=sys.stderr, flush=True)
