@@ -157,11 +157,11 @@ class ClickProbe(Endpoint):
             return self.beliefs[-1][1] if self.beliefs else None
 
 
-def click_latencies(count, period, scenario_path):
+def click_latencies(count, period, scenario, scenario_path):
     """Latencies (s) of ``count`` clicks, ``period`` s apart plus a random part of a
     second (so that they fall at every phase of the filter's update period), on the
-    scenario's goals in turn, to the belief that took each."""
-    scenario = load_scenario(scenario_path)
+    scenario's goals in turn (``scenario``, loaded from ``scenario_path``), to the belief
+    that took each."""
     exe = os.path.join(get_package_prefix('intent_inference'), 'lib', 'intent_inference',
                        'intent_filter')
     proc = subprocess.Popen([exe, '--ros-args', '-p', f'scenario:={scenario_path}'],
@@ -267,6 +267,11 @@ def main(argv=None):
     if args.relay:
         relay_main()
         return 0
+    scenario_path = resolve_config_path(args.scenario)
+    try:
+        scenario = load_scenario(scenario_path)
+    except ValueError as exc:
+        parser.error(f'--scenario: {exc}')
     exe = os.path.join(get_package_prefix('mi_control'), 'lib', 'mi_control', 'control_mixer')
     procs = [subprocess.Popen([exe, '--ros-args', '-p', 'initial_loa:=1', '-p',
                                'deadman_rate:=1.0', '-p', 'source_timeout:=10.0'],
@@ -278,8 +283,7 @@ def main(argv=None):
         direct = measure('bench/direct', 'bench/direct', args.count, args.period)
         relay = measure('bench/relay_in', 'bench/relay_out', args.count, args.period)
         mixer = measure('teleop/cmd_vel', 'cmd_vel', args.count, args.period)
-        clicks = click_latencies(args.clicks, args.click_period,
-                                 resolve_config_path(args.scenario))
+        clicks = click_latencies(args.clicks, args.click_period, scenario, scenario_path)
     finally:
         for proc in procs:
             proc.send_signal(subprocess.signal.SIGINT)
