@@ -109,9 +109,9 @@ def baselines(planning, graph, goal_xy, positions, seconds):
     return statistics.median(per_goal), statistics.median(single), len(per_goal)
 
 
-def progress_updates(goals, fields, positions):
-    """Times (s) of the default profile's estimator update along ``positions``."""
-    est = IntentEstimator(make_params('progress'), rate=50.0)
+def estimator_updates(profile, goals, fields, positions):
+    """Times (s) of ``profile``'s estimator update along ``positions``."""
+    est = IntentEstimator(make_params(profile), rate=50.0)
     est.set_goals(goals)
     est.set_paths(Paths(fields, 25.0), goals)
     return time_calls(est.pose, [(x, y, yaw, 0.02 * k) for k, (x, y, yaw) in enumerate(positions)])
@@ -139,7 +139,7 @@ def by_map_size(grid, cfg, sizes, n, updates, seconds, rng):
         fields = DistanceFields.build(part, goals.xy, cfg, planning)
         build = time.perf_counter() - start
         positions = trajectory(planning, updates, rng)
-        update = statistics.median(progress_updates(goals, fields, positions))
+        update = statistics.median(estimator_updates('progress', goals, fields, positions))
         per_goal, single, runs = baselines(planning, grid_graph(planning), goals.xy,
                                            positions, seconds)
         rows.append(dict(cells=part.data.shape, free=planning.free_count, prep=prep,
@@ -218,12 +218,8 @@ def main(argv=None):
                for k, (x, y, yaw) in enumerate(positions)]
         step = {profile: time_calls(GoalFilter(goals.xy, make_params(profile)).update, obs)
                 for profile in ('boir', 'progress')}
-        est = IntentEstimator(make_params('boir'), rate=50.0)
-        est.set_goals(goals)
-        est.set_paths(Paths(fields, 25.0), goals)
-        update = {'boir': time_calls(est.pose, [(x, y, yaw, 0.02 * k)
-                                                for k, (x, y, yaw) in enumerate(positions)]),
-                  'progress': progress_updates(goals, fields, positions)}
+        update = {profile: estimator_updates(profile, goals, fields, positions)
+                  for profile in ('boir', 'progress')}
         paths = Paths(fields, 25.0)
         callback = node_callback_times(goals, paths, positions[:500], False)
         callback_markers = node_callback_times(goals, paths, positions[:200], True) \

@@ -702,7 +702,8 @@ def evaluate(session, variants=DEFAULT_VARIANTS, mi_controller=None, mi_variants
             report['intent'][variant.name] = {'config': variant.describe(),
                                               **intent_metrics(runs[variant.name], segs)}
         report['intent_click_wait'] = _click_wait(session, segs, spans[-1][3])
-        reference, compared = _live_reference(session, variants, runs, cache)
+        live_config = live_variant(session)
+        reference, compared = _live_reference(session, live_config, variants, runs, cache)
         live, matched = live_run(session, reference)
         runs['live'] = live
         report['intent']['live'] = {'config': 'as published by the live node' + (
@@ -711,7 +712,7 @@ def evaluate(session, variants=DEFAULT_VARIANTS, mi_controller=None, mi_variants
         diff = np.abs(live.beliefs - reference.beliefs[matched]).max(axis=1) \
             if len(live.times) else np.zeros(0)
         late = late_clicks(session.events,
-                           getattr(live_variant(session), 'latency', CLICK_LATENCY))
+                           getattr(live_config, 'latency', CLICK_LATENCY))
         # Updates published after a click's stamp and before it arrived (the recorder's
         # receive time, plus the most the live filter may get it later) could not know it.
         blind = np.zeros(len(diff), dtype=bool)
@@ -822,10 +823,10 @@ def _same_run(a, b):
     return pa == pb and rest(a, pa) == rest(b, pb)
 
 
-def _live_reference(session, variants, runs, cache):
+def _live_reference(session, live, variants, runs, cache):
     """The offline run of the live node's configuration (:func:`live_variant`; the first
-    variant when the session does not say) and its name."""
-    live = live_variant(session)
+    variant when the session does not say) and its name; ``live`` is that configuration,
+    None when the session does not say."""
     for variant in variants:
         if live is None or _same_run(variant, live):
             return runs[variant.name], variant.name
