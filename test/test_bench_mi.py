@@ -15,7 +15,9 @@ def test_the_mi_benchmark_times_commands_and_clicks():
             for line in run.stdout.splitlines() if line.startswith('| /')}
     mixer = rows['/teleop/cmd_vel -> control_mixer -> /cmd_vel (2 hops)']
     assert int(mixer[0]) == 20
-    click = next(v for k, v in rows.items() if k.startswith('/clicked_point'))
-    assert int(click[0]) == 4, run.stdout
-    # A click joins the first update stamped more than click_latency (0.2 s) after it.
+    click, own = (v for k, v in rows.items() if k.startswith('/clicked_point'))
+    assert int(click[0]) == 4 and int(own[0]) == 4, run.stdout
+    # A click joins the first update stamped more than click_latency (0.2 s) after it;
+    # with click_update it is an update of its own, made when it arrives.
     assert float(click[1]) >= 200.0, click
+    assert float(own[1]) < float(click[1]) / 2, run.stdout

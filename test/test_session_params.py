@@ -1,7 +1,8 @@
 """run_session.sh --params: a user's ROS parameter file over the nodes' defaults - here a
-slower novice operator and a stronger progress term - checked before anything runs (a
-value out of range when the node starts), kept with the session, and replayed by the
-evaluator as the live filter ran."""
+slower novice operator, a stronger progress term and clicks as updates of their own -
+checked before anything runs (a value out of range when the node starts), kept with the
+session, and replayed by the evaluator as the live filter ran."""
+from dataclasses import replace
 import json
 import os
 import subprocess
@@ -13,7 +14,8 @@ from ros_harness import WORKSPACE
 
 SCRIPTS = os.path.join(WORKSPACE, 'scripts')
 SCENARIO = os.path.join(WORKSPACE, 'test', 'scenarios', 'change_with_click.yaml')
-MINE = '''# A slower novice than the shipped one (0.38 m/s), a stronger progress term (beta 2).
+MINE = '''# A slower novice than the shipped one (0.38 m/s), a stronger progress term (beta 2),
+# and a click's belief published when the click comes.
 sim_operator:
   ros__parameters:
     novice:
@@ -21,6 +23,7 @@ sim_operator:
 intent_filter:
   ros__parameters:
     beta: 3.0
+    click_update: true
 '''
 
 
@@ -67,6 +70,36 @@ def test_the_evaluator_replays_the_filter_with_the_files_constants(session):
     live = np.array([b for _, b in s.live_beliefs])
     run = replay_intent(s, Variant('progress', profile='progress'))
     assert np.abs(run.beliefs[:len(live)] - live).max() > 1e-3
+
+
+def test_the_click_is_an_update_of_its_own_live_and_offline(session):
+    from teleop_sessions.evaluation import live_variant, replay_intent
+    from teleop_sessions.session_data import load_session
+    _, path = session
+    s = load_session(path)
+    (t_click,) = [payload[2] for kind, _, payload in s.events if kind == 'click']
+    config = live_variant(s)
+    assert config.click_update
+    run = replay_intent(s, config)
+    (k,) = np.flatnonzero(run.clicks)
+    # Between the updates at the poses, naming A (the click's goal) from then on.
+    assert run.times[k] == pytest.approx(t_click, abs=1e-6)
+    assert run.times[k - 1] < t_click < run.times[k + 1]
+    assert run.estimates[k] == 0 and run.estimates[k - 1] != 0
+    live = np.array([b for _, b in s.live_beliefs])
+    np.testing.assert_allclose(live[k], run.beliefs[k], atol=1e-6)
+    # Without it, no belief of the click's own: the next update at a pose takes it, if
+    # stamped 0.2 s after it.
+    plain = replay_intent(s, replace(config, click_update=False))
+    assert plain.clicks.sum() == 0 and len(plain.times) == len(run.times) - 1
+    if plain.times[k] <= t_click + 0.2:
+        assert plain.estimates[k] != 0
+    # The live beliefs are compared with the click's own update; the metrics count the
+    # updates at the poses only.
+    with open(os.path.join(path, 'evaluation.json'), encoding='utf-8') as handle:
+        report = json.load(handle)
+    assert report['live_vs_offline']['offline_updates'] == len(run.times)
+    assert report['intent']['progress']['updates'] == len(plain.times)
 
 
 def test_a_bad_file_is_refused_before_anything_runs(session, tmp_path):

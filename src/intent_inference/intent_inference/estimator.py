@@ -16,6 +16,14 @@ those inputs are gone (a new map) is it applied at the next update and counted a
 the poses' time (a wall-clock tool against simulated time), is clamped to the poses' time
 with a count (``click_stamp_clamped``), never queued for a time that will not come.
 
+With ``click_update`` a click is instead an update of its own at its stamp, right after
+the last update stamped before it: made as soon as no update stamped before the click can
+still come (at once, unless the click is stamped past the next update's due time), so
+that its belief can be published within a millisecond of its arrival, whichever of it and
+the poses arrives first. One that arrives after updates stamped after it re-runs them
+(``click_replayed``) and gives the re-run's belief at once. :meth:`take_updates` returns
+every update made, click updates included, in order.
+
 While autonomy drives (LOA 2) the robot's motion says nothing about the operator's goal:
 those updates hold the belief (no transition, no pose evidence; clicks still apply), and
 the progress term restarts at the first update the operator drives again. An LOA change
@@ -32,7 +40,7 @@ updates: each update reads the last command sent before its pose (none if older 
 import bisect
 from collections import Counter, deque
 import copy
-from dataclasses import dataclass
+from dataclasses import dataclass, field, replace
 import math
 
 import numpy as np
@@ -172,6 +180,7 @@ class _Step:
     after_held: bool
     clicks: list
     args: dict
+    after: list = field(default_factory=list)   # clicks made updates of their own after it
 
     @property
     def restart(self):
@@ -193,6 +202,9 @@ class Update:
     estimate: int
     path_lengths: np.ndarray
     held: bool = False
+    # 'update' (at a pose), 'click' (a click's own update, at its stamp) or 'rerun' (the
+    # belief once a late click has re-run the updates since, at the last one's stamp).
+    kind: str = 'update'
 
 
 class IntentEstimator:
@@ -205,7 +217,8 @@ class IntentEstimator:
     late click) is counted in ``adjusted``.
     """
 
-    def __init__(self, params=None, rate=None, on_reject=None, click_latency=CLICK_LATENCY):
+    def __init__(self, params=None, rate=None, on_reject=None, click_latency=CLICK_LATENCY,
+                 click_update=False):
         self.params = params or FilterParams()
         self.rate = rate if rate is not None else self.params.rate
         if not (math.isfinite(self.rate) and 0 < self.rate <= 1000):
@@ -215,6 +228,8 @@ class IntentEstimator:
                              f'{click_latency}')
         self.period = 1.0 / self.rate
         self.click_latency = float(click_latency)
+        self.click_update = bool(click_update)
+        self._made = []
         self.goals = None
         self.paths = None
         self.filter = None
@@ -273,6 +288,7 @@ class IntentEstimator:
         self.last_update = None
         self._steps.clear()
         self._held = False
+        self._made = []
 
     def reject(self, reason):
         """Count one unusable input (and report it to ``on_reject``)."""
@@ -406,6 +422,7 @@ class IntentEstimator:
     def click(self, x, y, stamp, frame_ok=True):
         """A click at (x, y) stamped ``stamp`` (0: now); returns (goal index, None) or
         (None, reason), the reason also counted in ``rejected``."""
+        self._made = []
         if not frame_ok:
             reason = 'click_wrong_frame'
         elif not (math.isfinite(x) and math.isfinite(y) and math.isfinite(stamp)):
@@ -414,6 +431,9 @@ class IntentEstimator:
             reason = 'click_before_start'
         else:
             chosen = select_goal(x, y, self.goals.xy, self.filter.params.click_radius)
+            if chosen is not None and self.click_update:
+                self._own_click((self._click_time(stamp), x, y))
+                return chosen, None
             if chosen is not None:
                 click = (self._click_time(stamp), x, y)
                 late = self._late(click[0])
@@ -431,6 +451,53 @@ class IntentEstimator:
             reason = 'click_far_from_goals'
         self.reject(reason)
         return None, reason
+
+    def _own_click(self, click):
+        """A click with ``click_update``: its own update now if no update stamped before
+        it can still come, the updates since re-run if some stamped after it were made,
+        else it waits for the pose that makes the next update."""
+        if self._last_update_t is not None and click[0] < self._last_update_t:
+            kept = [k for k, step in enumerate(self._steps) if step.t <= click[0]]
+            if kept:
+                self.adjusted['click_replayed'] += 1
+                step = self._steps[kept[-1]]
+                step.after = sorted(step.after + [click])
+                self._rerun(kept[-1])
+                t = max([self.last_update.t] + [c[0] for c in self._steps[-1].after])
+                self._made.append(replace(self.last_update, t=t, kind='rerun'))
+                return
+            self.adjusted['click_late'] += 1
+            self._click_updates([click])
+        elif click[0] < self._next_due:
+            self._click_updates([click])
+        else:
+            self._clicks.append(click)
+            if len(self._clicks) > MAX_PENDING_CLICKS:
+                self._clicks.sort()
+                del self._clicks[0]
+                self.adjusted['click_queue_full'] += 1
+
+    def _click_updates(self, clicks):
+        """Make ``clicks`` (``click_update``) updates of their own after the last update,
+        kept with it for a re-run."""
+        if not clicks:
+            return
+        last = self.last_update
+        for click in sorted(clicks):
+            belief = self.filter.click_update(click[1], click[2], click[0])
+            if self._steps:
+                self._steps[-1].after.append(click)
+            last = Update(click[0], last.x, last.y, last.yaw, belief, self.filter.estimate,
+                          last.path_lengths, last.held, 'click')
+            self._made.append(last)
+        self.last_update = replace(self.last_update, belief=last.belief,
+                                   estimate=last.estimate)
+
+    def take_updates(self):
+        """The updates the last call to :meth:`pose` or :meth:`click` made (at the pose,
+        clicks' own, a re-run's), in order."""
+        made, self._made = self._made, []
+        return made
 
     def _click_time(self, stamp):
         """The time a click counts from: its stamp, or the poses' time if the stamp is 0 or
@@ -464,6 +531,8 @@ class IntentEstimator:
         for step in steps:
             step.before = copy.copy(self.filter)
             belief = self._step(step)
+            for t_click, x, y in step.after:
+                belief = self.filter.click_update(x, y, t_click)
         last = self.last_update
         self.last_update = Update(last.t, last.x, last.y, last.yaw, belief,
                                   self.filter.estimate, last.path_lengths,
@@ -479,7 +548,9 @@ class IntentEstimator:
 
     def pose(self, x, y, yaw, t, sent=None):
         """A pose stamped ``t`` (sent at ``sent``, ns, if known: see :meth:`loa`); returns
-        an :class:`Update` when one falls due, else None."""
+        an :class:`Update` when one falls due, else None (with ``click_update``, also see
+        :meth:`take_updates`)."""
+        self._made = []
         if not all(map(math.isfinite, (x, y, yaw, t))) or \
                 (sent is not None and not math.isfinite(sent)):
             self.reject('pose_non_finite')
@@ -520,8 +591,14 @@ class IntentEstimator:
         self._next_due += self.period
         if self._next_due <= t:
             self._next_due = t + self.period
-        due = sorted(c for c in self._clicks if c[0] + self.click_latency < t)
-        self._clicks = [c for c in self._clicks if c[0] + self.click_latency >= t]
+        if self.click_update:
+            # Waiting clicks stamped before this update are made updates first.
+            self._click_updates([c for c in self._clicks if c[0] < t])
+            self._clicks = [c for c in self._clicks if c[0] >= t]
+            due = []
+        else:
+            due = sorted(c for c in self._clicks if c[0] + self.click_latency < t)
+            self._clicks = [c for c in self._clicks if c[0] + self.click_latency >= t]
         params = self.filter.params
         if params.angle_model == 'path' and params.w_phi > 0:
             lengths, bearings = self.paths.model.observe(x, y)
@@ -551,4 +628,9 @@ class IntentEstimator:
         self._prune(self._commands)
         self._last_update_t = t
         self.last_update = Update(t, x, y, yaw, belief, self.filter.estimate, lengths, held)
-        return self.last_update
+        update = self.last_update
+        self._made.append(update)
+        if self.click_update and self._clicks:
+            self._click_updates([c for c in self._clicks if c[0] < self._next_due])
+            self._clicks = [c for c in self._clicks if c[0] >= self._next_due]
+        return update

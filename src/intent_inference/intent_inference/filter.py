@@ -330,6 +330,7 @@ class GoalFilter:
         self._last_t = None
         self._last_lengths = None
         self._last_xy = None
+        self._last_pose = None
         self._estimate = -1
         self._earned = False
         self._turn_ref = None
@@ -351,6 +352,25 @@ class GoalFilter:
                 # no longer weighs against the choice.
                 self.belief = np.full(self.n, 1.0 / self.n)
         return chosen
+
+    def click_update(self, x, y, t):
+        """A click at (x, y) at time t as an update of its own: registers it (as
+        :meth:`click`) and weighs its term at the click, A, into the belief at once, with no
+        transition and no pose evidence. The updates after it weigh the click on as usual.
+        Returns the belief, or None if the click selects no goal."""
+        chosen = self.click(x, y, t)
+        if chosen is None:
+            return None
+        posterior = self.belief * click_terms(self.n, chosen, self.t_click, self.t_click,
+                                              self.params)
+        total = posterior.sum()
+        if total > 0:
+            posterior = np.maximum(posterior / total, self.params.floor)
+            self.belief = posterior / posterior.sum()
+        # A click is the operator's own choice: it names a goal also while autonomy drives.
+        self._estimate = int(self.belief.argmax()) if self._last_lengths is None else \
+            self._choose(self._last_lengths, self._last_pose)
+        return self.belief.copy()
 
     def restart_progress(self, path_length, xy=None):
         """Count progress from here on, ``path_length`` read at ``xy`` (the operator takes
@@ -436,6 +456,7 @@ class GoalFilter:
         self._last_t = float(t)
         self._last_lengths = path_length
         self._last_xy = None if pose is None else (float(pose[0]), float(pose[1]))
+        self._last_pose = pose
         if not held or self._estimate < 0 or commanded:
             # A held belief keeps its estimate too: autonomy moving the robot past goals
             # must not change the goal it serves (unless the operator's command says so).

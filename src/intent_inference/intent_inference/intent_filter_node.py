@@ -112,7 +112,10 @@ PARAMS = (
     Param('floor', float, 'Least belief any goal keeps.' + _PROFILE_NOTE, -1.0, 0.01),
     Param('click_latency', float, 'A click joins the first update stamped more than this '
           'after it (s), so that the order in which a click and the poses arrive does not '
-          'matter.', 0.0, CLICK_MAX_SKEW),
+          'matter (not used with click_update).', 0.0, CLICK_MAX_SKEW),
+    Param('click_update', bool, 'A click is an update of its own at its stamp, its belief '
+          'published as soon as it arrives (unless stamped past the next update), instead of '
+          'joining the first update stamped click_latency after it.'),
     Param('update_rate', float, 'Updates per second (of /pose time); at most the /pose '
           'rate.' + _PROFILE_NOTE, -1.0, 50.0),
     Param('path_model', str, 'geodesic (distance fields on the map) or euclidean (the '
@@ -157,7 +160,8 @@ class IntentFilterNode(Node):
         self._throttle = Throttle(self.get_logger())
         params, rate, self._l_norm_auto = filter_settings(p)
         self.estimator = IntentEstimator(params, rate, on_reject=self._log_rejection,
-                                         click_latency=p['click_latency'])
+                                         click_latency=p['click_latency'],
+                                         click_update=p['click_update'])
         self._field_cfg = FieldConfig(None, p['unknown_blocked'],
                                       p['planning_resolution'], p['unreachable_length'])
         self._grid = None
@@ -263,9 +267,9 @@ class IntentFilterNode(Node):
         if not self._frame_ok(msg.header.frame_id, 'pose'):
             return
         pos = msg.pose.position
-        update = self.estimator.pose(pos.x, pos.y, quaternion_to_yaw(msg.pose.orientation),
-                                     from_stamp(msg.header.stamp), sent_time(info))
-        if update is not None:
+        self.estimator.pose(pos.x, pos.y, quaternion_to_yaw(msg.pose.orientation),
+                            from_stamp(msg.header.stamp), sent_time(info))
+        for update in self.estimator.take_updates():
             self._publish(update)
 
     def _on_loa(self, msg, info):
@@ -302,6 +306,8 @@ class IntentFilterNode(Node):
         before = dict(self.estimator.adjusted)
         stamp = from_stamp(header.stamp)
         chosen, reason = self.estimator.click(x, y, stamp, frame_ok)
+        for update in self.estimator.take_updates():
+            self._publish(update)
         if chosen is not None:
             self.get_logger().info(f'{what} at ({x:.2f}, {y:.2f}) selects goal '
                                    f'{self.estimator.goals.names[chosen]}')

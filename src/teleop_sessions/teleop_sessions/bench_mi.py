@@ -10,7 +10,8 @@ intent filter runs as its own process on a scenario's goals and map, the probe
 publishing the map and a robot standing at the start (poses at 20 Hz): each click on a
 goal is timed to the first belief in which that goal's probability rose, which is the
 update that took the click (without a click a goal's probability does not rise while the
-robot stands still and another goal was clicked last). Run through ``scripts/bench_mi.sh``.
+robot stands still and another goal was clicked last); once with the filter's defaults
+and once with ``click_update``. Run through ``scripts/bench_mi.sh``.
 """
 import argparse
 import os
@@ -157,14 +158,15 @@ class ClickProbe(Endpoint):
             return self.beliefs[-1][1] if self.beliefs else None
 
 
-def click_latencies(count, period, scenario, scenario_path):
+def click_latencies(count, period, scenario, scenario_path, click_update=False):
     """Latencies (s) of ``count`` clicks, ``period`` s apart plus a random part of a
     second (so that they fall at every phase of the filter's update period), on the
     scenario's goals in turn (``scenario``, loaded from ``scenario_path``), to the belief
-    that took each."""
+    that took each; the filter runs with its ``click_update`` parameter as given."""
     exe = os.path.join(get_package_prefix('intent_inference'), 'lib', 'intent_inference',
                        'intent_filter')
-    proc = subprocess.Popen([exe, '--ros-args', '-p', f'scenario:={scenario_path}'],
+    proc = subprocess.Popen([exe, '--ros-args', '-p', f'scenario:={scenario_path}', '-p',
+                             f'click_update:={str(click_update).lower()}'],
                             stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
     probe = ClickProbe(scenario)
     goals = [(x, y) for _, x, y in scenario.goals]
@@ -284,6 +286,7 @@ def main(argv=None):
         relay = measure('bench/relay_in', 'bench/relay_out', args.count, args.period)
         mixer = measure('teleop/cmd_vel', 'cmd_vel', args.count, args.period)
         clicks = click_latencies(args.clicks, args.click_period, scenario, scenario_path)
+        own = click_latencies(args.clicks, args.click_period, scenario, scenario_path, True)
     finally:
         for proc in procs:
             proc.send_signal(subprocess.signal.SIGINT)
@@ -297,6 +300,8 @@ def main(argv=None):
     print(row('/teleop/cmd_vel -> control_mixer -> /cmd_vel (2 hops)', mixer, direct))
     print(row('/clicked_point -> intent_filter -> /intent/belief, the update that takes the '
               'click (2 hops)', clicks, direct))
+    print(row('/clicked_point -> intent_filter -> /intent/belief, with click_update: the '
+              'click\'s own update (2 hops)', own, direct))
     ours, ours99, vectorised, theirs, batched = fuzzy_costs(5000)
     print()
     print('| fuzzy decision, intent-aware rule base | median (us) | against pyfuzzylite |')

@@ -43,6 +43,7 @@ class Variant:
     l_norm_auto: bool = False
     rate: float = None           # updates per second; None: the profile's
     click_latency: float = None  # s; None: the filter's default (CLICK_LATENCY)
+    click_update: bool = False   # a click is an update of its own (IntentEstimator)
     # Localisation error to test against: Gaussian noise (standard deviations, m and rad)
     # added to every recorded pose, drawn from the session's name, so a re-run repeats.
     pose_noise: float = 0.0
@@ -51,7 +52,7 @@ class Variant:
     @classmethod
     def parse(cls, text):
         """'name:key=value,key=value' (keys: profile, path_model, robot_radius, l_norm_auto,
-        rate, click_latency, pose_noise, yaw_noise or any filter constant)."""
+        rate, click_latency, click_update, pose_noise, yaw_noise or any filter constant)."""
         name, _, rest = text.partition(':')
         kwargs, overrides = {}, []
         for item in filter(None, rest.split(',')):
@@ -60,7 +61,7 @@ class Variant:
                 kwargs[key] = value
             elif key in ('robot_radius', 'rate', 'click_latency', 'pose_noise', 'yaw_noise'):
                 kwargs[key] = _number(text, key, value)
-            elif key == 'l_norm_auto':
+            elif key in ('l_norm_auto', 'click_update'):
                 kwargs[key] = value.lower() in ('1', 'true', 'yes')
             elif key in SWITCHES:
                 overrides.append((key, value.lower() in ('1', 'true', 'yes')))
@@ -101,7 +102,9 @@ class Variant:
             parts.append('L_norm auto')
         if self.rate:
             parts.append(f'{self.rate:g} Hz')
-        if self.latency != CLICK_LATENCY:
+        if self.click_update:
+            parts.append('clicks as updates of their own')
+        elif self.latency != CLICK_LATENCY:
             parts.append(f'click latency {self.latency:g} s')
         if self.pose_noise or self.yaw_noise:
             parts.append(f'pose noise {self.pose_noise:g} m, {self.yaw_noise:g} rad')
@@ -109,7 +112,10 @@ class Variant:
 
     @property
     def latency(self):
-        """The seconds a click waits for the poses it joins."""
+        """The seconds a click waits for the poses it joins (none as an update of its
+        own: it comes after the updates stamped before it)."""
+        if self.click_update:
+            return 0.0
         return CLICK_LATENCY if self.click_latency is None else self.click_latency
 
     def noise(self, session):
@@ -138,12 +144,23 @@ DEFAULT_VARIANTS = (
 
 @dataclass
 class IntentRun:
-    """Updates of one filter run: times, beliefs (n, N), estimates."""
+    """Updates of one filter run: times, beliefs (n, N), estimates, and which of them
+    are clicks' own updates (``clicks``, None for none), which the intent metrics leave
+    out: they are of the updates at the poses, at the filter's rate."""
 
     names: tuple
     times: np.ndarray
     beliefs: np.ndarray
     estimates: np.ndarray
+    clicks: np.ndarray = None
+
+    def at_poses(self):
+        """This run without the clicks' own updates."""
+        if self.clicks is None or not self.clicks.any():
+            return self
+        keep = ~self.clicks
+        return IntentRun(self.names, self.times[keep], self.beliefs[keep],
+                         self.estimates[keep])
 
 
 def goal_set_spans(session):
@@ -170,11 +187,12 @@ def replay_intent(session, variant, rate=None, cache=None, span=None):
                          'filter running?)')
     span = span or goal_set_spans(session)[-1]
     params = variant.params()
-    est = IntentEstimator(params, rate or variant.rate, click_latency=variant.latency)
+    est = IntentEstimator(params, rate or variant.rate, click_latency=variant.latency,
+                          click_update=variant.click_update)
     noise = variant.noise(session)
     pending = list(session.goal_sets)
     current = None
-    times, beliefs, estimates = [], [], []
+    made = []
     for kind, t, payload in _ordered_events(session, params.command_beta > 0,
                                             est.click_latency, cache):
         if kind == 'pose':
@@ -189,20 +207,22 @@ def replay_intent(session, variant, rate=None, cache=None, span=None):
                 continue
             if noise is not None:
                 x, y, yaw = noise(x, y, yaw)
-            update = est.pose(x, y, yaw, stamp, sent)
-            if update is not None and span[0] <= update.t < span[1]:
-                times.append(update.t)
-                beliefs.append(update.belief)
-                estimates.append(update.estimate)
+            est.pose(x, y, yaw, stamp, sent)
+            made += est.take_updates()
         elif kind == 'click' and current is not None:
             x, y, stamp, frame = payload
             est.click(x, y, stamp, frame == session.map_frame)
+            made += est.take_updates()
         elif kind == 'loa':
             est.loa(payload[0], t, payload[1])
         elif kind == 'command':
             est.command(payload[0], payload[1], t, payload[2])
-    beliefs = np.asarray(beliefs).reshape(len(times), -1)
-    return IntentRun(span[2], np.asarray(times), beliefs, np.asarray(estimates, dtype=int))
+    # In time order, no click arrives late here: a re-run's belief would repeat an update.
+    made = [u for u in made if u.kind != 'rerun' and span[0] <= u.t < span[1]]
+    beliefs = np.asarray([u.belief for u in made]).reshape(len(made), -1)
+    return IntentRun(span[2], np.asarray([u.t for u in made]), beliefs,
+                     np.asarray([u.estimate for u in made], dtype=int),
+                     np.asarray([u.kind == 'click' for u in made], dtype=bool))
 
 
 def span_segments(segs, span, truth_xy):
@@ -312,6 +332,7 @@ def _paths(session, xy, path_model, robot_radius, l_norm_auto, l_norm, cache=Non
 
 
 def intent_metrics(run, segs):
+    run = run.at_poses()
     delays = metrics.delays(run.times, run.estimates, segs)
     return {
         'updates': int(len(run.times)),
@@ -376,8 +397,9 @@ def live_run(session, reference):
         estimates = named[last][kept]
     else:
         estimates = np.argmax(beliefs, axis=1) if len(beliefs) else np.zeros(0, dtype=int)
+    clicks = None if reference.clicks is None else reference.clicks[idx[kept]]
     return IntentRun(reference.names, reference.times[idx[kept]], beliefs,
-                     estimates.astype(int)), idx[kept]
+                     estimates.astype(int), clicks), idx[kept]
 
 
 def _loa_at(loa, t):
@@ -809,7 +831,8 @@ def live_variant(session):
     return Variant('live', profile=profile, path_model=p.get('path_model', 'geodesic'),
                    overrides=tuple(sorted(overrides.items())), l_norm_auto=l_norm_auto,
                    rate=None if rate == FROM_PROFILE else float(rate),
-                   click_latency=None if latency is None else float(latency))
+                   click_latency=None if latency is None else float(latency),
+                   click_update=bool(p.get('click_update', False)))
 
 
 def _same_run(a, b):

@@ -449,3 +449,34 @@ def test_a_click_waits_for_the_poses_its_click_latency_says():
         assert rose[0] == pytest.approx(first), latency
     with pytest.raises(ValueError, match='click_latency'):
         Variant.parse('x:click_latency=6')
+
+
+def test_a_click_as_an_update_of_its_own_is_re_run_and_left_out_of_the_metrics(tmp_path):
+    """With click_update (read from the session's parameter files) the re-run has the
+    click's own update at its stamp; the metrics count only the updates at the poses."""
+    from types import SimpleNamespace
+    from teleop_sessions import metrics
+    from teleop_sessions.evaluation import intent_metrics, replay_intent
+    goals = [('A', 5.0, 0.0), ('B', 0.0, 5.0), ('C', -5.0, 0.0)]
+    s = Session('click', {}, SimpleNamespace(goals=goals))
+    t = np.arange(0.0, 8.0, 0.05)
+    events = [('pose', stamp, ((stamp, 0.2 * stamp, 0.0, 0.0), 'map', None)) for stamp in t]
+    # Recorded after poses stamped later: the re-run puts it in its place all the same.
+    events.insert(int(np.searchsorted(t, 5.3)), ('click', 5.3, (-5.0, 0.0, 5.1, 'map')))
+    s.events = events
+    s.goal_sets = [[0.0, ('A', 'B', 'C'), np.array([g[1:] for g in goals])]]
+    own = replay_intent(s, Variant.parse('e:profile=progress,path_model=euclidean,'
+                                         'click_update=1'))
+    plain = replay_intent(s, Variant('e', 'progress', 'euclidean', click_latency=0.0))
+    assert own.clicks.tolist().count(True) == 1
+    k = int(np.flatnonzero(own.clicks)[0])
+    assert own.times[k] == 5.1 and own.estimates[k] == 2 and own.estimates[k - 1] == 0
+    segs = [metrics.Segment(0.0, 8.0, 0)]
+    assert intent_metrics(own, segs)['updates'] == intent_metrics(plain, segs)['updates'] \
+        == len(own.times) - 1
+    (tmp_path / 'f.yaml').write_text(
+        'intent_filter:\n  ros__parameters:\n    click_update: true\n')
+    live = live_variant(Session(str(tmp_path), {'intent_profile': 'boir',
+                                                'params_files': ['f.yaml']}, None))
+    assert live.click_update and live.latency == 0.0
+    assert 'clicks as updates of their own' in live.describe()
