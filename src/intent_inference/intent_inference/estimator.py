@@ -442,11 +442,7 @@ class IntentEstimator:
                     return chosen, None
                 if late:
                     self.adjusted['click_late'] += 1
-                self._clicks.append(click)
-                if len(self._clicks) > MAX_PENDING_CLICKS:
-                    self._clicks.sort()
-                    del self._clicks[0]
-                    self.adjusted['click_queue_full'] += 1
+                self._queue(click)
                 return chosen, None
             reason = 'click_far_from_goals'
         self.reject(reason)
@@ -471,11 +467,16 @@ class IntentEstimator:
         elif click[0] < self._next_due:
             self._click_updates([click])
         else:
-            self._clicks.append(click)
-            if len(self._clicks) > MAX_PENDING_CLICKS:
-                self._clicks.sort()
-                del self._clicks[0]
-                self.adjusted['click_queue_full'] += 1
+            self._queue(click)
+
+    def _queue(self, click):
+        """Keep ``click`` for the update it waits for; the oldest goes beyond
+        ``MAX_PENDING_CLICKS``."""
+        self._clicks.append(click)
+        if len(self._clicks) > MAX_PENDING_CLICKS:
+            self._clicks.sort()
+            del self._clicks[0]
+            self.adjusted['click_queue_full'] += 1
 
     def _click_updates(self, clicks):
         """Make ``clicks`` (``click_update``) updates of their own after the last update,

@@ -138,7 +138,8 @@ PARAMS = (
 _ADJUSTED = {
     'click_stamp_clamped': 'stamp 0 or from another clock, counted from now',
     'click_replayed': 'arrived after its update, the updates since re-run with it',
-    'click_late': 'arrived after its update, counted from the next one',
+    'click_late': 'arrived after its update, counted from the next one (from now with '
+                  'click_update)',
     'click_queue_full': 'too many clicks waiting, the oldest dropped',
     'loa_replayed': 'arrived after poses sent after it, the updates since re-run with it',
     'loa_late': 'sent before every update kept, applied from the oldest kept',

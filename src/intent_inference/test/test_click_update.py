@@ -112,3 +112,25 @@ def test_four_and_twenty_hertz_take_a_click_alike(profile):
     np.testing.assert_allclose(beliefs[1], beliefs[3], atol=0.05)
     if profile == 'progress':      # the click sets aside what came before it
         assert beliefs[0][0] == pytest.approx(0.95) == beliefs[2][0]
+
+
+def test_a_late_click_whose_updates_are_gone_counts_from_now():
+    est = running()
+    drive(est, POSES[:21])
+    # A new map for the same goals: the updates kept for re-runs are dropped.
+    est.set_paths(build_paths(GOALS.xy, path_model='euclidean'), GOALS)
+    est.click(4.0, 3.4, 0.6)
+    made = est.take_updates()
+    assert est.adjusted['click_late'] == 1 and 'click_replayed' not in est.adjusted
+    assert [(u.kind, u.estimate) for u in made] == [('click', 0)]
+
+
+def test_clicks_waiting_for_their_update_are_bounded():
+    est = running()
+    drive(est, POSES[:2])                             # the next update is due at 0.25 s
+    for k in range(105):
+        est.click(4.0, 3.4, 0.3 + 0.01 * k)
+    assert est.take_updates() == []
+    assert est.adjusted['click_queue_full'] == 5
+    made = drive(est, [0.25, 0.5, 0.75, 1.0, 1.25, 1.5])
+    assert [u.kind for u in made].count('click') == 100
