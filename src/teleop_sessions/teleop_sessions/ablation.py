@@ -91,8 +91,9 @@ def score_trials(paths, entries, workers=1):
         return dict(pool.map(_scores, jobs))
 
 
-def table(scores, entries, tuning_seeds=TUNING_SEEDS):
-    """The ablation as Markdown lines, from :func:`score_trials`' result."""
+def table(scores, entries, tuning_seeds=TUNING_SEEDS, config='config/intent_ablation.yaml'):
+    """The ablation as Markdown lines, from :func:`score_trials`' result (``config``: the
+    file its variants came from)."""
     if not scores:
         raise ValueError('no intent trials to tabulate')
     split = {'tuning': [], 'held': []}
@@ -131,8 +132,9 @@ def table(scores, entries, tuning_seeds=TUNING_SEEDS):
         'estimate names the true goal; delay: mean time from a change of goal to its '
         'recognition, per segment; log-loss: mean -log10 P(true goal); p: paired '
         'Wilcoxon signed-rank test of the held-out accuracies against the first row. '
-        'Regenerate with `python -m teleop_sessions.ablation --sessions DIR` (the '
-        'variants are data: `config/intent_ablation.yaml`).', '']
+        'Regenerate with `python -m teleop_sessions.ablation --sessions DIR'
+        + ('' if config == 'config/intent_ablation.yaml' else f' --config {config}')
+        + f'` (the variants are data: `{config}`).', '']
     return header + lines + ['']
 
 
@@ -195,7 +197,10 @@ def main(argv=None):
         return 2
     print(f'{len(entries)} variants on {len(paths)} trials ...', file=sys.stderr, flush=True)
     scores = score_trials(paths, entries, args.workers)
-    text = '\n'.join(table(scores, entries))
+    root = os.environ.get('SHARED_CONTROL_ROOT', '.')
+    config = os.path.relpath(os.path.abspath(args.config), os.path.abspath(root))
+    text = '\n'.join(table(scores, entries, config=args.config if config.startswith('..')
+                           else config))
     if args.grid:
         reference = float(np.mean([scores[os.path.basename(p)][0][0] for p in tuning]))
         text += '\n' + '\n'.join(grid_lines(tuning, reference, entries[0].label, args.workers))

@@ -735,11 +735,12 @@ def evaluate(session, variants=DEFAULT_VARIANTS, mi_controller=None, mi_variants
             if len(live.times) else np.zeros(0)
         late = late_clicks(session.events,
                            getattr(live_config, 'latency', CLICK_LATENCY))
-        # Updates published after a click's stamp and before it arrived (the recorder's
-        # receive time, plus the most the live filter may get it later) could not know it.
+        # Updates stamped from a click's stamp on (its own update too) and published before
+        # it arrived (the recorder's receive time, plus the most the live filter may get it
+        # later) could not know it.
         blind = np.zeros(len(diff), dtype=bool)
         for stamp, received in late:
-            blind |= (live.times > stamp) & (live.times <= received + ARRIVAL_SPREAD)
+            blind |= (live.times >= stamp) & (live.times <= received + ARRIVAL_SPREAD)
         report['live_vs_offline'] = {
             'variant': compared, 'live_updates': len(session.live_beliefs),
             'matched_updates': int(len(matched)),
