@@ -65,11 +65,14 @@ def test_the_evaluator_replays_the_filter_with_the_files_constants(session):
         match = json.load(handle)['live_vs_offline']
     assert match['variant'] == 'live'
     assert match['matched_updates'] > 60 and match['max_abs_difference'] < 1e-6
-    # The profile's own beta does not reproduce the live beliefs: the file's did count.
+    # The profile's own beta does not reproduce the live beliefs (those before the click,
+    # which the file also makes an update of its own): the file's did count.
     s = load_session(path)
-    live = np.array([b for _, b in s.live_beliefs])
+    (t_click,) = [payload[2] for kind, _, payload in s.events if kind == 'click']
     run = replay_intent(s, Variant('progress', profile='progress'))
-    assert np.abs(run.beliefs[:len(live)] - live).max() > 1e-3
+    before = int(np.searchsorted(run.times, t_click))
+    live = np.array([b for _, b in s.live_beliefs[:before]])
+    assert before > 20 and np.abs(run.beliefs[:before] - live).max() > 1e-3
 
 
 def test_the_click_is_an_update_of_its_own_live_and_offline(session):

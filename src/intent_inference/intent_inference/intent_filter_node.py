@@ -3,8 +3,9 @@
 Thin wrapper around :class:`IntentEstimator`: converts /pose, /clicked_point, /goal_pose
 and /map to plain values, builds distance fields in a worker process (so a new map never
 stalls the updates), and publishes the belief, the estimate and markers. Updates happen at
-the first /pose of each update period, at that pose's stamp, so that a recorded session
-replayed offline gives the same beliefs.
+the first /pose of each update period, at that pose's stamp (and with ``click_update`` at
+each click, at its stamp), so that a recorded session replayed offline gives the same
+beliefs.
 """
 from collections import deque
 import math
