@@ -427,18 +427,26 @@ def test_a_bag_without_a_map_is_refused_naming_it_and_evaluated_with_one(tmp_pat
     assert stop.value.code == 2 and 'missing.yaml' in capsys.readouterr().err
 
 
-def test_a_click_waits_for_the_poses_its_click_latency_says():
-    """The re-run takes the live node's click_latency: a click stamped 5.1 s joins the
-    update of 5.25 s with no wait, the one of 5.5 s with the default 0.2 s."""
+def _driving_at_a_with_a_click_on_c(recorded_at):
+    """A session driving toward A for 8 s, with a click on C stamped 5.1 s that the
+    recorder logged at ``recorded_at``."""
     from types import SimpleNamespace
-    from teleop_sessions.evaluation import replay_intent
     goals = [('A', 5.0, 0.0), ('B', 0.0, 5.0), ('C', -5.0, 0.0)]
     s = Session('click', {}, SimpleNamespace(goals=goals))
     t = np.arange(0.0, 8.0, 0.05)
     events = [('pose', stamp, ((stamp, 0.2 * stamp, 0.0, 0.0), 'map', None)) for stamp in t]
-    events.insert(int(np.searchsorted(t, 5.12)), ('click', 5.12, (-5.0, 0.0, 5.1, 'map')))
+    events.insert(int(np.searchsorted(t, recorded_at)),
+                  ('click', recorded_at, (-5.0, 0.0, 5.1, 'map')))
     s.events = events
     s.goal_sets = [[0.0, ('A', 'B', 'C'), np.array([g[1:] for g in goals])]]
+    return s
+
+
+def test_a_click_waits_for_the_poses_its_click_latency_says():
+    """The re-run takes the live node's click_latency: a click stamped 5.1 s joins the
+    update of 5.25 s with no wait, the one of 5.5 s with the default 0.2 s."""
+    from teleop_sessions.evaluation import replay_intent
+    s = _driving_at_a_with_a_click_on_c(5.12)
     runs = {latency: replay_intent(s, Variant('e', path_model='euclidean',
                                               click_latency=latency))
             for latency in (0.0, None)}
@@ -454,17 +462,10 @@ def test_a_click_waits_for_the_poses_its_click_latency_says():
 def test_a_click_as_an_update_of_its_own_is_re_run_and_left_out_of_the_metrics(tmp_path):
     """With click_update (read from the session's parameter files) the re-run has the
     click's own update at its stamp; the metrics count only the updates at the poses."""
-    from types import SimpleNamespace
     from teleop_sessions import metrics
     from teleop_sessions.evaluation import intent_metrics, replay_intent
-    goals = [('A', 5.0, 0.0), ('B', 0.0, 5.0), ('C', -5.0, 0.0)]
-    s = Session('click', {}, SimpleNamespace(goals=goals))
-    t = np.arange(0.0, 8.0, 0.05)
-    events = [('pose', stamp, ((stamp, 0.2 * stamp, 0.0, 0.0), 'map', None)) for stamp in t]
     # Recorded after poses stamped later: the re-run puts it in its place all the same.
-    events.insert(int(np.searchsorted(t, 5.3)), ('click', 5.3, (-5.0, 0.0, 5.1, 'map')))
-    s.events = events
-    s.goal_sets = [[0.0, ('A', 'B', 'C'), np.array([g[1:] for g in goals])]]
+    s = _driving_at_a_with_a_click_on_c(5.3)
     own = replay_intent(s, Variant.parse('e:profile=progress,path_model=euclidean,'
                                          'click_update=1'))
     plain = replay_intent(s, Variant('e', 'progress', 'euclidean', click_latency=0.0))
