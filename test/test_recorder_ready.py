@@ -109,7 +109,11 @@ def test_fast_topics_are_recorded_whole_and_on_time(tmp_path):
     probe = Probe('fast_probe')
     sent = dict.fromkeys(every, 0)
     try:
-        publishers = {topic: probe.publisher(topic, kind, topic_qos(topic))
+        # The control's writer keeps a history: a keep-last-1 writer (the contract's for
+        # commands) replaces a sample lost in the burst before DDS repairs it, a loss no
+        # recorder can undo.
+        publishers = {topic: probe.publisher(topic, kind, topic_qos(
+            topic, depth=10 if topic == '/cmd_vel' else None))
                       for topic, (kind, _) in every.items()}
         wait_output(recorder, READY, 30)
         scan = LaserScan(ranges=[1.0] * 360)
