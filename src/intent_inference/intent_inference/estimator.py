@@ -532,20 +532,22 @@ class IntentEstimator:
         for step in steps:
             step.before = copy.copy(self.filter)
             belief = self._step(step)
-            for t_click, x, y in step.after:
-                belief = self.filter.click_update(x, y, t_click)
         last = self.last_update
         self.last_update = Update(last.t, last.x, last.y, last.yaw, belief,
                                   self.filter.estimate, last.path_lengths,
                                   steps[-1].args['held'])
 
     def _step(self, step):
-        """Apply one kept update to the filter; returns the belief."""
+        """Apply one kept update to the filter, then the clicks made updates of their own
+        after it; returns the belief."""
         if step.restart is not None:
             self.filter.restart_progress(*step.restart)
         for t_click, x, y in step.clicks:
             self.filter.click(x, y, t_click)
-        return self.filter.update(**step.args)
+        belief = self.filter.update(**step.args)
+        for t_click, x, y in step.after:
+            belief = self.filter.click_update(x, y, t_click)
+        return belief
 
     def pose(self, x, y, yaw, t, sent=None):
         """A pose stamped ``t`` (sent at ``sent``, ns, if known: see :meth:`loa`); returns
