@@ -116,7 +116,7 @@ class ClickProbe(Endpoint):
         super().__init__('bench_clicker')
         node = self.node
         self.beliefs = []
-        self._lock = threading.Lock()
+        self._arrived = threading.Condition()
         grid = scenario.world.rasterise(0.05)
         self.map = node.create_publisher(OccupancyGrid, 'map', topic_qos('map'))
         self.map.publish(occupancy_to_msg(grid, 'map'))
@@ -138,24 +138,30 @@ class ClickProbe(Endpoint):
         self.pose.publish(msg)
 
     def _on_belief(self, msg):
-        with self._lock:
+        with self._arrived:
             self.beliefs.append((time.perf_counter(), np.asarray(msg.data, dtype=float)))
+            self._arrived.notify_all()
 
-    def belief_after(self, sent, goal, before, timeout):
-        """Arrival time of the first belief after ``sent`` that raised ``goal`` above
-        ``before`` (its probability in the last belief before the click), or None."""
+    def belief_after(self, start, goal, before, timeout):
+        """Arrival time of the first belief from the ``start``-th on that raised ``goal``
+        above ``before`` (its probability in the last belief before the click), or None.
+        It waits on arrivals rather than polling, so that the probe's spinning thread,
+        which stamps each arrival, never waits for the GIL behind a scan."""
         deadline = time.perf_counter() + timeout
-        while time.perf_counter() < deadline:
-            with self._lock:
-                for arrived, belief in self.beliefs:
-                    if arrived > sent and belief[goal] > before * (1 + 1e-3):
+        with self._arrived:
+            while True:
+                for arrived, belief in self.beliefs[start:]:
+                    if belief[goal] > before * (1 + 1e-3):
                         return arrived
-            time.sleep(0.001)
-        return None
+                start = len(self.beliefs)
+                left = deadline - time.perf_counter()
+                if left <= 0 or not self._arrived.wait(left):
+                    return None
 
     def last_belief(self):
-        with self._lock:
-            return self.beliefs[-1][1] if self.beliefs else None
+        """The last belief and how many have arrived."""
+        with self._arrived:
+            return (self.beliefs[-1][1] if self.beliefs else None), len(self.beliefs)
 
 
 def click_latencies(count, period, scenario, scenario_path, click_update=False):
@@ -173,21 +179,22 @@ def click_latencies(count, period, scenario, scenario_path, click_update=False):
     rng = np.random.default_rng(0)
     try:
         deadline = time.perf_counter() + 60
-        while probe.last_belief() is None or probe.click.get_subscription_count() == 0:
+        while probe.last_belief()[0] is None or probe.click.get_subscription_count() == 0:
             if time.perf_counter() > deadline or proc.poll() is not None:
                 raise RuntimeError('no belief from intent_filter (or no click subscriber)')
             time.sleep(0.05)
         latencies = []
         for seq in range(count + 1):
             goal = seq % len(goals)
-            before = probe.last_belief()[goal]
+            last, start = probe.last_belief()
+            before = last[goal]
             msg = PointStamped()
             msg.header.frame_id = 'map'
             msg.header.stamp = probe.node.get_clock().now().to_msg()
             msg.point.x, msg.point.y = goals[goal]
             sent = time.perf_counter()
             probe.click.publish(msg)
-            arrived = probe.belief_after(sent, goal, before, 2.0)
+            arrived = probe.belief_after(start, goal, before, 2.0)
             if arrived is not None and seq > 0:       # the first only starts the pattern
                 latencies.append(arrived - sent)
             wait = period + rng.uniform(0.0, 1.0)
