@@ -449,9 +449,9 @@ class IntentEstimator:
         return None, reason
 
     def _own_click(self, click):
-        """A click with ``click_update``: its own update now if no update stamped before
-        it can still come, the updates since re-run if some stamped after it were made,
-        else it waits for the pose that makes the next update."""
+        """A click with ``click_update``: its own update now, after the last update; the
+        updates since re-run if some stamped after it were made. An update stamped before
+        it that comes later takes it back and makes it again after itself (:meth:`pose`)."""
         if self._last_update_t is not None and click[0] < self._last_update_t:
             kept = [k for k, step in enumerate(self._steps) if step.t <= click[0]]
             if kept:
@@ -463,11 +463,25 @@ class IntentEstimator:
                 self._made.append(replace(self.last_update, t=t, kind='rerun'))
                 return
             self.adjusted['click_late'] += 1
-            self._click_updates([click])
-        elif click[0] < self._next_due:
-            self._click_updates([click])
-        else:
-            self._queue(click)
+        waiting = sorted(c for c in self._steps[-1].after if c[0] >= self._next_due) \
+            if self._steps else []
+        if len(waiting) >= MAX_PENDING_CLICKS:
+            # Each would be made again after every update until one is stamped after it.
+            self._steps[-1].after.remove(waiting[0])
+            self._rerun(len(self._steps) - 1)
+            self.adjusted['click_queue_full'] += 1
+        self._click_updates([click])
+
+    def _take_back(self, t):
+        """The clicks made updates of their own after the last update but stamped from
+        ``t`` on, taken back (the filter re-run without them) for the update at ``t``."""
+        step = self._steps[-1] if self._steps else None
+        ahead = sorted(c for c in step.after if c[0] >= t) if step else []
+        if ahead:
+            step.after = [c for c in step.after if c[0] < t]
+            self._rerun(len(self._steps) - 1)
+            self.adjusted['click_after_late_pose'] += 1
+        return ahead
 
     def _queue(self, click):
         """Keep ``click`` for the update it waits for; the oldest goes beyond
@@ -594,11 +608,9 @@ class IntentEstimator:
         self._next_due += self.period
         if self._next_due <= t:
             self._next_due = t + self.period
+        ahead = []
         if self.click_update:
-            # Waiting clicks stamped before this update are made updates first.
-            self._click_updates([c for c in self._clicks if c[0] < t])
-            self._clicks = [c for c in self._clicks if c[0] >= t]
-            due = []
+            ahead, due = self._take_back(t), []
         else:
             due = sorted(c for c in self._clicks if c[0] + self.click_latency < t)
             self._clicks = [c for c in self._clicks if c[0] + self.click_latency >= t]
@@ -633,7 +645,5 @@ class IntentEstimator:
         self.last_update = Update(t, x, y, yaw, belief, self.filter.estimate, lengths, held)
         update = self.last_update
         self._made.append(update)
-        if self.click_update and self._clicks:
-            self._click_updates([c for c in self._clicks if c[0] < self._next_due])
-            self._clicks = [c for c in self._clicks if c[0] >= self._next_due]
+        self._click_updates(ahead)
         return update

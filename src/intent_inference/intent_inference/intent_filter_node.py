@@ -115,8 +115,9 @@ PARAMS = (
           'after it (s), so that the order in which a click and the poses arrive does not '
           'matter (not used with click_update).', 0.0, CLICK_MAX_SKEW),
     Param('click_update', bool, 'A click is an update of its own at its stamp, its belief '
-          'published as soon as it arrives (unless stamped past the next update), instead of '
-          'joining the first update stamped click_latency after it.'),
+          'published as soon as it arrives (made again after an update stamped before it '
+          'that comes later), instead of joining the first update stamped click_latency '
+          'after it.'),
     Param('update_rate', float, 'Updates per second (of /pose time); at most the /pose '
           'rate.' + _PROFILE_NOTE, -1.0, 50.0),
     Param('path_model', str, 'geodesic (distance fields on the map) or euclidean (the '

@@ -69,22 +69,42 @@ def test_the_same_click_before_or_after_its_poses_gives_the_same_beliefs():
     assert made[5].estimate == 2 and expected[1.25][0] > 0.9
 
 
-def test_a_click_stamped_past_the_next_update_waits_for_it():
+def test_a_click_stamped_past_the_next_update_is_made_at_once_and_again_after_it():
     est = running()
     drive(est, POSES[:22])                            # up to 1.05 s; the next update 1.25
     est.click(4.0, 3.4, 1.3)
-    assert est.take_updates() == []
+    early = est.take_updates()
+    assert [(u.kind, u.t, u.estimate) for u in early] == [('click', 1.3, 0)]
     assert [u.kind for u in drive(est, [1.1, 1.15, 1.2])] == []
+    # The update at 1.25 s comes before the click: the click is taken back, then made
+    # again after it, from that update's belief.
     made = drive(est, [1.25])
+    assert est.adjusted['click_after_late_pose'] == 1
     assert [(u.kind, u.t) for u in made] == [('update', 1.25), ('click', 1.3)]
     assert made[0].estimate == 2 and made[1].estimate == 0
-    # Delivered after the poses instead: the same.
+    assert not np.allclose(made[1].belief, early[0].belief)
+    # Delivered after the poses instead: the same beliefs.
     other = running()
     drive(other, POSES[:22] + [1.1, 1.15, 1.2, 1.25])
     other.click(4.0, 3.4, 1.3)
     again = other.take_updates()
     assert [(u.kind, u.t) for u in again] == [('click', 1.3)]
     np.testing.assert_array_equal(again[0].belief, made[1].belief)
+    assert 'click_after_late_pose' not in other.adjusted
+    after = drive(est, POSES[26:]), drive(other, POSES[26:])
+    for ours, theirs in zip(*after):
+        np.testing.assert_array_equal(ours.belief, theirs.belief)
+    # An update stamped after the click leaves it where it is.
+    est.click(4.0, 0.0, 2.1)
+    drive(est, [2.05, 2.1])
+    assert est.adjusted['click_after_late_pose'] == 1
+
+
+def test_a_click_is_made_at_once_while_no_pose_comes():
+    est = running()
+    drive(est, POSES[:21])                            # the robot stops sending poses at 1 s
+    est.click(4.0, 3.4, 3.0)
+    assert [(u.kind, u.estimate) for u in est.take_updates()] == [('click', 0)]
 
 
 def test_a_click_names_its_goal_while_autonomy_drives():
@@ -125,12 +145,24 @@ def test_a_late_click_whose_updates_are_gone_counts_from_now():
     assert [(u.kind, u.estimate) for u in made] == [('click', 0)]
 
 
-def test_clicks_waiting_for_their_update_are_bounded():
+def test_clicks_stamped_past_the_next_update_are_bounded():
     est = running()
     drive(est, POSES[:2])                             # the next update is due at 0.25 s
-    for k in range(105):
-        est.click(4.0, 3.4, 0.3 + 0.01 * k)
-    assert est.take_updates() == []
-    assert est.adjusted['click_queue_full'] == 5
-    made = drive(est, [0.25, 0.5, 0.75, 1.0, 1.25, 1.5])
-    assert [u.kind for u in made].count('click') == 100
+    stamps = [round(0.3 + 0.01 * k, 2) for k in range(105)]
+    for t in stamps:
+        est.click(4.0, 3.4, t)
+    assert est.adjusted['click_queue_full'] == 5      # the 5 oldest dropped
+    kept = stamps[5:]
+    # Each update makes again the clicks stamped after it.
+    for t in (0.25, 0.5, 0.75, 1.0, 1.25, 1.5):
+        made = drive(est, [t])
+        assert [u.kind for u in made].count('click') == sum(c >= t for c in kept)
+    # The same beliefs as the same clicks delivered once their poses have come.
+    other = running()
+    drive(other, POSES[:2])
+    for t in (0.25, 0.5, 0.75, 1.0, 1.25, 1.5):
+        drive(other, [t])
+        for c in kept:
+            if t <= c < t + 0.25:
+                other.click(4.0, 3.4, c)
+    np.testing.assert_allclose(other.last_update.belief, est.last_update.belief)
