@@ -1,0 +1,66 @@
+"""intent_filter as a process over real DDS, the robot standing still and its pose source
+silent: with click_update a click still shows in the belief at once; by default it waits
+for the update that takes it, which no pose makes."""
+import os
+import time
+
+from geometry_msgs.msg import PointStamped, PoseStamped
+from nav_msgs.msg import OccupancyGrid
+import pytest
+from std_msgs.msg import Float32MultiArray
+
+from ros_harness import LATCHED, NodeProcess, Probe, RELIABLE, SENSOR
+from teleop_common.ros_convert import occupancy_to_msg, yaw_to_quaternion
+from teleop_common.scenario import load_scenario
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+SCENARIO = os.path.join(HERE, 'scenarios', 'three_goals.yaml')
+
+
+def pose_msg(probe, x, y, yaw):
+    msg = PoseStamped()
+    msg.header.frame_id = 'map'
+    msg.header.stamp = probe.node.get_clock().now().to_msg()
+    msg.pose.position.x, msg.pose.position.y = x, y
+    msg.pose.orientation = yaw_to_quaternion(yaw)
+    return msg
+
+
+@pytest.mark.parametrize('click_update', [True, False])
+def test_a_click_on_a_standing_robot_whose_poses_stopped(click_update):
+    scenario = load_scenario(SCENARIO)
+    intent = NodeProcess('intent_inference', 'intent_filter',
+                         {'scenario': SCENARIO, 'click_update': click_update})
+    probe = Probe()
+    try:
+        beliefs = probe.subscribe('/intent/belief', Float32MultiArray, RELIABLE)
+        grid = probe.publisher('/map', OccupancyGrid, LATCHED)
+        grid.publish(occupancy_to_msg(scenario.world.rasterise(0.05), 'map'))
+        pose = probe.publisher('/pose', PoseStamped, SENSOR)
+        click = probe.publisher('/clicked_point', PointStamped)
+        probe.wait_matched(click, 30)
+        # Poses at 20 Hz until the filter has made a few updates; then none.
+        x, y, yaw = scenario.start
+        deadline = time.monotonic() + 60
+        while len(beliefs) < 3:
+            assert time.monotonic() < deadline, intent.output()[-3000:]
+            pose.publish(pose_msg(probe, x, y, yaw))
+            time.sleep(0.05)
+        time.sleep(0.5)
+        before = len(beliefs)
+        assert beliefs.last.data[2] < 0.5
+        msg = PointStamped()
+        msg.header.frame_id = 'map'
+        msg.header.stamp = probe.node.get_clock().now().to_msg()
+        msg.point.x, msg.point.y = -3.8, 0.2           # near C
+        click.publish(msg)
+        probe.wait_for(lambda: 'selects goal C' in intent.output(), 10, 'the click taken')
+        if click_update:
+            probe.wait_for(lambda: len(beliefs) > before, 5, 'the click\'s own belief')
+            assert beliefs.last.data[2] > 0.5
+        else:
+            time.sleep(2.0)
+            assert len(beliefs) == before, 'a belief without a pose to update at'
+    finally:
+        probe.close()
+        assert intent.stop() == 0, intent.output()[-3000:]
