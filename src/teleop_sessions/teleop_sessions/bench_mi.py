@@ -142,16 +142,17 @@ class ClickProbe(Endpoint):
             self.beliefs.append((time.perf_counter(), np.asarray(msg.data, dtype=float)))
             self._arrived.notify_all()
 
-    def belief_after(self, start, goal, before, timeout):
-        """Arrival time of the first belief from the ``start``-th on that raised ``goal``
-        above ``before`` (its probability in the last belief before the click), or None.
+    def belief_after(self, start, sent, goal, before, timeout):
+        """Arrival time of the first belief from the ``start``-th on, arrived after
+        ``sent``, that raised ``goal`` above ``before`` (its probability in the last belief
+        before the click), or None.
         It waits on arrivals rather than polling, so that the probe's spinning thread,
         which stamps each arrival, never waits for the GIL behind a scan."""
         deadline = time.perf_counter() + timeout
         with self._arrived:
             while True:
                 for arrived, belief in self.beliefs[start:]:
-                    if belief[goal] > before * (1 + 1e-3):
+                    if arrived > sent and belief[goal] > before * (1 + 1e-3):
                         return arrived
                 start = len(self.beliefs)
                 left = deadline - time.perf_counter()
@@ -194,7 +195,7 @@ def click_latencies(count, period, scenario, scenario_path, click_update=False):
             msg.point.x, msg.point.y = goals[goal]
             sent = time.perf_counter()
             probe.click.publish(msg)
-            arrived = probe.belief_after(start, goal, before, 2.0)
+            arrived = probe.belief_after(start, sent, goal, before, 2.0)
             if arrived is not None and seq > 0:       # the first only starts the pattern
                 latencies.append(arrived - sent)
             wait = period + rng.uniform(0.0, 1.0)
