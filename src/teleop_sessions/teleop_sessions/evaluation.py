@@ -48,18 +48,23 @@ class Variant:
     # added to every recorded pose, drawn from the session's name, so a re-run repeats.
     pose_noise: float = 0.0
     yaw_noise: float = 0.0
+    # Hz: the recorded poses thinned to at most this rate (a localiser slower than the
+    # simulator's 20 Hz /pose); None: every pose.
+    pose_rate: float = None
 
     @classmethod
     def parse(cls, text):
         """'name:key=value,key=value' (keys: profile, path_model, robot_radius, l_norm_auto,
-        rate, click_latency, click_update, pose_noise, yaw_noise or any filter constant)."""
+        rate, click_latency, click_update, pose_noise, yaw_noise, pose_rate or any filter
+        constant)."""
         name, _, rest = text.partition(':')
         kwargs, overrides = {}, []
         for item in filter(None, rest.split(',')):
             key, _, value = item.partition('=')
             if key in ('profile', 'path_model'):
                 kwargs[key] = value
-            elif key in ('robot_radius', 'rate', 'click_latency', 'pose_noise', 'yaw_noise'):
+            elif key in ('robot_radius', 'rate', 'click_latency', 'pose_noise', 'yaw_noise',
+                         'pose_rate'):
                 kwargs[key] = _number(text, key, value)
             elif key in ('l_norm_auto', 'click_update'):
                 kwargs[key] = value.lower() in ('1', 'true', 'yes')
@@ -84,8 +89,10 @@ class Variant:
         if self.path_model not in PATH_MODELS:
             raise ValueError(f'path_model must be one of {PATH_MODELS}, got '
                              f'{self.path_model!r}')
-        if self.rate is not None and not self.rate > 0:
-            raise ValueError(f'rate must be positive, got {self.rate}')
+        for name in ('rate', 'pose_rate'):
+            value = getattr(self, name)
+            if value is not None and not (math.isfinite(value) and value > 0):
+                raise ValueError(f'{name} must be positive, got {value}')
         if self.click_latency is not None and not 0 <= self.click_latency <= CLICK_MAX_SKEW:
             raise ValueError(f'click_latency must be in [0, {CLICK_MAX_SKEW}] s, got '
                              f'{self.click_latency}')
@@ -108,6 +115,8 @@ class Variant:
             parts.append(f'click latency {self.latency:g} s')
         if self.pose_noise or self.yaw_noise:
             parts.append(f'pose noise {self.pose_noise:g} m, {self.yaw_noise:g} rad')
+        if self.pose_rate:
+            parts.append(f'poses at {self.pose_rate:g} Hz at most')
         return ', '.join(parts)
 
     @property
@@ -190,6 +199,8 @@ def replay_intent(session, variant, rate=None, cache=None, span=None):
     est = IntentEstimator(params, rate or variant.rate, click_latency=variant.latency,
                           click_update=variant.click_update)
     noise = variant.noise(session)
+    gap = 1.0 / variant.pose_rate - 1e-9 if variant.pose_rate else 0.0
+    kept = -math.inf
     pending = list(session.goal_sets)
     current = None
     made = []
@@ -203,8 +214,9 @@ def replay_intent(session, variant, rate=None, cache=None, span=None):
                 est.set_goals(current)
                 est.set_paths(_paths(session, xy, variant.path_model, variant.robot_radius,
                                      variant.l_norm_auto, params.l_norm, cache), current)
-            if current is None or frame != session.map_frame:
+            if current is None or frame != session.map_frame or kept <= stamp < kept + gap:
                 continue
+            kept = stamp
             if noise is not None:
                 x, y, yaw = noise(x, y, yaw)
             est.pose(x, y, yaw, stamp, sent)

@@ -24,6 +24,15 @@ def test_the_shipped_file_loads_and_starts_with_the_default():
     assert boir.variant.params().w_phi == 0.6
 
 
+@pytest.mark.parametrize('name', ['click_update_comparison.yaml', 'pose_rate_comparison.yaml'])
+def test_the_shipped_comparisons_load_and_start_with_the_default(name):
+    entries = load_entries(os.path.join(os.path.dirname(CONFIG), name))
+    first = entries[0].variant
+    assert (first.profile, first.overrides, first.click_update, first.pose_rate) == \
+        ('progress', (), False, None)
+    assert len(entries) > 2
+
+
 @pytest.mark.parametrize('text, message', [
     ('variants: []', 'non-empty list'),
     ('variants:\n  - {label: a, variant: "profile=progress", extra: 1}',

@@ -481,3 +481,20 @@ def test_a_click_as_an_update_of_its_own_is_re_run_and_left_out_of_the_metrics(t
                                                 'params_files': ['f.yaml']}, None))
     assert live.click_update and live.latency == 0.0
     assert 'clicks as updates of their own' in live.describe()
+
+
+def test_a_variant_can_thin_the_recorded_poses_to_a_localisers_rate():
+    from teleop_sessions.evaluation import replay_intent
+    s = _driving_at_a_with_a_click_on_c(5.12)
+    full = replay_intent(s, Variant('e', path_model='euclidean')).at_poses()
+    thin = replay_intent(s, Variant.parse('e:path_model=euclidean,pose_rate=5')).at_poses()
+    # 20 Hz poses, 4 Hz updates: every 0.25 s; at 5 Hz only every fourth pose is read, so
+    # an update falls due at the first of those at or after its due time.
+    np.testing.assert_allclose(np.diff(full.times), 0.25)
+    assert np.all(np.isclose(np.round(thin.times / 0.2) * 0.2, thin.times))
+    assert set(np.round(np.diff(thin.times), 6)) <= {0.2, 0.4}
+    assert thin.estimates[-1] == full.estimates[-1] == 2       # the click on C holds
+    assert Variant.parse('e:pose_rate=5').describe().endswith('poses at 5 Hz at most')
+    for bad in ('0', '-1', 'nan'):
+        with pytest.raises(ValueError, match='pose_rate must be positive'):
+            Variant.parse(f'x:pose_rate={bad}')
