@@ -267,6 +267,7 @@ def test_a_noisy_variant_is_not_taken_for_the_live_run():
     live = Variant('live', profile='progress')
     assert _same_run(Variant('progress', profile='progress', rate=4.0), live)
     assert not _same_run(Variant.parse('noisy:profile=progress,pose_noise=0.05'), live)
+    assert not _same_run(Variant.parse('thin:profile=progress,pose_rate=5'), live)
     assert not _same_run(Variant('progress', profile='progress', rate=20.0), live)
 
 
