@@ -17,12 +17,12 @@ the poses' time (a wall-clock tool against simulated time), is clamped to the po
 with a count (``click_stamp_clamped``), never queued for a time that will not come.
 
 With ``click_update`` a click is instead an update of its own at its stamp, right after
-the last update stamped before it: made as soon as no update stamped before the click can
-still come (at once, unless the click is stamped past the next update's due time), so
-that its belief can be published within a millisecond of its arrival, whichever of it and
-the poses arrives first. One that arrives after updates stamped after it re-runs them
-(``click_replayed``) and gives the re-run's belief at once. :meth:`take_updates` returns
-every update made, click updates included, in order.
+the last update stamped before it, made as soon as it arrives, so that its belief can be
+published at once whichever of it and the poses arrives first. One that arrives after
+updates stamped after it re-runs them (``click_replayed``) and gives the re-run's belief
+at once; an update stamped before it that comes after it takes it back and makes it again
+after itself (``click_after_late_pose``). :meth:`take_updates` returns every update made,
+click updates included, in order.
 
 While autonomy drives (LOA 2) the robot's motion says nothing about the operator's goal:
 those updates hold the belief (no transition, no pose evidence; clicks still apply), and
@@ -463,11 +463,11 @@ class IntentEstimator:
                 self._made.append(replace(self.last_update, t=t, kind='rerun'))
                 return
             self.adjusted['click_late'] += 1
-        waiting = sorted(c for c in self._steps[-1].after if c[0] >= self._next_due) \
+        waiting = [c for c in self._steps[-1].after if c[0] >= self._next_due] \
             if self._steps else []
         if len(waiting) >= MAX_PENDING_CLICKS:
             # Each would be made again after every update until one is stamped after it.
-            self._steps[-1].after.remove(waiting[0])
+            self._steps[-1].after.remove(min(waiting))
             self._rerun(len(self._steps) - 1)
             self.adjusted['click_queue_full'] += 1
         self._click_updates([click])
@@ -476,7 +476,7 @@ class IntentEstimator:
         """The clicks made updates of their own after the last update but stamped from
         ``t`` on, taken back (the filter re-run without them) for the update at ``t``."""
         step = self._steps[-1] if self._steps else None
-        ahead = sorted(c for c in step.after if c[0] >= t) if step else []
+        ahead = [c for c in step.after if c[0] >= t] if step else []
         if ahead:
             step.after = [c for c in step.after if c[0] < t]
             self._rerun(len(self._steps) - 1)
