@@ -417,8 +417,16 @@ def kill_and_restart(graph, name, timeout=40.0):
             resumed = time.monotonic()
             break
         time.sleep(0.05)
-    said = graph.log(name).splitlines()
-    lines = [_short(line) for line in said if any(w in line for w in RECOVERY_WORDS)]
+    # Its output can be counted back before its log says how it recovered: a message of
+    # the killed process delivered late counts too (once on a fresh clone the mixer's log
+    # was still empty then), so the log is read once it has a recovery line, or at the
+    # deadline.
+    while True:
+        said = graph.log(name).splitlines()
+        lines = [_short(line) for line in said if any(w in line for w in RECOVERY_WORDS)]
+        if lines or resumed is None or time.monotonic() >= deadline:
+            break
+        time.sleep(0.05)
     # Processes the killed node had started (workers) must not outlive it.
     left = still_alive(children, max(0.0, killed + 10.0 - time.monotonic()))
     return {'node': name, 'survived': graph.alive(name), 'children': len(children),
