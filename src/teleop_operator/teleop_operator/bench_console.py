@@ -187,7 +187,11 @@ def main(argv=None):
     if chromium is None:
         print('bench_console: no chromium (scripts/setup.sh installs it)', file=sys.stderr)
         return 1
-    url_file = os.path.join(tempfile.mkdtemp(prefix='bench-console-'), 'url')
+    with tempfile.TemporaryDirectory(prefix='bench-console-') as folder:
+        return _bench(args, chromium, os.path.join(folder, 'url'))
+
+
+def _bench(args, chromium, url_file):
     exe = os.path.join(get_package_prefix('teleop_operator'), 'lib', 'teleop_operator',
                        'operator_console')
     console = subprocess.Popen([exe, '--ros-args', '-p', 'port:=0', '-p',
