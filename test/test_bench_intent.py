@@ -17,9 +17,11 @@ def test_the_intent_benchmark_prints_a_row_per_goal_count_and_map_size():
     assert run.returncode == 0, run.stdout[-2000:] + run.stderr[-2000:]
     rows = [cells(line) for line in run.stdout.splitlines() if line.startswith('| 3 |')]
     assert len(rows) == 1
-    # Every column is filled: field build, filter steps, updates, node callback, markers,
-    # both baselines and both speed-ups.
-    assert len(rows[0]) == 11 and all(rows[0]), rows[0]
+    # Every column is filled: field build, filter steps, updates, node callback (back to
+    # back and after an idle wait), markers, both baselines and both speed-ups.
+    assert len(rows[0]) == 12 and all(rows[0]), rows[0]
+    clicks = [line for line in run.stdout.splitlines() if line.startswith('A click with')]
+    assert len(clicks) == 1 and clicks[0].count(' us') == 2, run.stdout
     assert all(c.endswith('x') and float(c[:-1]) > 1 for c in rows[0][-2:])
     sizes = [cells(line) for line in run.stdout.splitlines()
              if line.startswith('| ') and ' x ' in cells(line)[0]]

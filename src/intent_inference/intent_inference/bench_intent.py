@@ -5,7 +5,8 @@ For N goals (3, 10, 100, 1000 by default) at random free places of the arena:
 - the filter step alone and the whole estimator update (field lookups, angles, filter),
   for the original's constants (boir) and the default progress profile (no angle term;
   it ranks tied goals), and the node's /pose callback (message in, belief and goal out;
-  markers off and on);
+  markers off and on; back to back, and each after a 50 ms wait as the live node's, which
+  the machine runs cold); a click with click_update, right after an update and 50 ms on;
 - two baselines in the same run, on the same inflated planning grid with scipy's
   Dijkstra: one search per goal per update, as the original called move_base's planner
   once per goal per update; and the honest one, a single search from the robot's cell per
@@ -33,6 +34,11 @@ from teleop_common.distance_field import DistanceFields, FieldConfig, PlanningGr
 from .estimator import IntentEstimator, make_params, Paths
 from .filter import angle_observation, GoalFilter
 from .goals import GoalSet
+
+
+# The live node's wait between poses (20 Hz), and how many calls are timed after it.
+IDLE = 0.05
+IDLE_CALLS = 100
 
 
 def percentile(values, q):
@@ -117,6 +123,25 @@ def estimator_updates(profile, goals, fields, positions):
     return time_calls(est.pose, [(x, y, yaw, 0.02 * k) for k, (x, y, yaw) in enumerate(positions)])
 
 
+def click_times(goals, fields, positions, idle):
+    """Times (s) of a click with ``click_update`` (IntentEstimator.click, its own update),
+    one on each goal in turn between updates along ``positions``, each ``idle`` seconds
+    after the update before it."""
+    est = IntentEstimator(make_params('progress'), rate=50.0, click_update=True)
+    est.set_goals(goals)
+    est.set_paths(Paths(fields, 25.0), goals)
+    times = []
+    for k, (x, y, yaw) in enumerate(positions):
+        est.pose(x, y, yaw, 0.02 * k)
+        if idle:
+            time.sleep(idle)
+        gx, gy = goals.xy[k % len(goals)]
+        start = time.perf_counter()
+        est.click(gx, gy, 0.02 * k + 0.01)
+        times.append(time.perf_counter() - start)
+    return times
+
+
 def crop(grid, size):
     """The ``size`` x ``size`` cells of ``grid`` about its centre (all of it if smaller)."""
     h, w = grid.data.shape
@@ -150,8 +175,9 @@ def by_map_size(grid, cfg, sizes, n, updates, seconds, rng):
     return rows
 
 
-def node_callback_times(goals, paths, positions, markers):
-    """The intent_filter node's /pose callback, in process, on a fabricated stream."""
+def node_callback_times(goals, paths, positions, markers, idle=0.0):
+    """The intent_filter node's /pose callback, in process, on a fabricated stream, each
+    call ``idle`` seconds after the last returned (the live node waits between poses)."""
     import rclpy
     from geometry_msgs.msg import PoseStamped
     from teleop_common.ros_convert import to_stamp, yaw_to_quaternion
@@ -175,6 +201,8 @@ def node_callback_times(goals, paths, positions, markers):
             msg.pose.orientation = yaw_to_quaternion(float(yaw))
             # The message info rclpy passes with each message: its DDS send time.
             info = {'source_timestamp': time.time_ns()}
+            if idle:
+                time.sleep(idle)
             start = time.perf_counter()
             node._on_pose(msg, info)
             times.append(time.perf_counter() - start)
@@ -207,7 +235,7 @@ def main(argv=None):
           f'{planning.shape[1]}x{planning.shape[0]} at {planning.resolution:g} m, '
           f'{planning.free_count} free cells (prepared in {prep:.2f} s); robot radius '
           f'{cfg.robot_radius} m', flush=True)
-    rows = []
+    rows, clicks = [], None
     for n in args.goals:
         goals = GoalSet.from_points(random_free_points(planning, n, rng))
         start = time.perf_counter()
@@ -222,6 +250,7 @@ def main(argv=None):
                   for profile in ('boir', 'progress')}
         paths = Paths(fields, 25.0)
         callback = node_callback_times(goals, paths, positions[:500], False)
+        idle = node_callback_times(goals, paths, positions[:IDLE_CALLS], False, IDLE)
         callback_markers = node_callback_times(goals, paths, positions[:200], True) \
             if n <= 100 else None
         baseline, single, runs = baselines(planning, graph, goals.xy, positions,
@@ -234,8 +263,12 @@ def main(argv=None):
                    update_p=statistics.median(update['progress']),
                    update_p99=percentile(update['progress'], 99),
                    cb=statistics.median(callback), cb99=percentile(callback, 99),
+                   cbi=statistics.median(idle), cbi99=percentile(idle, 99),
                    cbm=statistics.median(callback_markers) if callback_markers else None,
                    base=baseline, base_runs=runs, single=single)
+        if clicks is None:
+            clicks = {gap: statistics.median(click_times(goals, fields, positions[:IDLE_CALLS],
+                                                         gap)) for gap in (0.0, IDLE)}
         rows.append(row)
         print(f'  N={n}: fields {build:.2f} s, progress update {row["update_p"] * 1e6:.0f} us, '
               f'baselines {row["base"] * 1e3:.1f} / {row["single"] * 1e3:.1f} ms '
@@ -245,16 +278,18 @@ def main(argv=None):
     print()
     print('| N | field build (s) | per goal (ms) | filter step boir / progress median '
           '(p99 progress) (us) | update boir / progress median (p99 progress) (us) '
-          '| node callback median / p99 (us) | markers published too (us) '
+          '| node callback median / p99 (us) | node callback after 50 ms idle, median / '
+          'p99 (us) | markers published too (us) '
           '| baseline: planner per goal (ms/update) | baseline: one search per update '
           '(ms/update) | speed-up vs planner per goal | speed-up vs one search |')
-    print('|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|')
+    print('|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|')
     for r in rows:
         markers = f'{r["cbm"] * 1e6:.0f}' if r['cbm'] is not None else '-'
         print(f'| {r["n"]} | {r["build"]:.2f} | {r["per_goal"] * 1e3:.1f} | '
               f'{r["step"] * 1e6:.1f} / {r["step_p"] * 1e6:.1f} ({r["step_p99"] * 1e6:.1f}) | '
               f'{r["update"] * 1e6:.0f} / {r["update_p"] * 1e6:.0f} '
               f'({r["update_p99"] * 1e6:.0f}) | {r["cb"] * 1e6:.0f} / {r["cb99"] * 1e6:.0f} | '
+              f'{r["cbi"] * 1e6:.0f} / {r["cbi99"] * 1e6:.0f} | '
               f'{markers} | {r["base"] * 1e3:.1f} (median of {r["base_runs"]}) | '
               f'{r["single"] * 1e3:.1f} | {r["base"] / r["update_p"]:.0f}x | '
               f'{r["single"] / r["update_p"]:.0f}x |')
@@ -264,7 +299,15 @@ def main(argv=None):
           'Node callback (default profile): PoseStamped in, belief (and '
           'goal on change) published; markers are published at marker_rate (2 Hz by '
           'default), their cost is the column beside. Baselines: Dijkstra on the same '
-          'graph, no early exit (an A* with early exit would do about half).')
+          'graph, no early exit (an A* with early exit would do about half). After 50 ms '
+          'idle: each call made after a 50 ms sleep, as the live node waits for the next '
+          '/pose (20 Hz), against the calls back to back in the column before; what it adds '
+          'is the machine running the same code cold.')
+    if clicks is not None:
+        print()
+        print(f'A click with click_update (IntentEstimator.click, its own update, '
+              f'{rows[0]["n"]} goals), median: {clicks[0.0] * 1e6:.0f} us right after an '
+              f'update, {clicks[IDLE] * 1e6:.0f} us {IDLE * 1e3:.0f} ms after it.')
     if sizes:
         print()
         print('| map (cells) | planning grid free cells | planning grid prepared (s) | field '
