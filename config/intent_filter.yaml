@@ -34,7 +34,7 @@ intent_filter:
     click_tb: -1.0
     floor: -1.0
     click_latency: 0.2
-    click_update: false
+    click_update: true
     update_rate: -1.0
     path_model: geodesic
     unknown_blocked: true

@@ -17,7 +17,8 @@ def test_the_mi_benchmark_times_commands_and_clicks():
     assert int(mixer[0]) == 20
     click, own = (v for k, v in rows.items() if k.startswith('/clicked_point'))
     assert int(click[0]) == 4 and int(own[0]) == 4, run.stdout
-    # A click joins the first update stamped more than click_latency (0.2 s) after it;
-    # with click_update it is an update of its own, made when it arrives.
+    # With click_update false a click joins the first update stamped more than
+    # click_latency (0.2 s) after it; by default it is an update of its own, made when it
+    # arrives.
     assert float(click[1]) >= 200.0, click
     assert float(own[1]) < float(click[1]) / 2, run.stdout

@@ -1,6 +1,6 @@
 """intent_filter as a process over real DDS, the robot standing still and its pose source
-silent: with click_update a click still shows in the belief at once; by default it waits
-for the update that takes it, which no pose makes."""
+silent: by default (click_update) a click still shows in the belief at once; with
+click_update false it waits for the update that takes it, which no pose makes."""
 import os
 import time
 
@@ -26,11 +26,13 @@ def pose_msg(probe, x, y, yaw):
     return msg
 
 
-@pytest.mark.parametrize('click_update', [True, False])
+@pytest.mark.parametrize('click_update', [None, False], ids=['default', 'waiting'])
 def test_a_click_on_a_standing_robot_whose_poses_stopped(click_update):
     scenario = load_scenario(SCENARIO)
-    intent = NodeProcess('intent_inference', 'intent_filter',
-                         {'scenario': SCENARIO, 'click_update': click_update})
+    params = {'scenario': SCENARIO}
+    if click_update is not None:
+        params['click_update'] = click_update
+    intent = NodeProcess('intent_inference', 'intent_filter', params)
     probe = Probe()
     try:
         beliefs = probe.subscribe('/intent/belief', Float32MultiArray, RELIABLE)
@@ -55,7 +57,7 @@ def test_a_click_on_a_standing_robot_whose_poses_stopped(click_update):
         msg.point.x, msg.point.y = -3.8, 0.2           # near C
         click.publish(msg)
         probe.wait_for(lambda: 'selects goal C' in intent.output(), 10, 'the click taken')
-        if click_update:
+        if click_update is None:
             probe.wait_for(lambda: len(beliefs) > before, 5, 'the click\'s own belief')
             assert beliefs.last.data[2] > 0.5
         else:

@@ -10,8 +10,9 @@ intent filter runs as its own process on a scenario's goals and map, the probe
 publishing the map and a robot standing at the start (poses at 20 Hz): each click on a
 goal is timed to the first belief in which that goal's probability rose, which is the
 update that took the click (without a click a goal's probability does not rise while the
-robot stands still and another goal was clicked last); once with the filter's defaults
-and once with ``click_update``. Run through ``scripts/bench_mi.sh``.
+robot stands still and another goal was clicked last); once with ``click_update`` false
+(a click joins the first update 0.2 s after it) and once with the default
+``click_update`` (a click is an update of its own). Run through ``scripts/bench_mi.sh``.
 """
 import argparse
 import os
@@ -306,10 +307,10 @@ def main(argv=None):
     print(row('direct publisher -> subscriber (1 hop)', direct, direct))
     print(row('bare Python relay process (2 hops)', relay, direct))
     print(row('/teleop/cmd_vel -> control_mixer -> /cmd_vel (2 hops)', mixer, direct))
-    print(row('/clicked_point -> intent_filter -> /intent/belief, the update that takes the '
-              'click (2 hops)', clicks, direct))
-    print(row('/clicked_point -> intent_filter -> /intent/belief, with click_update: the '
-              'click\'s own update (2 hops)', own, direct))
+    print(row('/clicked_point -> intent_filter -> /intent/belief, click_update false: the '
+              'update that takes the click (2 hops)', clicks, direct))
+    print(row('/clicked_point -> intent_filter -> /intent/belief, the default (click_update): '
+              'the click\'s own update (2 hops)', own, direct))
     ours, ours99, vectorised, theirs, batched = fuzzy_costs(5000)
     print()
     print('| fuzzy decision, intent-aware rule base | median (us) | against pyfuzzylite |')

@@ -43,7 +43,8 @@ class Variant:
     l_norm_auto: bool = False
     rate: float = None           # updates per second; None: the profile's
     click_latency: float = None  # s; None: the filter's default (CLICK_LATENCY)
-    click_update: bool = False   # a click is an update of its own (IntentEstimator)
+    # A click is an update of its own (IntentEstimator), as the node's default.
+    click_update: bool = True
     # Localisation error to test against: Gaussian noise (standard deviations, m and rad)
     # added to every recorded pose, drawn from the session's name, so a re-run repeats.
     pose_noise: float = 0.0
@@ -109,10 +110,8 @@ class Variant:
             parts.append('L_norm auto')
         if self.rate:
             parts.append(f'{self.rate:g} Hz')
-        if self.click_update:
-            parts.append('clicks as updates of their own')
-        elif self.latency != CLICK_LATENCY:
-            parts.append(f'click latency {self.latency:g} s')
+        if not self.click_update:
+            parts.append(f'clicks joining the first update {self.latency:g} s after them')
         if self.pose_noise or self.yaw_noise:
             parts.append(f'pose noise {self.pose_noise:g} m, {self.yaw_noise:g} rad')
         if self.pose_rate:
@@ -824,20 +823,24 @@ def live_variant(session):
     """The configuration the live filter ran, as a :class:`Variant` (None when session.yaml
     does not say): its intent_profile, with what the session's parameter files
     (``params_files``, run_session.sh --params) set for the intent_filter over its
-    config/intent_filter.yaml. The map settings (planning_resolution, unknown_blocked) are
-    not part of a variant: a session that changed them compares as different."""
+    config/intent_filter.yaml. Whether a click was an update of its own is session.yaml's
+    ``intent_click_update`` (the installed default when it was recorded; a session without
+    it is from before that was the default, when a click waited) unless a file sets it.
+    The map settings (planning_resolution, unknown_blocked) are not part of a variant: a
+    session that changed them compares as different."""
     profile = session.info.get('intent_profile')
     if profile is None:
         return None
+    recorded = bool(session.info.get('intent_click_update', False))
     files = session.info.get('params_files') or []
     values = {}
     for path in files:
         values.update(file_values(os.path.join(session.path, path), 'intent_filter'))
     if not values:
-        return Variant(profile, profile=profile)
+        return Variant(profile, profile=profile, click_update=recorded)
     base = installed_config_dir()
     p = {**(file_values(os.path.join(base, 'intent_filter.yaml'), 'intent_filter')
-            if base else {}), **values, 'profile': profile}
+            if base else {}), 'click_update': recorded, **values, 'profile': profile}
     overrides, l_norm_auto = filter_overrides(p)
     rate = p.get('update_rate', FROM_PROFILE)
     latency = p.get('click_latency')
@@ -845,7 +848,7 @@ def live_variant(session):
                    overrides=tuple(sorted(overrides.items())), l_norm_auto=l_norm_auto,
                    rate=None if rate == FROM_PROFILE else float(rate),
                    click_latency=None if latency is None else float(latency),
-                   click_update=bool(p.get('click_update', False)))
+                   click_update=bool(p['click_update']))
 
 
 def _same_run(a, b):

@@ -248,6 +248,15 @@ def _typed(value):
     return value
 
 
+def recorded_defaults():
+    """session.yaml's record of the installed defaults the evaluator cannot take from a later
+    install: whether the intent filter makes a click an update of its own."""
+    base = installed_config_dir()
+    values = file_values(os.path.join(base, 'intent_filter.yaml'), 'intent_filter') \
+        if base else {}
+    return [f"intent_click_update={str(bool(values.get('click_update', True))).lower()}"]
+
+
 def write_info(path, pairs):
     """session.yaml from key=value pairs (numbers and true/false typed)."""
     info = {}
@@ -266,8 +275,8 @@ def main(argv=None):
             # session.yaml (an empty fixed_goal becomes the assigned goal), print that goal.
             goal = first_goal(argv[1], argv[2])
             copy_scenario(argv[1], argv[3])
-            write_info(os.path.join(argv[3], 'session.yaml'),
-                       [f'fixed_goal={goal}' if p == 'fixed_goal=' else p for p in argv[4:]])
+            write_info(os.path.join(argv[3], 'session.yaml'), recorded_defaults()
+                       + [f'fixed_goal={goal}' if p == 'fixed_goal=' else p for p in argv[4:]])
             print(goal)
         elif argv[:1] == ['check'] and len(argv) >= 3:
             # check SCENARIO SEED [PARAMS_FILE ...]: everything a session is refused for

@@ -29,7 +29,7 @@ def test_the_shipped_comparisons_load_and_start_with_the_default(name):
     entries = load_entries(os.path.join(os.path.dirname(CONFIG), name))
     first = entries[0].variant
     assert (first.profile, first.overrides, first.click_update, first.pose_rate) == \
-        ('progress', (), False, None)
+        ('progress', (), True, None)
     assert len(entries) > 2
 
 

@@ -224,10 +224,10 @@ def test_live_variant_takes_the_filter_settings_of_the_sessions_parameter_files(
         'intent_filter:\n  ros__parameters:\n    beta: 3.0\n    delta: -1.0\n'
         '    l_norm: 0.0\n    update_rate: 20.0\n    tie_break: nearest\n'
         '    path_model: euclidean\n    profile: boir\n    turn_releases: \'false\'\n'
-        '    click_restarts: \'\'\n    click_latency: 0.0\n')
+        '    click_restarts: \'\'\n    click_update: false\n    click_latency: 0.0\n')
     info = {'intent_profile': 'progress'}
     plain = live_variant(Session(str(tmp_path), info, None))
-    assert plain == Variant('progress', profile='progress')
+    assert plain == Variant('progress', profile='progress', click_update=False)
     # Another node's settings leave the filter as its profile.
     info['params_files'] = ['params/01-op.yaml']
     assert live_variant(Session(str(tmp_path), info, None)) == plain
@@ -237,7 +237,16 @@ def test_live_variant_takes_the_filter_settings_of_the_sessions_parameter_files(
     live = live_variant(Session(str(tmp_path), info, None))
     assert (live.profile, live.path_model, live.rate, live.l_norm_auto, live.latency) == \
         ('progress', 'euclidean', 20.0, True, 0.0)
-    assert plain.latency == 0.2 and 'click latency 0 s' in live.describe()
+    # A session recorded before session.yaml said (the default was a click that waits).
+    assert not plain.click_update and plain.latency == 0.2 and not live.click_update
+    assert 'clicks joining the first update 0 s after them' in live.describe()
+    # session.yaml says how the node took clicks when it was recorded; a file still wins.
+    recorded = {'intent_profile': 'progress', 'intent_click_update': True}
+    default = live_variant(Session(str(tmp_path), recorded, None))
+    assert default == Variant('progress', profile='progress')
+    assert 'click' not in default.describe()
+    recorded['params_files'] = info['params_files']
+    assert not live_variant(Session(str(tmp_path), recorded, None)).click_update
     assert dict(live.overrides) == {'beta': 3.0, 'tie_break': 'nearest', 'turn_releases': False}
     assert live.params().beta == 3.0 and live.params().delta == plain.params().delta
     assert plain.params().turn_releases and not live.params().turn_releases
@@ -449,7 +458,7 @@ def test_a_click_waits_for_the_poses_its_click_latency_says():
     from teleop_sessions.evaluation import replay_intent
     s = _driving_at_a_with_a_click_on_c(5.12)
     runs = {latency: replay_intent(s, Variant('e', path_model='euclidean',
-                                              click_latency=latency))
+                                              click_latency=latency, click_update=False))
             for latency in (0.0, None)}
     for latency, first in ((0.0, 5.25), (None, 5.5)):
         run = runs[latency]
@@ -461,15 +470,17 @@ def test_a_click_waits_for_the_poses_its_click_latency_says():
 
 
 def test_a_click_as_an_update_of_its_own_is_re_run_and_left_out_of_the_metrics(tmp_path):
-    """With click_update (read from the session's parameter files) the re-run has the
-    click's own update at its stamp; the metrics count only the updates at the poses."""
+    """With click_update (the default; false in the session's parameter files makes a
+    click wait) the re-run has the click's own update at its stamp; the metrics count only
+    the updates at the poses."""
     from teleop_sessions import metrics
     from teleop_sessions.evaluation import intent_metrics, replay_intent
     # Recorded after poses stamped later: the re-run puts it in its place all the same.
     s = _driving_at_a_with_a_click_on_c(5.3)
     own = replay_intent(s, Variant.parse('e:profile=progress,path_model=euclidean,'
                                          'click_update=1'))
-    plain = replay_intent(s, Variant('e', 'progress', 'euclidean', click_latency=0.0))
+    plain = replay_intent(s, Variant('e', 'progress', 'euclidean', click_latency=0.0,
+                                     click_update=False))
     assert own.clicks.tolist().count(True) == 1
     k = int(np.flatnonzero(own.clicks)[0])
     assert own.times[k] == 5.1 and own.estimates[k] == 2 and own.estimates[k - 1] == 0
@@ -477,11 +488,11 @@ def test_a_click_as_an_update_of_its_own_is_re_run_and_left_out_of_the_metrics(t
     assert intent_metrics(own, segs)['updates'] == intent_metrics(plain, segs)['updates'] \
         == len(own.times) - 1
     (tmp_path / 'f.yaml').write_text(
-        'intent_filter:\n  ros__parameters:\n    click_update: true\n')
+        'intent_filter:\n  ros__parameters:\n    click_update: false\n')
     live = live_variant(Session(str(tmp_path), {'intent_profile': 'boir',
                                                 'params_files': ['f.yaml']}, None))
-    assert live.click_update and live.latency == 0.0
-    assert 'clicks as updates of their own' in live.describe()
+    assert not live.click_update and live.latency == 0.2
+    assert 'clicks joining the first update 0.2 s after them' in live.describe()
 
 
 def test_a_variant_can_thin_the_recorded_poses_to_a_localisers_rate():

@@ -20,6 +20,15 @@ def test_session_info_types(tmp_path):
                     'intent_profile': 'progress', 'fixed_goal': ''}
 
 
+def test_a_prepared_session_records_how_the_installed_filter_takes_clicks(tmp_path, capsys):
+    """The evaluator reads it to re-run the live filter: a later install may change it."""
+    s1b = os.path.join(SCENARIOS, 's1b.yaml')
+    assert main(['prepare', s1b, '1', str(tmp_path), 'name=x', 'fixed_goal=']) == 0
+    assert capsys.readouterr().out == 'B\n'
+    info = yaml.safe_load((tmp_path / 'session.yaml').read_text())
+    assert info == {'intent_click_update': True, 'name': 'x', 'fixed_goal': 'B'}
+
+
 def test_the_legs_of_a_task_and_none_without_one(tmp_path, capsys):
     s1b = os.path.join(SCENARIOS, 's1b.yaml')
     assert task_legs(load_scenario(s1b), 1) == ['B', 'A']
