@@ -175,6 +175,7 @@ def resume(nodes=(), timeout=20.0, when=None, when_timeout=300.0):
     exist (up to ``when_timeout`` s): started beside the nodes, the tool's own start-up
     and discovery overlap theirs."""
     import rclpy
+    from rclpy.exceptions import NotInitializedException
     from rclpy.executors import ExternalShutdownException
     from std_srvs.srv import SetBool, Trigger
     from teleop_common.node_runner import MATCHED_SERVICE
@@ -211,7 +212,9 @@ def resume(nodes=(), timeout=20.0, when=None, when_timeout=300.0):
             raise OSError('the simulator did not resume')
     except ExternalShutdownException:
         raise KeyboardInterrupt from None
-    except RuntimeError:            # rclpy's errors on a context a signal shut down meanwhile
+    # rclpy's errors on a context a signal shut down meanwhile (right after rclpy.init(),
+    # creating the node says rclpy is not initialised).
+    except (RuntimeError, NotInitializedException):
         if rclpy.ok():
             raise
         raise KeyboardInterrupt from None
