@@ -115,11 +115,17 @@ def baselines(planning, graph, goal_xy, positions, seconds):
     return statistics.median(per_goal), statistics.median(single), len(per_goal)
 
 
-def estimator_updates(profile, goals, fields, positions):
-    """Times (s) of ``profile``'s estimator update along ``positions``."""
-    est = IntentEstimator(make_params(profile), rate=50.0)
+def running_estimator(profile, goals, fields, click_update=False):
+    """An estimator of ``profile`` at 50 Hz on ``goals`` and their ``fields``."""
+    est = IntentEstimator(make_params(profile), rate=50.0, click_update=click_update)
     est.set_goals(goals)
     est.set_paths(Paths(fields, 25.0), goals)
+    return est
+
+
+def estimator_updates(profile, goals, fields, positions):
+    """Times (s) of ``profile``'s estimator update along ``positions``."""
+    est = running_estimator(profile, goals, fields)
     return time_calls(est.pose, [(x, y, yaw, 0.02 * k) for k, (x, y, yaw) in enumerate(positions)])
 
 
@@ -127,9 +133,7 @@ def click_times(goals, fields, positions, idle):
     """Times (s) of a click with ``click_update`` (IntentEstimator.click, its own update),
     one on each goal in turn between updates along ``positions``, each ``idle`` seconds
     after the update before it."""
-    est = IntentEstimator(make_params('progress'), rate=50.0, click_update=True)
-    est.set_goals(goals)
-    est.set_paths(Paths(fields, 25.0), goals)
+    est = running_estimator('progress', goals, fields, click_update=True)
     times = []
     for k, (x, y, yaw) in enumerate(positions):
         est.pose(x, y, yaw, 0.02 * k)

@@ -254,10 +254,8 @@ def _typed(value):
 def recorded_defaults():
     """session.yaml's record of the installed defaults the evaluator cannot take from a later
     install: whether the intent filter makes a click an update of its own."""
-    base = installed_config_dir()
-    values = file_values(os.path.join(base, 'intent_filter.yaml'), 'intent_filter') \
-        if base else {}
-    return [f"intent_click_update={str(bool(values.get('click_update', True))).lower()}"]
+    click_update = node_defaults()['intent_filter']['click_update']
+    return [f'intent_click_update={str(bool(click_update)).lower()}']
 
 
 def write_info(path, pairs):
