@@ -38,6 +38,8 @@ variants:
     variant: profile=progress,transition_speed=0
   - label: a click keeps what was inferred before it (click_restarts false)
     variant: profile=progress,click_restarts=false
+  - label: a click waits for the next update (click_update false, the default until 2026-12-24)
+    variant: profile=progress,click_update=false
   - label: straight-line distances (path_model euclidean)
     variant: profile=progress,path_model=euclidean
   - label: 20 Hz instead of 4 Hz
