@@ -214,7 +214,13 @@ class NodeProcess:
             try:
                 self.proc.wait(timeout=timeout)
             except subprocess.TimeoutExpired:
-                os.killpg(self.proc.pid, signal.SIGKILL)
+                # Every node dumps its threads' stacks on SIGUSR1: where it hung, in the log.
+                self.proc.send_signal(signal.SIGUSR1)
+                time.sleep(1.0)
+                try:
+                    os.killpg(self.proc.pid, signal.SIGKILL)
+                except ProcessLookupError:
+                    pass
                 self.proc.wait(timeout=5.0)
                 raise AssertionError(f'{self.name} did not stop within {timeout} s of '
                                      f'{signal.Signals(sig).name}:\n{self.output()[-3000:]}')

@@ -3,8 +3,11 @@ import os
 import shutil
 import subprocess
 import sys
+import time
 
-from ros_harness import alive
+import pytest
+
+from ros_harness import alive, NodeProcess
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 
@@ -45,3 +48,17 @@ def test_a_node_its_test_stopped_passes(tmp_path):
     assert run.returncode == 0, run.stdout + run.stderr
     assert 'left node processes running' not in run.stdout
     assert not alive(pid)
+
+
+def test_a_node_that_does_not_stop_is_killed_and_its_stacks_are_in_the_failure():
+    node = NodeProcess('mi_control', 'control_mixer')
+    deadline = time.monotonic() + 30.0
+    while 'at start' not in node.output():
+        assert node.proc.poll() is None and time.monotonic() < deadline, node.output()
+        time.sleep(0.05)
+    # A zero timeout: the mixer cannot have stopped yet, as a hung one would not.
+    with pytest.raises(AssertionError, match='did not stop') as failure:
+        node.stop(timeout=0.0)
+    # faulthandler's dump: "Thread 0x..." or "Current thread 0x...", then the frames.
+    assert 'thread 0x' in str(failure.value).lower() and 'in run_node' in str(failure.value)
+    assert not alive(node.proc.pid)
