@@ -11,7 +11,12 @@ from ros_harness import alive, NodeProcess
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 
+# The node is stopped once it is up: a SIGINT during its imports would be lost when the
+# test run inherited SIGINT ignored (as a background job of a non-interactive shell does),
+# and the mixer would then run on.
 INNER = '''
+import time
+
 from ros_harness import NodeProcess
 
 
@@ -19,6 +24,9 @@ def test_starts_the_mixer():
     node = NodeProcess('mi_control', 'control_mixer')
     with open({pid_file!r}, 'w') as handle:
         handle.write(str(node.proc.pid))
+    deadline = time.monotonic() + 30.0
+    while 'at start' not in node.output() and time.monotonic() < deadline:
+        time.sleep(0.05)
     {stop}
 '''
 
