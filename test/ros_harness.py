@@ -207,6 +207,14 @@ class NodeProcess:
     def wait(self, timeout):
         return self.proc.wait(timeout=timeout)
 
+    def wait_output(self, text, timeout):
+        """Wait until ``text`` is in the node's output; fail if it exits or time runs out."""
+        deadline = time.monotonic() + timeout
+        while text not in self.output():
+            assert self.proc.poll() is None, self.output()
+            assert time.monotonic() < deadline, f'no {text!r} in:\n{self.output()}'
+            time.sleep(0.05)
+
     def stop(self, sig=signal.SIGINT, timeout=15.0):
         """Signal the process, wait for it, kill it if it hangs; return its exit code."""
         if self.proc.poll() is None:

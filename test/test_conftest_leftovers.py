@@ -3,7 +3,6 @@ import os
 import shutil
 import subprocess
 import sys
-import time
 
 import pytest
 
@@ -15,8 +14,6 @@ HERE = os.path.dirname(os.path.abspath(__file__))
 # test run inherited SIGINT ignored (as a background job of a non-interactive shell does),
 # and the mixer would then run on.
 INNER = '''
-import time
-
 from ros_harness import NodeProcess
 
 
@@ -24,9 +21,7 @@ def test_starts_the_mixer():
     node = NodeProcess('mi_control', 'control_mixer')
     with open({pid_file!r}, 'w') as handle:
         handle.write(str(node.proc.pid))
-    deadline = time.monotonic() + 30.0
-    while 'at start' not in node.output() and time.monotonic() < deadline:
-        time.sleep(0.05)
+    node.wait_output('at start', 30.0)
     {stop}
 '''
 
@@ -60,10 +55,7 @@ def test_a_node_its_test_stopped_passes(tmp_path):
 
 def test_a_node_that_does_not_stop_is_killed_and_its_stacks_are_in_the_failure():
     node = NodeProcess('mi_control', 'control_mixer')
-    deadline = time.monotonic() + 30.0
-    while 'at start' not in node.output():
-        assert node.proc.poll() is None and time.monotonic() < deadline, node.output()
-        time.sleep(0.05)
+    node.wait_output('at start', 30.0)
     # A zero timeout: the mixer cannot have stopped yet, as a hung one would not.
     with pytest.raises(AssertionError, match='did not stop') as failure:
         node.stop(timeout=0.0)

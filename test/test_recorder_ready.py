@@ -9,27 +9,19 @@ HERE = os.path.dirname(os.path.abspath(__file__))
 READY = 'publishers matched on every recorded topic'
 
 
-def wait_output(node, text, timeout):
-    deadline = time.monotonic() + timeout
-    while text not in node.output():
-        assert node.proc.poll() is None, node.output()
-        assert time.monotonic() < deadline, f'no {text!r} in:\n{node.output()}'
-        time.sleep(0.1)
-
-
 def test_ready_waits_for_the_publishers(tmp_path):
     recorder = NodeProcess('teleop_sessions', 'session_recorder', {
         'bag_dir': str(tmp_path), 'name': 'ready', 'use_sim_time': True,
         'ready_topics': "['/clock', '/pose']"})
     sim = None
     try:
-        wait_output(recorder, 'recording', 20)
+        recorder.wait_output('recording', 20)
         time.sleep(2.0)
         assert READY not in recorder.output()
         sim = NodeProcess('sim_bridge', 'husky_sim', {
             'scenario': os.path.join(HERE, 'scenarios', 'facing_wall.yaml'),
             'camera_enabled': False, 'start_paused': True})
-        wait_output(recorder, READY, 30)
+        recorder.wait_output(READY, 30)
     finally:
         if sim is not None:
             assert sim.stop() == 0, sim.output()
@@ -59,7 +51,7 @@ def test_a_bag_another_recorder_is_writing_is_refused_at_start(tmp_path):
     # Once that writer is done, the same recorder continues the bag.
     recorder = NodeProcess('teleop_sessions', 'session_recorder', params)
     try:
-        wait_output(recorder, 'recording', 20)
+        recorder.wait_output('recording', 20)
     finally:
         assert recorder.stop() == 0, recorder.output()
 
@@ -74,13 +66,13 @@ def test_a_bag_folder_taken_away_is_counted_and_the_recorder_carries_on(tmp_path
     probe = Probe('recorder_probe')
     try:
         publisher = probe.publisher('/cmd_vel', Twist)
-        wait_output(recorder, READY, 30)
+        recorder.wait_output(READY, 30)
         for k in range(80):
             if k == 10:
                 shutil.rmtree(tmp_path / 'gone')       # the split after this cannot close
             publisher.publish(Twist())
             time.sleep(0.05)
-        wait_output(recorder, 'could not write a /cmd_vel message', 10)
+        recorder.wait_output('could not write a /cmd_vel message', 10)
         assert recorder.proc.poll() is None, recorder.output()
     finally:
         probe.close()
@@ -115,7 +107,7 @@ def test_fast_topics_are_recorded_whole_and_on_time(tmp_path):
         publishers = {topic: probe.publisher(topic, kind, topic_qos(
             topic, depth=10 if topic == '/cmd_vel' else None))
                       for topic, (kind, _) in every.items()}
-        wait_output(recorder, READY, 30)
+        recorder.wait_output(READY, 30)
         scan = LaserScan(ranges=[1.0] * 360)
         start = time.monotonic()
         for k in range(8000):
