@@ -6,7 +6,9 @@
 # With --operators FILE (config/unseen_operators.yaml): the thesis scenarios driven by
 # operators that are not the shipped profiles, docs/results/unseen_operators.md, sessions
 # in sessions/unseen_operators/.
-# Usage: scripts/validate_unseen.sh [--seeds N ...] [--operators FILE] [--workers N] [--rtf X]
+# --kinds ring pillars generates ring corridors and pillar fields instead (any of the five).
+# Usage: scripts/validate_unseen.sh [--seeds N ...] [--kinds KIND ...] [--operators FILE]
+#        [--workers N] [--rtf X]
 set -euo pipefail
 root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 "$root/scripts/setup.sh" >/dev/null

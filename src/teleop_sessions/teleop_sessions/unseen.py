@@ -2,7 +2,9 @@
 
 Generates office floors (rooms on both sides of a corridor, one door each, a goal and a
 desk in every room), warehouses (rows of shelves with a gap, goals in the aisles) and open
-rooms (goals side by side along the far wall) from a seed, writes them as scenario files
+rooms (goals side by side along the far wall) from a seed, and on request ring corridors
+(round a central block, so most goals have two ways) and pillar fields (goals scattered
+among columns); writes them as scenario files
 into the output folder (they are not shipped and no parameter was chosen on them),
 records sessions on them with the simulated operator through run_session.sh (the real
 simulator, MI off, the default intent profile live), and re-runs the filter profiles
@@ -16,6 +18,7 @@ docs/results/unseen_operators.md.
 import argparse
 from concurrent.futures import ProcessPoolExecutor
 import itertools
+import math
 import os
 import sys
 
@@ -30,7 +33,8 @@ from .reproduce import _ms, _progress, PROFILES, run_all, THESIS
 from .session_data import load_session
 from .session_tool import check_params
 
-KINDS = ('office', 'warehouse', 'open')
+KINDS = ('office', 'warehouse', 'open')     # the default draw; also EXTRA_KINDS
+EXTRA_KINDS = ('ring', 'pillars')
 VARIANTS = (Variant('progress', profile='progress'), Variant('boir'),
             Variant('euclidean', path_model='euclidean'))
 
@@ -94,23 +98,77 @@ def open_room(seed):
             'robot': {'start': start}, 'goals': goals}
 
 
-GENERATORS = {'office': office, 'warehouse': warehouse, 'open': open_room}
+def ring(seed):
+    """A corridor round a central block: goals along its four sides, the robot at the
+    middle of one short side, so that a goal can be reached either way round."""
+    rng = np.random.default_rng([seed, 14])
+    width, height = float(rng.uniform(20.0, 26.0)), float(rng.uniform(14.0, 18.0))
+    lane = float(rng.uniform(2.6, 3.4))
+    mid = lane / 2
+    # (x, y) of five goals on the lane's centre line: two on each long side, one on the
+    # far short side.
+    spots = [(rng.uniform(0.2, 0.45), 0.0), (rng.uniform(0.6, 0.85), 0.0),
+             (1.0, rng.uniform(0.3, 0.7)), (rng.uniform(0.15, 0.4), 1.0),
+             (rng.uniform(0.55, 0.8), 1.0)]
+    goals = [{'name': f'R{k + 1}', 'x': round(mid + float(u) * (width - lane), 2),
+              'y': round(mid + float(v) * (height - lane), 2)}
+             for k, (u, v) in enumerate(spots)]
+    block = {'center': [round(width / 2, 2), round(height / 2, 2)],
+             'size': [round(width - 2 * lane, 2), round(height - 2 * lane, 2)]}
+    return {'world': {'bounds': [0.0, 0.0, round(width, 2), round(height, 2)],
+                      'boxes': [block]},
+            'robot': {'start': {'x': round(mid, 2), 'y': round(height / 2, 2),
+                                'yaw': 1.5708}}, 'goals': goals}
 
 
-def validation_trials(folder, seeds):
+def pillars(seed):
+    """Five goals scattered at least 4 m apart over a field of 28 columns (0.25-0.6 m),
+    the robot at the middle of one side facing them."""
+    rng = np.random.default_rng([seed, 15])
+    width, height = 22.0, 18.0
+    goals, columns = [], []
+    while len(goals) < 5:
+        x, y = float(rng.uniform(8.0, width - 1.5)), float(rng.uniform(1.5, height - 1.5))
+        if all(math.hypot(x - g['x'], y - g['y']) > 4.0 for g in goals):
+            goals.append({'name': f'P{len(goals) + 1}', 'x': round(x, 2), 'y': round(y, 2)})
+    while len(columns) < 28:
+        x, y = float(rng.uniform(3.0, width - 1.0)), float(rng.uniform(1.0, height - 1.0))
+        r = float(rng.uniform(0.25, 0.6))
+        # Clear of the goals and of each other by more than the robot's width.
+        if all(math.hypot(x - g['x'], y - g['y']) > r + 1.2 for g in goals) and \
+                all(math.hypot(x - c['center'][0], y - c['center'][1]) >
+                    r + c['radius'] + 1.3 for c in columns):
+            columns.append({'center': [round(x, 2), round(y, 2)], 'radius': round(r, 2)})
+    return {'world': {'bounds': [0.0, 0.0, width, height], 'cylinders': columns},
+            'robot': {'start': {'x': 1.5, 'y': height / 2, 'yaw': 0.0}}, 'goals': goals}
+
+
+GENERATORS = {'office': office, 'warehouse': warehouse, 'open': open_room, 'ring': ring,
+              'pillars': pillars}
+DESCRIPTIONS = {
+    'office': 'office floors (six rooms off a corridor, one door each, a goal and a desk per '
+              'room)',
+    'warehouse': 'warehouses (five shelf rows with one gap each, five goals in the aisles)',
+    'open': 'open rooms (four goals side by side along the far wall, two loose boxes)',
+    'ring': 'ring corridors (round a central block, five goals along it, most of them '
+            'reachable either way round)',
+    'pillars': 'pillar fields (five goals at least 4 m apart among 28 columns)'}
+
+
+def validation_trials(folder, seeds, kinds=KINDS):
     """The sessions to record: every generated map with each operator profile. A map's
     seed is also its sessions' seed, so that the random legs differ from map to map."""
     return [{'name': f'{os.path.basename(path)[:-5]}-{p}-s{seed}', 'scenario': path,
              'profile': p, 'seed': seed, 'mi': 'off', 'loa': 1}
-            for path, seed in write_scenarios(folder, seeds) for p in PROFILES]
+            for path, seed in write_scenarios(folder, seeds, kinds) for p in PROFILES]
 
 
-def write_scenarios(folder, seeds):
-    """Scenario files for every kind, seed and click setting; returns (path, map seed)
-    pairs."""
+def write_scenarios(folder, seeds, kinds=KINDS):
+    """Scenario files for every kind (of ``GENERATORS``), seed and click setting; returns
+    (path, map seed) pairs."""
     os.makedirs(folder, exist_ok=True)
     paths = []
-    for kind, seed, clicks in itertools.product(KINDS, seeds, (False, True)):
+    for kind, seed, clicks in itertools.product(kinds, seeds, (False, True)):
         name = f'{kind}{seed}' + ('-clicks' if clicks else '')
         spec = GENERATORS[kind](seed)
         spec = {'name': name, 'description': f'generated {kind} (seed {seed}), not shipped',
@@ -206,15 +264,21 @@ def main(argv=None):
                         'with --operators <root>/sessions/unseen_operators)')
     parser.add_argument('--results', help='report folder (default <root>/docs/results)')
     parser.add_argument('--seeds', type=int, nargs='+',
-                        help='map seeds, each gives an office, a warehouse and an open room '
+                        help='map seeds, each gives one map of every kind '
                         '(default 101 102 103); with --operators the sessions\' seeds '
                         '(default 3 4 5)')
+    parser.add_argument('--kinds', nargs='+', choices=sorted(GENERATORS),
+                        help=f'map kinds to generate (default {" ".join(KINDS)}; also '
+                        f'{" ".join(EXTRA_KINDS)})')
     parser.add_argument('--operators', help='operators file (config/unseen_operators.yaml): '
                         'the thesis scenarios with these operators instead of generated maps')
     parser.add_argument('--workers', type=positive(int), default=os.cpu_count() or 2)
     parser.add_argument('--rtf', type=float, default=6.0)
     parser.add_argument('--domain', type=int, default=160, help='first ROS_DOMAIN_ID used')
     args = parser.parse_args(argv)
+    if args.operators and args.kinds:
+        parser.error('--kinds is for generated maps, not with --operators')
+    args.kinds = args.kinds or KINDS
     root = os.path.abspath(args.root)
     results = os.path.abspath(args.results or os.path.join(root, 'docs', 'results'))
     if args.operators:
@@ -231,7 +295,7 @@ def main(argv=None):
     else:
         seeds = args.seeds or [101, 102, 103]
         out = os.path.abspath(args.out or os.path.join(root, 'sessions', 'unseen'))
-        trials = validation_trials(os.path.join(out, 'scenarios'), seeds)
+        trials = validation_trials(os.path.join(out, 'scenarios'), seeds, args.kinds)
         what = f'{len({t["scenario"] for t in trials})} generated maps'
     todo = [t for t in trials if not os.path.exists(os.path.join(out, t['name'],
                                                                  'metadata.yaml'))]
@@ -254,11 +318,10 @@ def main(argv=None):
         lines += table(paths, args.workers, operator_row, ('operator', 'scenario'))
     else:
         name = 'unseen_maps.md'
+        kinds = [DESCRIPTIONS[k] for k in args.kinds]
+        kinds = ', '.join(kinds[:-1]) + ' and ' + kinds[-1] if len(kinds) > 1 else kinds[0]
         lines = ['# Intent recognition on maps it was not tuned on', '',
-                 f'Generated office floors (six rooms off a corridor, one door each, a goal '
-                 f'and a desk per room), warehouses (five shelf rows with one gap each, '
-                 f'five goals in the aisles) and open rooms (four goals side by side along '
-                 f'the far wall, two loose boxes), seeds {", ".join(map(str, seeds))}; '
+                 f'Generated {kinds}, seeds {", ".join(map(str, seeds))}; '
                  f'three random legs per session (drawn from the map\'s seed), without and '
                  f'with clicks; '
                  f'the three simulated operator profiles; the real simulator '

@@ -1,35 +1,60 @@
 """The generated validation maps are valid scenarios whose goals can all be reached; the
 unseen operators file gives parameter files the simulated operator accepts."""
+import math
 import os
 
 import numpy as np
 import pytest
+import yaml
 
 from teleop_common.distance_field import DistanceFields, FieldConfig, PlanningGrid
 from teleop_common.scenario import leg_plan, load_scenario
 from teleop_common.param_spec import check_overrides, node_defaults
-from teleop_sessions.unseen import load_operators, main, open_room, operator_trials, \
-    validation_trials, write_scenarios
+from teleop_sessions.unseen import EXTRA_KINDS, KINDS, load_operators, main, open_room, \
+    operator_trials, ring, validation_trials, write_scenarios
 
 CONFIG = os.path.join(os.path.dirname(__file__), '..', '..', '..', 'config')
 
 
-def test_generated_maps_are_usable_and_differ_by_seed(tmp_path):
-    paths = [path for path, _ in write_scenarios(str(tmp_path), [101, 102])]
-    assert len(paths) == 12
+def _fields(scenario):
+    grid = scenario.world.rasterise(0.05)
+    cfg = FieldConfig()
+    goals = np.array([g[1:] for g in scenario.goals])
+    return grid, cfg, DistanceFields.build(grid, goals, cfg, PlanningGrid(grid, cfg))
+
+
+@pytest.mark.parametrize('kinds', [KINDS, EXTRA_KINDS])
+def test_generated_maps_are_usable_and_differ_by_seed(tmp_path, kinds):
+    paths = [path for path, _ in write_scenarios(str(tmp_path), [101, 102], kinds)]
+    assert len(paths) == 4 * len(kinds)
     worlds = {}
     for path in paths:
         scenario = load_scenario(path)
-        grid = scenario.world.rasterise(0.05)
-        cfg = FieldConfig()
-        planning = PlanningGrid(grid, cfg)
-        goals = np.array([g[1:] for g in scenario.goals])
-        fields = DistanceFields.build(grid, goals, cfg, planning)
+        grid, cfg, fields = _fields(scenario)
         assert fields.unreachable == [], path
         start = fields.lookup(*scenario.start[:2])
         assert (start < cfg.unreachable_length).all(), path
         worlds.setdefault(scenario.name.split('-')[0], grid.data.tobytes())
-    assert len(set(worlds.values())) == 6          # three kinds x two seeds, all different
+    assert len(set(worlds.values())) == 2 * len(kinds)     # every kind and seed differ
+
+
+@pytest.mark.parametrize('seed', [101, 102, 301])
+def test_a_ring_goal_can_be_reached_either_way_round(tmp_path, seed):
+    spec = ring(seed)
+    path = tmp_path / 'ring.yaml'
+    path.write_text(yaml.safe_dump({'name': 'ring', **spec}))
+    scenario = load_scenario(str(path))
+    _, _, fields = _fields(scenario)
+    x0, y0 = scenario.start[:2]
+    block_height = spec['world']['boxes'][0]['size'][1]
+    # Just beside the start on either side of the block's axis, the way round to the goal
+    # on the far short side is about as long: the block is in the way of a straight line.
+    far = [g[0] for g in scenario.goals].index('R3')
+    below = fields.lookup(x0, y0 - 1.0)[far]
+    above = fields.lookup(x0, y0 + 1.0)[far]
+    straight = math.hypot(scenario.goals[far][1] - x0, scenario.goals[far][2] - y0)
+    assert abs(below - above) < 2.5
+    assert min(below, above) > straight + block_height / 2
 
 
 @pytest.mark.parametrize('seed', [101, 102, 103, 201])
@@ -85,3 +110,12 @@ def test_an_operator_field_the_simulated_operator_lacks_stops_before_any_session
                  str(tmp_path / 'out')]) == 2
     assert "no parameter 'novice.sped' in sim_operator" in capsys.readouterr().err
     assert not (tmp_path / 'out' / 's1a-slow-s3').exists()
+
+
+def test_map_kinds_with_operators_are_refused_before_any_session(tmp_path, capsys):
+    with pytest.raises(SystemExit) as exc:
+        main(['--root', str(tmp_path), '--operators', os.path.join(CONFIG,
+              'unseen_operators.yaml'), '--kinds', 'ring', '--out', str(tmp_path / 'out')])
+    assert exc.value.code == 2
+    assert '--kinds is for generated maps' in capsys.readouterr().err
+    assert not (tmp_path / 'out').exists()
