@@ -4,11 +4,10 @@ Generates office floors (rooms on both sides of a corridor, one door each, a goa
 desk in every room), warehouses (rows of shelves with a gap, goals in the aisles) and open
 rooms (goals side by side along the far wall) from a seed, and on request ring corridors
 (round a central block, so most goals have two ways) and pillar fields (goals scattered
-among columns); writes them as scenario files
-into the output folder (they are not shipped and no parameter was chosen on them),
-records sessions on them with the simulated operator through run_session.sh (the real
-simulator, MI off, the default intent profile live), and re-runs the filter profiles
-offline. Writes docs/results/unseen_maps.md.
+among columns); writes them as scenario files into the output folder (they are not
+shipped and no parameter was chosen on them), records sessions on them with the
+simulated operator through run_session.sh (the real simulator, MI off, the default intent
+profile live), and re-runs the filter profiles offline. Writes docs/results/unseen_maps.md.
 
 With ``--operators FILE`` it records the thesis scenarios instead, driven by simulated
 operators that are not the shipped profiles (each a shipped profile with some of its
