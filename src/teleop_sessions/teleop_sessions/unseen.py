@@ -32,8 +32,7 @@ from .reproduce import _ms, _progress, PROFILES, run_all, THESIS
 from .session_data import load_session
 from .session_tool import check_params
 
-KINDS = ('office', 'warehouse', 'open')     # the default draw; also EXTRA_KINDS
-EXTRA_KINDS = ('ring', 'pillars')
+KINDS = ('office', 'warehouse', 'open')     # the default draw; the others on request
 VARIANTS = (Variant('progress', profile='progress'), Variant('boir'),
             Variant('euclidean', path_model='euclidean'))
 
@@ -152,6 +151,7 @@ DESCRIPTIONS = {
     'ring': 'ring corridors (round a central block, five goals along it, most of them '
             'reachable either way round)',
     'pillars': 'pillar fields (five goals at least 4 m apart among 28 columns)'}
+EXTRA_KINDS = tuple(k for k in GENERATORS if k not in KINDS)
 
 
 def validation_trials(folder, seeds, kinds=KINDS):
