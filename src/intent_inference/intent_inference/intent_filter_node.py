@@ -2,7 +2,8 @@
 
 Thin wrapper around :class:`IntentEstimator`: converts /pose, /clicked_point, /goal_pose
 and /map to plain values, builds distance fields in a worker process (so a new map never
-stalls the updates), and publishes the belief, the estimate and markers. Updates happen at
+stalls the updates), and publishes the belief, the estimate and markers (of the last update
+a message makes: a pose's, then the clicks stamped after it made again). Updates happen at
 the first /pose of each update period, at that pose's stamp (and with ``click_update`` at
 each click, at its stamp), so that a recorded session replayed offline gives the same
 beliefs.
@@ -272,8 +273,7 @@ class IntentFilterNode(Node):
         pos = msg.pose.position
         self.estimator.pose(pos.x, pos.y, quaternion_to_yaw(msg.pose.orientation),
                             from_stamp(msg.header.stamp), sent_time(info))
-        for update in self.estimator.take_updates():
-            self._publish(update)
+        self._publish_latest()
 
     def _on_loa(self, msg, info):
         if msg.data not in tuple(LOA):
@@ -309,8 +309,7 @@ class IntentFilterNode(Node):
         before = dict(self.estimator.adjusted)
         stamp = from_stamp(header.stamp)
         chosen, reason = self.estimator.click(x, y, stamp, frame_ok)
-        for update in self.estimator.take_updates():
-            self._publish(update)
+        self._publish_latest()
         if chosen is not None:
             self.get_logger().info(f'{what} at ({x:.2f}, {y:.2f}) selects goal '
                                    f'{self.estimator.goals.names[chosen]}')
@@ -407,6 +406,14 @@ class IntentFilterNode(Node):
 
     # ----- outputs ------------------------------------------------------------------------
 
+    def _publish_latest(self):
+        made = self.estimator.take_updates()
+        if made:
+            # A pose's update made before a click stamped after it is followed at once by
+            # the click made again: the belief without the click was never current, and
+            # publishing it would make the belief go back and forth at each update.
+            self._publish(made[-1])
+
     def _publish(self, update):
         goals, p = self.estimator.goals, self.params
         stamp = to_stamp(update.t)
@@ -439,8 +446,10 @@ class IntentFilterNode(Node):
             self.pub_goal_pose.publish(goal)
             self.get_logger().info(f't={update.t:.2f} s: estimate {goals.names[update.estimate]}'
                                    f' (p={update.belief[update.estimate]:.2f})')
-        if p['marker_rate'] > 0 and update.t >= self._next_markers:
-            self._next_markers = update.t + 1.0 / p['marker_rate']
+        # Paced on the poses' time: a click stamped ahead of it would hold the markers back.
+        now = min(update.t, self.estimator.now)
+        if p['marker_rate'] > 0 and now >= self._next_markers:
+            self._next_markers = now + 1.0 / p['marker_rate']
             self.pub_markers.publish(self._markers(update, stamp))
 
     def _markers(self, update, stamp):
