@@ -111,8 +111,13 @@ def test_a_click_stamped_ahead_of_the_poses_shows_steadily(lead):
         click.publish(msg)
         probe.wait_for(lambda: len(beliefs) > before, 5, 'the click\'s own belief')
         poses_for(lead + 1.0)                          # past the click's stamp
+        # At 4 Hz, about ten updates, six of them before the click's stamp, unless the
+        # machine is slow to deliver them.
+        deadline = time.monotonic() + 20
+        while len(beliefs) < before + 4 * lead + 2:
+            assert time.monotonic() < deadline, intent.output()[-3000:]
+            poses_for(0.05)
         after = [m.data[2] for m in beliefs.messages[before:]]
-        assert len(after) >= 4 * (lead + 0.5), 'a belief at each update'
         assert min(after) > 0.5, f'the belief went back on the click: P(C) {after}'
         assert [m.data for m in named.messages[goals_before:]] == [2]
     finally:
