@@ -88,7 +88,7 @@ def test_a_click_stamped_ahead_of_the_poses_shows_steadily(lead):
         pose = probe.publisher('/pose', PoseStamped, SENSOR)
         click = probe.publisher('/clicked_point', PointStamped)
         probe.wait_matched(click, 30)
-        x, y, yaw = scenario.start           # facing A, the goal the poses favour
+        x, y, yaw = scenario.start           # standing still, facing A, away from C
 
         def poses_for(seconds):
             end = time.monotonic() + seconds
