@@ -68,6 +68,42 @@ def test_path_goes_around_a_wall_and_never_through_blocked_cells():
         assert np.min(np.hypot(centres[:, 0] - x, centres[:, 1] - y)) > 0.35
 
 
+def room():
+    data = np.zeros((100, 100), dtype=np.int8)
+    data[0, :] = data[-1, :] = data[:, 0] = data[:, -1] = 100
+    return data
+
+
+@pytest.mark.parametrize('degrees', [0, 10, 22.5, 35, 45])
+def test_in_open_space_the_path_is_the_straight_line_at_any_angle(degrees):
+    start = (2.0, 1.5)
+    goal = (start[0] + 7 * math.sin(math.radians(degrees)),
+            start[1] + 7 * math.cos(math.radians(degrees)))
+    expert, _ = planner(room(), (goal,))
+    path, distance = expert.path(*start, *goal)
+    # Off the line by at most a cell's half diagonal (the path starts at the cell centre).
+    ux, uy = (goal[0] - start[0]) / 7, (goal[1] - start[1]) / 7
+    off = [abs((x - start[0]) * uy - (y - start[1]) * ux) for x, y in path]
+    assert max(off) < 0.75 * RES, (degrees, max(off))
+    length = sum(math.dist(a, b) for a, b in zip(path, path[1:]))
+    assert length == pytest.approx(distance, abs=2 * RES)
+    # An operator driving straight at the goal at full speed is what the expert suggests.
+    yaw = math.atan2(goal[1] - start[1], goal[0] - start[0])
+    for u in (0.0, 0.2, 0.4, 0.6):
+        x, y = start[0] + u * 7 * ux, start[1] + u * 7 * uy
+        assert expert.plan(x, y, yaw, *goal).linear == pytest.approx(0.4, abs=0.005), u
+
+
+def test_round_a_wall_the_path_is_no_longer_than_the_fields_length():
+    data = room()
+    data[0:70, 49:51] = 100
+    expert, _ = planner(data, ((8.0, 2.0),))
+    path, distance = expert.path(2.0, 2.0, 8.0, 2.0)
+    length = sum(math.dist(a, b) for a, b in zip(path, path[1:]))
+    # Along the 8 neighbouring cells it is about 4 % longer here.
+    assert length == pytest.approx(distance, rel=0.01)
+
+
 def test_unreachable_goal_gives_no_path_and_no_motion():
     data = corridor()
     data[:, 100] = 100                           # the corridor is cut in two
