@@ -60,6 +60,9 @@ def _lower_neighbour(field, row, col):
 def _slope(field, planning, x, y):
     """The field's gradient at (x, y), per metre: that of its bilinear interpolation
     between the four nearest cell centres, None where one of them is blocked."""
+    # Not the planning grid's stencil (the filter's per-cell slope, numbered over free
+    # cells, for every goal at once): a path needs the slope between cell centres, or it
+    # turns only at cell borders, and of one goal's 2-D field.
     res = planning.resolution
     u = (x - planning.origin_x) / res - 0.5
     v = (y - planning.origin_y) / res - 0.5
