@@ -49,8 +49,8 @@ from teleop_common.contract import LOA
 from teleop_common.distance_field import EuclideanPaths, FieldConfig, PlanningGrid
 from teleop_common.field_cache import cached_fields
 from teleop_common.param_spec import ParameterError
-from .filter import angle_observation, FilterParams, GoalFilter, heading_error, PROFILES, \
-    select_goal, SWITCHES
+from .filter import angle_observation, CHOICES, FilterParams, GoalFilter, heading_error, \
+    PROFILES, select_goal, SWITCHES
 
 PATH_MODELS = ('geodesic', 'euclidean')
 # s: a click stamped further than this from the poses' time is from another clock; one
@@ -70,8 +70,8 @@ COMMAND_LIMITS = (10.0, 20.0)
 # a replay started again): the filter restarts instead of discarding everything.
 TIME_JUMP = 1.0
 # The intent_filter node's parameters that replace a profile's constant unless -1
-# (FROM_PROFILE); likelihood, angle_model, tie_break, turn_releases and click_restarts do
-# unless empty.
+# (FROM_PROFILE); likelihood, angle_model, tie_break, length_lookup, turn_releases and
+# click_restarts do unless empty.
 FILTER_CONSTANTS = ('w_phi', 'w_l', 'l_norm', 'delta', 'angle_speed', 'transition_speed',
                     'turn_scale', 'turn_deadband', 'beta', 'command_beta',
                     'command_lookahead', 'progress_slack', 'near_radius',
@@ -111,7 +111,7 @@ def filter_overrides(p):
         if name != 'l_norm' and value < 0:
             raise ParameterError(f"parameter '{name}': {value} is not allowed; expected -1 "
                                  '(the profile\'s value) or a value >= 0')
-    for name in ('likelihood', 'angle_model', 'tie_break'):
+    for name in CHOICES:
         if p.get(name):
             overrides[name] = p[name]
     for name in SWITCHES:
@@ -615,11 +615,12 @@ class IntentEstimator:
             due = sorted(c for c in self._clicks if c[0] + self.click_latency < t)
             self._clicks = [c for c in self._clicks if c[0] + self.click_latency >= t]
         params = self.filter.params
+        bilinear = params.length_lookup == 'bilinear'
         if params.angle_model == 'path' and params.w_phi > 0:
-            lengths, bearings = self.paths.model.observe(x, y)
+            lengths, bearings = self.paths.model.observe(x, y, bilinear)
             phi = heading_error(bearings, yaw)
         else:
-            lengths = self.paths.model.lookup(x, y)
+            lengths = self.paths.model.lookup(x, y, bilinear)
             # Without an angle term (w_phi 0) no angle enters the belief: none is computed.
             phi = angle_observation(x, y, yaw, self.goals.xy) if params.w_phi > 0 \
                 else np.zeros(len(lengths))

@@ -14,6 +14,10 @@ from teleop_common.grid_paths import wrap
 LIKELIHOODS = ('product', 'mixture')
 ANGLE_MODELS = ('straight', 'path')
 TIE_BREAKS = ('nearest', 'original')
+LENGTH_LOOKUPS = ('cell', 'bilinear')
+# The constants that name one of a few choices, and the choices.
+CHOICES = {'likelihood': LIKELIHOODS, 'angle_model': ANGLE_MODELS, 'tie_break': TIE_BREAKS,
+           'length_lookup': LENGTH_LOOKUPS}
 SWITCHES = ('turn_releases', 'click_restarts')     # the constants that are true or false
 # s: a longer gap between two updates weighs as this long; a pose stream that stalls must
 # not turn one observation into a flood of evidence.
@@ -37,6 +41,10 @@ class FilterParams:
     moved, plus ``progress_slack`` for the fields' cells and the snap to the nearest free
     cell: a larger change is a jump of the field, such as the robot's cell snapping across
     a thin wall or out of a pocket the map leaves unconnected, and counts only up to that);
+    the lengths are read (by the estimator) at the robot's cell (``length_lookup``
+    ``cell``) or interpolated between the four cell centres round it (``bilinear``): read
+    at the cell, a length steps by up to a cell's size as the robot crosses into the next
+    cell, and the progress term reads each step as motion toward or away from a goal;
     and the proximity term
     ``exp(near_weight * max(0, 1 - L/near_radius))``, which only acts within
     ``near_radius`` metres of a goal. The estimate is the most probable goal; with
@@ -86,6 +94,7 @@ class FilterParams:
     near_weight: float = 0.0
     tie_margin: float = 0.0
     tie_break: str = 'nearest'
+    length_lookup: str = 'cell'
     evidence_period: float = 0.0
     click_radius: float = 4.0
     click_restarts: bool = False
@@ -96,13 +105,11 @@ class FilterParams:
     rate: float = 4.0
 
     def __post_init__(self):
-        choices = {'likelihood': LIKELIHOODS, 'angle_model': ANGLE_MODELS,
-                   'tie_break': TIE_BREAKS}
         for f in fields(self):
             value = getattr(self, f.name)
-            if f.name in choices:
-                if value not in choices[f.name]:
-                    raise ValueError(f'{f.name} must be one of {choices[f.name]}, got '
+            if f.name in CHOICES:
+                if value not in CHOICES[f.name]:
+                    raise ValueError(f'{f.name} must be one of {CHOICES[f.name]}, got '
                                      f'{value!r}')
                 continue
             if f.name in SWITCHES:
@@ -163,12 +170,14 @@ PROFILES = {
     # was inferred before it. Chosen on the seeds 1-2 trials and on generated maps no
     # table reports; each choice against its alternatives: docs/results/intent_ablation.md.
     # While autonomy drives, the operator's own commands weigh as much per metre as their
-    # driving does (command_beta = beta; docs/results/commands_under_autonomy.md).
+    # driving does (command_beta = beta; docs/results/commands_under_autonomy.md). Path
+    # lengths are interpolated between cells, so that the progress term reads the motion,
+    # not the cell boundaries crossed (docs/results/length_lookup.md).
     'progress': FilterParams(w_phi=0.0, w_l=0.0, angle_model='path', angle_speed=0.2,
                              transition_speed=0.1, turn_scale=0.6, turn_deadband=0.5,
                              turn_releases=True, beta=2.0, command_beta=2.0, delta=0.05,
                              tie_margin=0.2, tie_break='original', evidence_period=0.25,
-                             click_restarts=True),
+                             click_restarts=True, length_lookup='bilinear'),
 }
 
 

@@ -35,7 +35,7 @@ from visualization_msgs.msg import Marker, MarkerArray
 from teleop_common.distance_field import FieldConfig
 from .estimator import build_paths, CLICK_MAX_SKEW, filter_settings, IntentEstimator, \
     PATH_MODELS
-from .filter import ANGLE_MODELS, LIKELIHOODS, PROFILES, TIE_BREAKS
+from .filter import ANGLE_MODELS, LENGTH_LOOKUPS, LIKELIHOODS, PROFILES, TIE_BREAKS
 from .goals import GoalSet, GoalSetError, load_goals
 
 NODE_NAME = 'intent_filter'
@@ -99,6 +99,10 @@ PARAMS = (
     Param('tie_break', str, 'Which tied goal is named: nearest (by path) or original (the '
           'original code\'s angle and length terms rank them); empty takes the profile\'s.',
           choices=('',) + TIE_BREAKS),
+    Param('length_lookup', str, 'Path lengths read at the robot\'s cell of the distance '
+          'fields (cell) or interpolated between the cells round it (bilinear: progress '
+          'does not step at cell boundaries); empty takes the profile\'s.',
+          choices=('',) + LENGTH_LOOKUPS),
     Param('evidence_period', float, 'Seconds one period of angle, proximity and click '
           'evidence and of transition stands for (0: one update, the original; > 0 makes '
           'the belief independent of the update rate).' + _PROFILE_NOTE, -1.0, 10.0),

@@ -81,6 +81,23 @@ def test_moving_down_a_goals_field_raises_it():
         assert updates[-1].estimate == goal
 
 
+
+def test_crossing_a_cell_boundary_is_not_progress_toward_the_goal_beside():
+    """S1A's start: three goals ahead, the robot starting on a cell boundary and drifting a
+    tenth of a millimetre across it as it drives straight at B, the middle one."""
+    grid = occupancy(14.0, 10.0)
+    goals = GoalSet(('A', 'B', 'C'), np.array([(3.0, 8.5), (7.0, 8.5), (11.0, 8.5)]))
+    poses = [(7.0 - 1e-6 + 1e-4 * k, 1.0 + 0.015 * k, math.pi / 2) for k in range(40)]
+    named = {}
+    for lookup in ('cell', 'bilinear'):
+        est, _ = running(goals, grid, length_lookup=lookup)
+        updates = [est.pose(x, y, yaw, k / 20.0) for k, (x, y, yaw) in enumerate(poses)]
+        named[lookup] = [u.estimate for u in updates if u is not None][1:]
+    # Read at the cell, the step into the next column reads as 10 cm toward C.
+    assert 2 in named['cell']
+    assert named['bilinear'] == [1] * len(named['bilinear'])
+
+
 def test_standing_still_changes_nothing():
     grid = occupancy(12.0, 10.0)
     goals = GoalSet(('A', 'B'), np.array([(10.0, 2.0), (10.0, 8.0)]))

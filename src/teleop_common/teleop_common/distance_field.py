@@ -269,17 +269,44 @@ class DistanceFields:
         """Path lengths, (free cells, N) float32, in the planning grid's free-cell order."""
         return self._values
 
-    def lookup(self, x, y):
-        """Path length (m) from (x, y) to every goal, float64 array of shape (N,)."""
-        row, col = self.planning.cell(x, y)
-        return self._values[self.planning.snap[row, col]].astype(np.float64)
+    def lookup(self, x, y, bilinear=False):
+        """Path length (m) from (x, y) to every goal, float64 array of shape (N,): the value
+        of the free cell nearest to (x, y) or, ``bilinear``, the bilinear interpolation of
+        the four cell centres round (x, y) over those of them that are free and reach the
+        goal (the nearest free cell's value where none is)."""
+        pl = self.planning
+        row, col = pl.cell(x, y)
+        cell = self._values[pl.snap[row, col]].astype(np.float64)
+        if not bilinear:
+            return cell
+        fx = (x - pl.origin_x) / pl.resolution - 0.5
+        fy = (y - pl.origin_y) / pl.resolution - 0.5
+        c0, r0 = math.floor(fx), math.floor(fy)
+        tx, ty = fx - c0, fy - r0
+        h, w = pl.free.shape
+        corners, weights = [], []
+        for dr, dc, weight in ((0, 0, (1 - tx) * (1 - ty)), (0, 1, tx * (1 - ty)),
+                               (1, 0, (1 - tx) * ty), (1, 1, tx * ty)):
+            r, c = r0 + dr, c0 + dc
+            if weight > 0 and 0 <= r < h and 0 <= c < w and pl.free[r, c]:
+                corners.append(pl.index[r, c])
+                weights.append(weight)
+        if not corners:
+            return cell
+        values = self._values[corners].astype(np.float64)
+        weights = np.where(values < self.cfg.unreachable_length,
+                           np.asarray(weights)[:, None], 0.0)
+        total = weights.sum(axis=0)
+        reach = total > 0
+        cell[reach] = (weights * values).sum(axis=0)[reach] / total[reach]
+        return cell
 
     def bearings(self, x, y):
         """Direction (rad, map frame) of the shortest path to each goal from (x, y): see
         :meth:`observe`."""
         return self.observe(x, y)[1]
 
-    def observe(self, x, y):
+    def observe(self, x, y, bilinear=False):
         """Path lengths (as :meth:`lookup`) and directions (rad, map frame) of the shortest
         paths to every goal from (x, y): the descent of each goal's field at the nearest
         free cell (the planning grid's stencil), or the straight line where the field gives
@@ -293,6 +320,8 @@ class DistanceFields:
         lengths = values[0].copy()
         values[values >= self.cfg.unreachable_length] = np.nan
         gx, gy = (weights[k] @ values) * (0.5 / pl.resolution)
+        if bilinear:
+            lengths = self.lookup(x, y, bilinear=True)
         out = np.arctan2(-gy, -gx)
         # A NaN slope (unreachable) compares False too.
         straight = ~(gx * gx + gy * gy > 0.25)
@@ -320,13 +349,14 @@ class EuclideanPaths:
     def n(self):
         return len(self.goals)
 
-    def lookup(self, x, y):
+    def lookup(self, x, y, bilinear=False):
+        """Straight-line lengths (exact anywhere: ``bilinear`` changes nothing)."""
         return np.hypot(self.goals[:, 0] - x, self.goals[:, 1] - y)
 
     def bearings(self, x, y):
         """Direction (rad) of the straight line from (x, y) to each goal."""
         return np.arctan2(self.goals[:, 1] - y, self.goals[:, 0] - x)
 
-    def observe(self, x, y):
+    def observe(self, x, y, bilinear=False):
         """Straight-line lengths and directions from (x, y) to every goal."""
         return self.lookup(x, y), self.bearings(x, y)

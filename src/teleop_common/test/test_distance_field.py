@@ -36,6 +36,42 @@ def test_open_grid_is_euclidean_within_a_cell_diagonal():
     assert fields.unreachable == []
 
 
+
+def test_bilinear_lengths_are_continuous_across_cells_and_exact_at_their_centres():
+    grid = OccupancyMap(room(), RES, 0.0, 0.0)
+    goals = [(9.0, 9.0), (1.0, 8.0)]
+    fields = DistanceFields.build(grid, goals, OPEN)
+    # Along a straight line, 1 mm at a time: read at the cell, a length steps by up to a
+    # cell's size at a boundary; interpolated, by no more than the 1 mm moved.
+    xs = np.arange(2.0, 4.0, 0.001)
+    cell = np.array([fields.lookup(x, 2.5) for x in xs])
+    smooth = np.array([fields.lookup(x, 2.5, bilinear=True) for x in xs])
+    assert np.abs(np.diff(cell, axis=0)).max() > 0.05
+    assert np.abs(np.diff(smooth, axis=0)).max() <= 0.0011
+    euclid = np.hypot(np.array(goals)[:, 0] - xs[:, None], np.array(goals)[:, 1] - 2.5)
+    assert np.abs(smooth - euclid).max() <= 0.02
+    centre = grid.origin_x + 30.5 * RES, grid.origin_y + 40.5 * RES
+    assert fields.lookup(*centre, bilinear=True) == pytest.approx(fields.lookup(*centre))
+
+
+def test_bilinear_lengths_beside_a_wall_read_the_free_cells_only():
+    data = room()
+    block(data, 5.0, 0.0, 5.5, 7.0)
+    grid = OccupancyMap(data, RES, 0.0, 0.0)
+    fields = DistanceFields.build(grid, [(8.0, 2.0)], OPEN)
+    # At the wall's face two of the four cells round the robot are blocked (inf inside
+    # the field): the length is read from the free two, a finite detour round the wall.
+    beside = fields.lookup(4.99, 2.05, bilinear=True)[0]
+    assert math.isfinite(beside)
+    assert beside == pytest.approx(fields.lookup(4.95, 2.05)[0])
+    assert beside > 9.0
+    # Inside the wall (a robot that snapped): the nearest free cell's value.
+    assert fields.lookup(5.2, 2.0, bilinear=True) == pytest.approx(fields.lookup(5.2, 2.0))
+    # The straight-line model is exact anywhere: bilinear changes nothing.
+    straight = EuclideanPaths([(8.0, 2.0)])
+    assert straight.lookup(1.234, 5.0, bilinear=True) == straight.lookup(1.234, 5.0)
+
+
 def test_path_around_a_wall_is_the_detour():
     data = room()
     block(data, 4.9, 0.0, 5.1, 7.0)              # wall x in [4.9, 5.1], y in [0, 7]

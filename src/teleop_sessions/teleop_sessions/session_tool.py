@@ -9,6 +9,7 @@ import time
 
 import yaml
 
+from intent_inference.filter import PROFILES
 from teleop_common.param_spec import check_overrides, file_values, node_defaults, \
     ParameterError
 from teleop_common.paths import installed_config_dir
@@ -251,11 +252,17 @@ def _typed(value):
     return value
 
 
-def recorded_defaults():
+def recorded_defaults(pairs=()):
     """session.yaml's record of the installed defaults the evaluator cannot take from a later
-    install: whether the intent filter makes a click an update of its own."""
+    install: whether the intent filter makes a click an update of its own and, for the
+    session's ``intent_profile`` (one of the key=value ``pairs``), how it reads path
+    lengths."""
     click_update = node_defaults()['intent_filter']['click_update']
-    return [f'intent_click_update={str(bool(click_update)).lower()}']
+    out = [f'intent_click_update={str(bool(click_update)).lower()}']
+    profile = dict(p.partition('=')[::2] for p in pairs).get('intent_profile')
+    if profile in PROFILES:
+        out.append(f'intent_length_lookup={PROFILES[profile].length_lookup}')
+    return out
 
 
 def write_info(path, pairs):
@@ -276,7 +283,7 @@ def main(argv=None):
             # session.yaml (an empty fixed_goal becomes the assigned goal), print that goal.
             goal = first_goal(argv[1], argv[2])
             copy_scenario(argv[1], argv[3])
-            write_info(os.path.join(argv[3], 'session.yaml'), recorded_defaults()
+            write_info(os.path.join(argv[3], 'session.yaml'), recorded_defaults(argv[4:])
                        + [f'fixed_goal={goal}' if p == 'fixed_goal=' else p for p in argv[4:]])
             print(goal)
         elif argv[:1] == ['check'] and len(argv) >= 3:

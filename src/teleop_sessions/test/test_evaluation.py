@@ -227,7 +227,9 @@ def test_live_variant_takes_the_filter_settings_of_the_sessions_parameter_files(
         '    click_restarts: \'\'\n    click_update: false\n    click_latency: 0.0\n')
     info = {'intent_profile': 'progress'}
     plain = live_variant(Session(str(tmp_path), info, None))
-    assert plain == Variant('progress', profile='progress', click_update=False)
+    # Recorded before session.yaml said how lengths were read: at the cell, as then.
+    assert plain == Variant('progress', profile='progress', click_update=False,
+                            overrides=(('length_lookup', 'cell'),))
     # Another node's settings leave the filter as its profile.
     info['params_files'] = ['params/01-op.yaml']
     assert live_variant(Session(str(tmp_path), info, None)) == plain
@@ -241,13 +243,21 @@ def test_live_variant_takes_the_filter_settings_of_the_sessions_parameter_files(
     assert not plain.click_update and plain.latency == 0.2 and not live.click_update
     assert 'clicks joining the first update 0 s after them' in live.describe()
     # session.yaml says how the node took clicks when it was recorded; a file still wins.
-    recorded = {'intent_profile': 'progress', 'intent_click_update': True}
+    recorded = {'intent_profile': 'progress', 'intent_click_update': True,
+                'intent_length_lookup': 'bilinear'}
     default = live_variant(Session(str(tmp_path), recorded, None))
     assert default == Variant('progress', profile='progress')
     assert 'click' not in default.describe()
     recorded['params_files'] = info['params_files']
-    assert not live_variant(Session(str(tmp_path), recorded, None)).click_update
-    assert dict(live.overrides) == {'beta': 3.0, 'tie_break': 'nearest', 'turn_releases': False}
+    from_files = live_variant(Session(str(tmp_path), recorded, None))
+    assert not from_files.click_update
+    assert dict(from_files.overrides)['length_lookup'] == 'bilinear'
+    assert dict(live.overrides) == {'beta': 3.0, 'tie_break': 'nearest', 'turn_releases': False,
+                                    'length_lookup': 'cell'}
+    (tmp_path / 'params' / '03-l.yaml').write_text(
+        'intent_filter:\n  ros__parameters:\n    length_lookup: cell\n')
+    recorded['params_files'] = ['params/03-l.yaml']
+    assert live_variant(Session(str(tmp_path), recorded, None)).params().length_lookup == 'cell'
     assert live.params().beta == 3.0 and live.params().delta == plain.params().delta
     assert plain.params().turn_releases and not live.params().turn_releases
     assert live_variant(Session(str(tmp_path), {}, None)) is None
