@@ -40,6 +40,8 @@ variants:
     variant: profile=progress,click_restarts=false
   - label: a click waits for the next update (click_update false, the default until 2026-12-24)
     variant: profile=progress,click_update=false
+  - label: path lengths read at the robot's cell (length_lookup cell, the default until 2026-12-25)
+    variant: profile=progress,length_lookup=cell
   - label: straight-line distances (path_model euclidean)
     variant: profile=progress,path_model=euclidean
   - label: 20 Hz instead of 4 Hz

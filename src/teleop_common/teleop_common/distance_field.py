@@ -282,20 +282,23 @@ class DistanceFields:
         fx = (x - pl.origin_x) / pl.resolution - 0.5
         fy = (y - pl.origin_y) / pl.resolution - 0.5
         c0, r0 = math.floor(fx), math.floor(fy)
-        tx, ty = fx - c0, fy - r0
         h, w = pl.free.shape
-        corners, weights = [], []
-        for dr, dc, weight in ((0, 0, (1 - tx) * (1 - ty)), (0, 1, tx * (1 - ty)),
-                               (1, 0, (1 - tx) * ty), (1, 1, tx * ty)):
-            r, c = r0 + dr, c0 + dc
-            if weight > 0 and 0 <= r < h and 0 <= c < w and pl.free[r, c]:
-                corners.append(pl.index[r, c])
-                weights.append(weight)
-        if not corners:
+        # The planning grid has a blocked rim, so a robot whose four cells are not all on
+        # the grid has no free one among them.
+        if not (0 <= r0 < h - 1 and 0 <= c0 < w - 1):
             return cell
+        tx, ty = fx - c0, fy - r0
+        corners = pl.index[r0:r0 + 2, c0:c0 + 2].ravel()
+        weights = np.array(((1 - tx) * (1 - ty), tx * (1 - ty), (1 - tx) * ty, tx * ty))
+        if corners.min() < 0:
+            free = corners >= 0
+            if not free.any():
+                return cell
+            corners, weights = corners[free], weights[free]
         values = self._values[corners].astype(np.float64)
-        weights = np.where(values < self.cfg.unreachable_length,
-                           np.asarray(weights)[:, None], 0.0)
+        if values.max() < self.cfg.unreachable_length:
+            return weights @ values / weights.sum()
+        weights = np.where(values < self.cfg.unreachable_length, weights[:, None], 0.0)
         total = weights.sum(axis=0)
         reach = total > 0
         cell[reach] = (weights * values).sum(axis=0)[reach] / total[reach]
