@@ -81,7 +81,6 @@ def test_moving_down_a_goals_field_raises_it():
         assert updates[-1].estimate == goal
 
 
-
 def test_crossing_a_cell_boundary_is_not_progress_toward_the_goal_beside():
     """S1A's start: three goals ahead, the robot starting on a cell boundary and drifting a
     tenth of a millimetre across it as it drives straight at B, the middle one."""

@@ -36,7 +36,6 @@ def test_open_grid_is_euclidean_within_a_cell_diagonal():
     assert fields.unreachable == []
 
 
-
 def test_bilinear_lengths_are_continuous_across_cells_and_exact_at_their_centres():
     grid = OccupancyMap(room(), RES, 0.0, 0.0)
     goals = [(9.0, 9.0), (1.0, 8.0)]
