@@ -235,10 +235,32 @@ class DistanceFields:
         self.cfg = cfg
         self._values = values
         self.snap_offsets = snap_offsets
+        self._blocks = self._reach_blocks(planning, values, cfg.unreachable_length)
         planning.stencil()
         self.unreachable = [i for i, (gx, gy) in enumerate(self.goals)
                             if planning.labels[planning.snapped_cell(gx, gy)]
                             != planning.main_component]
+
+    @staticmethod
+    def _reach_blocks(planning, values, unreachable):
+        """Per cell, what the bilinear lookup may take for granted of the 2 x 2 block of
+        cells from it up and right: 2 all are free and reach every goal, 1 all are free and
+        reach the same goals (the others read ``unreachable`` in all four), 0 neither."""
+        reach = values < unreachable
+        # Equal sets of reachable goals give equal sums of fixed random weights; unequal
+        # ones differ but with negligible probability.
+        ids = np.full(planning.shape, np.nan)
+        ids[planning.free] = reach @ np.random.default_rng(0).random(reach.shape[1])
+        every = np.zeros(planning.shape, dtype=bool)
+        every[planning.free] = reach.all(axis=1)
+        quad = [(slice(dr, dr - 1 or None), slice(dc, dc - 1 or None))
+                for dr in (0, 1) for dc in (0, 1)]
+        free = np.logical_and.reduce([planning.free[q] for q in quad])
+        equal = np.logical_and.reduce([ids[q] == ids[quad[0]] for q in quad[1:]])
+        every = np.logical_and.reduce([every[q] for q in quad])
+        blocks = np.zeros(planning.shape, dtype=np.int8)
+        blocks[:-1, :-1] = np.where(free & every, 2, np.where(free & equal, 1, 0))
+        return blocks
 
     @classmethod
     def build(cls, grid, goals, cfg=None, planning=None, progress=None):
@@ -275,30 +297,34 @@ class DistanceFields:
         the four cell centres round (x, y) over those of them that are free and reach the
         goal (the nearest free cell's value where none is)."""
         pl = self.planning
+        inside = False
+        if bilinear:
+            fx = (x - pl.origin_x) / pl.resolution - 0.5
+            fy = (y - pl.origin_y) / pl.resolution - 0.5
+            c0, r0 = math.floor(fx), math.floor(fy)
+            h, w = pl.free.shape
+            # The planning grid has a blocked rim, so a robot whose four cells are not all
+            # on the grid has no free one among them.
+            inside = 0 <= r0 < h - 1 and 0 <= c0 < w - 1
+        if inside:
+            tx, ty = fx - c0, fy - r0
+            weights = np.array(((1 - tx) * (1 - ty), tx * (1 - ty), (1 - tx) * ty, tx * ty))
+            corners = pl.index[r0:r0 + 2, c0:c0 + 2].ravel()
+            block = self._blocks[r0, c0]
+            if block:
+                values = self._values.take(corners, axis=0).astype(np.float64)
+                out = np.dot(weights, values)
+                return out if block == 2 else \
+                    np.where(values[0] < self.cfg.unreachable_length, out, values[0])
         row, col = pl.cell(x, y)
         cell = self._values[pl.snap[row, col]].astype(np.float64)
-        if not bilinear:
+        if not inside:
             return cell
-        fx = (x - pl.origin_x) / pl.resolution - 0.5
-        fy = (y - pl.origin_y) / pl.resolution - 0.5
-        c0, r0 = math.floor(fx), math.floor(fy)
-        h, w = pl.free.shape
-        # The planning grid has a blocked rim, so a robot whose four cells are not all on
-        # the grid has no free one among them.
-        if not (0 <= r0 < h - 1 and 0 <= c0 < w - 1):
+        free = corners >= 0
+        if not free.any():
             return cell
-        tx, ty = fx - c0, fy - r0
-        corners = pl.index[r0:r0 + 2, c0:c0 + 2].ravel()
-        weights = np.array(((1 - tx) * (1 - ty), tx * (1 - ty), (1 - tx) * ty, tx * ty))
-        if corners.min() < 0:
-            free = corners >= 0
-            if not free.any():
-                return cell
-            corners, weights = corners[free], weights[free]
-        values = self._values[corners].astype(np.float64)
-        if values.max() < self.cfg.unreachable_length:
-            return weights @ values / weights.sum()
-        weights = np.where(values < self.cfg.unreachable_length, weights[:, None], 0.0)
+        values = self._values[corners[free]].astype(np.float64)
+        weights = np.where(values < self.cfg.unreachable_length, weights[free][:, None], 0.0)
         total = weights.sum(axis=0)
         reach = total > 0
         cell[reach] = (weights * values).sum(axis=0)[reach] / total[reach]

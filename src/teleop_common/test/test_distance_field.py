@@ -108,6 +108,14 @@ def test_enclosed_goal_is_unreachable_with_a_large_finite_length():
     # From inside the enclosure the inside goal is near and the outside one unreachable.
     inside = fields.lookup(7.0, 7.0)
     assert inside[0] == pytest.approx(math.hypot(0.5, 0.5), abs=0.15) and inside[1] == 500.0
+    # Interpolated, an unreachable goal reads exactly unreachable_length on either side, and
+    # at the enclosure's wall too.
+    rng = np.random.default_rng(3)
+    for x, y in np.vstack([rng.uniform(0.3, 9.7, (300, 2)), [(6.27, 7.3), (8.73, 7.3)]]):
+        cell, smooth = fields.lookup(x, y), fields.lookup(x, y, bilinear=True)
+        assert list(smooth == 500.0) == list(cell == 500.0) == [True, False] or \
+            list(smooth == 500.0) == list(cell == 500.0) == [False, True], (x, y)
+        assert np.abs(smooth - cell)[cell < 500.0].max() <= 0.15, (x, y)
 
 
 def test_a_pocket_joined_only_at_its_corners_is_unreachable_not_an_error():
