@@ -326,8 +326,8 @@ def main(argv=None):
                   f'{r["base"] / r["update"]:.0f}x | {r["single"] / r["update"]:.0f}x |')
         print()
         print('Map size: 10 goals; square crops of the arena about its centre, at its 0.025 m '
-              'cells (planning grid at 0.1 m); the update reads one cell per field, whatever '
-              'the map\'s size.')
+              'cells (planning grid at 0.1 m); the update reads four cells per field (the '
+              'default\'s bilinear lookup), whatever the map\'s size.')
     return 0
 
 
