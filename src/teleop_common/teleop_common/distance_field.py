@@ -247,16 +247,16 @@ class DistanceFields:
         cells from it up and right: 2 all are free and reach every goal, 1 all are free and
         reach the same goals (the others read ``unreachable`` in all four), 0 neither."""
         reach = values < unreachable
-        # Equal sets of reachable goals give equal sums of fixed random weights; unequal
-        # ones differ but with negligible probability.
-        ids = np.full(planning.shape, np.nan)
-        ids[planning.free] = reach @ np.random.default_rng(0).random(reach.shape[1])
+        # Which goals each cell reaches, as bits (8 goals a byte).
+        sets = np.zeros(planning.shape + (-(-reach.shape[1] // 8),), dtype=np.uint8)
+        sets[planning.free] = np.packbits(reach, axis=1)
         every = np.zeros(planning.shape, dtype=bool)
         every[planning.free] = reach.all(axis=1)
         quad = [(slice(dr, dr - 1 or None), slice(dc, dc - 1 or None))
                 for dr in (0, 1) for dc in (0, 1)]
         free = np.logical_and.reduce([planning.free[q] for q in quad])
-        equal = np.logical_and.reduce([ids[q] == ids[quad[0]] for q in quad[1:]])
+        equal = np.logical_and.reduce([(sets[q] == sets[quad[0]]).all(axis=-1)
+                                       for q in quad[1:]])
         every = np.logical_and.reduce([every[q] for q in quad])
         blocks = np.zeros(planning.shape, dtype=np.int8)
         blocks[:-1, :-1] = np.where(free & every, 2, np.where(free & equal, 1, 0))
