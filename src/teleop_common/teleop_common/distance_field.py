@@ -1,10 +1,11 @@
 """Geodesic distance fields: the path length from anywhere in free space to each goal.
 
-Built once per map or goal set, so that an update reads N numbers instead of planning N
-paths. The occupancy grid is inflated by the robot radius, coarsened to the planning
-resolution and cropped to its free space; each goal's field is a fast-marching solution
-of the eikonal equation (scikit-fmm), which measures lengths at any angle, not only along
-the 8 grid directions (Dijkstra on the grid overestimates diagonal-ish paths by up to 8%).
+Built once per map or goal set, so that an update reads N numbers (4N interpolated)
+instead of planning N paths. The occupancy grid is inflated by the robot radius,
+coarsened to the planning resolution and cropped to its free space; each goal's field is
+a fast-marching solution of the eikonal equation (scikit-fmm), which measures lengths at
+any angle, not only along the 8 grid directions (Dijkstra on the grid overestimates
+diagonal-ish paths by up to 8%).
 No rclpy here.
 """
 from dataclasses import dataclass
