@@ -265,7 +265,8 @@ def intent_table(out_dir, names, best, search, results_dir, workers):
               'sessions:', '',
               f'- **progress** (the default): {default.describe()}: the goal the operator '
               'makes progress toward (no angle or length term), a turn spreading the belief '
-              'and naming tied goals afresh, rates per 0.25 s;',
+              'and naming tied goals afresh, rates per 0.25 s, path lengths interpolated '
+              'between cells;',
               '- **boir**: the original code\'s parameters (w_phi 0.6, w_L 0.4, L_norm 25 m, '
               'Delta 0.2, 4 Hz), geodesic path lengths;',
               f'- **best**: the best configuration of the grid search on the seeds 1-2 trials '
