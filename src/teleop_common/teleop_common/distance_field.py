@@ -244,23 +244,19 @@ class DistanceFields:
 
     @staticmethod
     def _reach_blocks(planning, values, unreachable):
-        """Per cell, what the bilinear lookup may take for granted of the 2 x 2 block of
-        cells from it up and right: 2 all are free and reach every goal, 1 all are free and
-        reach the same goals (the others read ``unreachable`` in all four), 0 neither."""
+        """Per cell, whether the 2 x 2 block of cells from it up and right is free and its
+        four cells reach the same goals (the others read ``unreachable`` in all four): there
+        the bilinear lookup needs no check per goal and corner."""
         reach = values < unreachable
         # Which goals each cell reaches, as bits (8 goals a byte).
         sets = np.zeros(planning.shape + (-(-reach.shape[1] // 8),), dtype=np.uint8)
         sets[planning.free] = np.packbits(reach, axis=1)
-        every = np.zeros(planning.shape, dtype=bool)
-        every[planning.free] = reach.all(axis=1)
         quad = [(slice(dr, dr - 1 or None), slice(dc, dc - 1 or None))
                 for dr in (0, 1) for dc in (0, 1)]
-        free = np.logical_and.reduce([planning.free[q] for q in quad])
-        equal = np.logical_and.reduce([(sets[q] == sets[quad[0]]).all(axis=-1)
-                                       for q in quad[1:]])
-        every = np.logical_and.reduce([every[q] for q in quad])
-        blocks = np.zeros(planning.shape, dtype=np.int8)
-        blocks[:-1, :-1] = np.where(free & every, 2, np.where(free & equal, 1, 0))
+        blocks = np.zeros(planning.shape, dtype=bool)
+        blocks[:-1, :-1] = np.logical_and.reduce(
+            [planning.free[q] for q in quad]
+            + [(sets[q] == sets[quad[0]]).all(axis=-1) for q in quad[1:]])
         return blocks
 
     @classmethod
@@ -311,12 +307,10 @@ class DistanceFields:
             tx, ty = fx - c0, fy - r0
             weights = np.array(((1 - tx) * (1 - ty), tx * (1 - ty), (1 - tx) * ty, tx * ty))
             corners = pl.index[r0:r0 + 2, c0:c0 + 2].ravel()
-            block = self._blocks[r0, c0]
-            if block:
+            if self._blocks[r0, c0]:
                 values = self._values.take(corners, axis=0).astype(np.float64)
-                out = np.dot(weights, values)
-                return out if block == 2 else \
-                    np.where(values[0] < self.cfg.unreachable_length, out, values[0])
+                return np.where(values[0] < self.cfg.unreachable_length,
+                                np.dot(weights, values), values[0])
         row, col = pl.cell(x, y)
         cell = self._values[pl.snap[row, col]].astype(np.float64)
         if not inside:
@@ -347,11 +341,9 @@ class DistanceFields:
         k = pl.snap[row, col]
         cells, weights = pl.stencil()
         values = self._values[cells[k]].astype(np.float64)
-        lengths = values[0].copy()
+        lengths = self.lookup(x, y, bilinear=True) if bilinear else values[0].copy()
         values[values >= self.cfg.unreachable_length] = np.nan
         gx, gy = (weights[k] @ values) * (0.5 / pl.resolution)
-        if bilinear:
-            lengths = self.lookup(x, y, bilinear=True)
         out = np.arctan2(-gy, -gx)
         # A NaN slope (unreachable) compares False too.
         straight = ~(gx * gx + gy * gy > 0.25)
