@@ -26,6 +26,7 @@ intent_filter:
     near_weight: -1.0
     tie_margin: -1.0
     tie_break: ''
+    uniform_tie_break: ''
     length_lookup: ''
     evidence_period: -1.0
     click_radius: -1.0

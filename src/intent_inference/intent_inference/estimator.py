@@ -70,8 +70,8 @@ COMMAND_LIMITS = (10.0, 20.0)
 # a replay started again): the filter restarts instead of discarding everything.
 TIME_JUMP = 1.0
 # The intent_filter node's parameters that replace a profile's constant unless -1
-# (FROM_PROFILE); likelihood, angle_model, tie_break, length_lookup, turn_releases and
-# click_restarts do unless empty.
+# (FROM_PROFILE); likelihood, angle_model, tie_break, length_lookup, turn_releases,
+# click_restarts and uniform_tie_break do unless empty.
 FILTER_CONSTANTS = ('w_phi', 'w_l', 'l_norm', 'delta', 'angle_speed', 'transition_speed',
                     'turn_scale', 'turn_deadband', 'beta', 'command_beta',
                     'command_lookahead', 'progress_slack', 'near_radius',

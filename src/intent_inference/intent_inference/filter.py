@@ -18,10 +18,17 @@ LENGTH_LOOKUPS = ('cell', 'bilinear')
 # The constants that name one of a few choices, and the choices.
 CHOICES = {'likelihood': LIKELIHOODS, 'angle_model': ANGLE_MODELS, 'tie_break': TIE_BREAKS,
            'length_lookup': LENGTH_LOOKUPS}
-SWITCHES = ('turn_releases', 'click_restarts')     # the constants that are true or false
+SWITCHES = ('turn_releases', 'click_restarts', 'uniform_tie_break')   # true or false
+# The constants a profile changed after sessions had been recorded with it, and the value
+# every profile had before: session.yaml records the profile's value (intent_<name>), so
+# that a session is re-run as it ran.
+EARLIER_VALUES = {'length_lookup': 'cell', 'uniform_tie_break': False}
 # s: a longer gap between two updates weighs as this long; a pose stream that stalls must
 # not turn one observation into a flood of evidence.
 MAX_GAP = 1.0
+# A belief whose largest and smallest terms differ by no more than this is uniform (the
+# rounding of normalising equal terms).
+UNIFORM = 1e-12
 
 
 @dataclass(frozen=True)
@@ -52,8 +59,9 @@ class FilterParams:
     tied, and the estimate among them changes only when evidence tells them apart; until
     then ``tie_break`` names one: ``nearest`` the nearest by path, ``original`` the one
     the original code's likelihood ranks first (angle to the goal itself, path length;
-    see ``GoalFilter._choose``). With
-    ``evidence_period`` > 0 the angle, length, proximity and click terms and the
+    see ``GoalFilter._choose``); with ``uniform_tie_break`` it names one while the belief
+    is uniform too (nothing has told the goals apart yet), else the first listed is named
+    then. With ``evidence_period`` > 0 the angle, length, proximity and click terms and the
     transition are rates: an update ``dt`` seconds after the last weighs ``dt /
     evidence_period`` periods, so the belief does not depend on the update rate (the
     progress term needs no such scaling: it sums to ``beta * (L(start) - L(now))`` at any
@@ -94,6 +102,7 @@ class FilterParams:
     near_weight: float = 0.0
     tie_margin: float = 0.0
     tie_break: str = 'nearest'
+    uniform_tie_break: bool = False
     length_lookup: str = 'cell'
     evidence_period: float = 0.0
     click_radius: float = 4.0
@@ -172,12 +181,14 @@ PROFILES = {
     # While autonomy drives, the operator's own commands weigh as much per metre as their
     # driving does (command_beta = beta; docs/results/commands_under_autonomy.md). Path
     # lengths are interpolated between cells, so that the progress term reads the motion,
-    # not the cell boundaries crossed (docs/results/length_lookup.md).
+    # not the cell boundaries crossed (docs/results/length_lookup.md). Before any evidence
+    # the robot's heading names the goal, not the order goals are listed in.
     'progress': FilterParams(w_phi=0.0, w_l=0.0, angle_model='path', angle_speed=0.2,
                              transition_speed=0.1, turn_scale=0.6, turn_deadband=0.5,
                              turn_releases=True, beta=2.0, command_beta=2.0, delta=0.05,
                              tie_margin=0.2, tie_break='original', evidence_period=0.25,
-                             click_restarts=True, length_lookup='bilinear'),
+                             click_restarts=True, length_lookup='bilinear',
+                             uniform_tie_break=True),
 }
 
 
@@ -494,10 +505,14 @@ class GoalFilter:
     def _choose(self, path_length, pose=None):
         """The most probable goal, unless others are within ``tie_margin`` of it (tied):
         then the last estimate if evidence or a click once put it alone ahead and it is
-        still tied, else the most probable if every goal is tied (the first listed while
-        the belief is uniform), else the tied goal ``tie_break`` ranks first."""
+        still tied, else the most probable if every goal is tied, else the tied goal
+        ``tie_break`` ranks first. While the belief is uniform the most probable is the
+        first listed; with ``uniform_tie_break`` ``tie_break`` ranks all goals then."""
         belief = self.belief
         best = int(belief.argmax())
+        if self.params.uniform_tie_break and belief[best] - belief.min() <= UNIFORM:
+            self._earned = False
+            return int(self._tie_costs(path_length, np.arange(self.n), pose).argmin())
         margin = self.params.tie_margin
         if margin <= 0:
             return best

@@ -99,6 +99,9 @@ PARAMS = (
     Param('tie_break', str, 'Which tied goal is named: nearest (by path) or original (the '
           'original code\'s angle and length terms rank them); empty takes the profile\'s.',
           choices=('',) + TIE_BREAKS),
+    Param('uniform_tie_break', str, 'Whether tie_break names the goal while the belief is '
+          'uniform (before any evidence) too, rather than the first goal listed; empty takes '
+          'the profile\'s.', choices=('', 'true', 'false')),
     Param('length_lookup', str, 'Path lengths read at the robot\'s cell of the distance '
           'fields (cell) or interpolated between the cells round it (bilinear: progress '
           'does not step at cell boundaries); empty takes the profile\'s.',

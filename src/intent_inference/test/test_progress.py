@@ -483,6 +483,26 @@ def test_with_nothing_to_tell_goals_apart_the_first_listed_is_named_and_held():
     assert three.estimate == 1
 
 
+def test_before_any_evidence_the_heading_names_the_goal_whatever_the_goals_order():
+    # Three goals side by side ahead of a robot facing the middle one, B.
+    goals = {'A': (-3.0, 6.0), 'B': (0.0, 6.0), 'C': (3.0, 6.0)}
+    pose = (0.0, 0.0, math.pi / 2)
+
+    def first_named(order, uniform_tie_break):
+        xy = np.array([goals[name] for name in order])
+        f = GoalFilter(xy, PROFILES['progress'].with_overrides(
+            uniform_tie_break=uniform_tie_break))
+        f.update(np.zeros(3), np.hypot(*(xy - pose[:2]).T), 0.0, pose=pose)
+        assert np.ptp(f.belief) == 0
+        return order[f.estimate]
+
+    for order in ('ABC', 'CAB', 'BCA'):
+        assert first_named(order, True) == 'B'
+    # Without it the first listed is named: which goal depends on the goals file's order.
+    assert [first_named(order, False) for order in ('ABC', 'CAB', 'BCA')] == ['A', 'C', 'B']
+    assert PROFILES['progress'].uniform_tie_break and not PROFILES['boir'].uniform_tie_break
+
+
 def test_tied_goals_are_ranked_by_the_original_cues():
     # A corridor along x: D behind a door beside the robot, F further along, X behind it.
     goals = np.array([(0.0, 3.0), (8.0, 0.0), (-8.0, 0.0)])
