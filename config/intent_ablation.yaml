@@ -42,8 +42,8 @@ variants:
     variant: profile=progress,click_update=false
   - label: path lengths read at the robot's cell (length_lookup cell, the default until 2026-12-25)
     variant: profile=progress,length_lookup=cell
-  - label: a uniform belief names the first goal listed (uniform_tie_break false, the default until 2026-12-25)
-    variant: profile=progress,uniform_tie_break=false
+  - label: a uniform belief named by the tie break, not the first goal listed (uniform_tie_break true)
+    variant: profile=progress,uniform_tie_break=true
   - label: straight-line distances (path_model euclidean)
     variant: profile=progress,path_model=euclidean
   - label: 20 Hz instead of 4 Hz

@@ -19,10 +19,6 @@ LENGTH_LOOKUPS = ('cell', 'bilinear')
 CHOICES = {'likelihood': LIKELIHOODS, 'angle_model': ANGLE_MODELS, 'tie_break': TIE_BREAKS,
            'length_lookup': LENGTH_LOOKUPS}
 SWITCHES = ('turn_releases', 'click_restarts', 'uniform_tie_break')   # true or false
-# The constants a profile changed after sessions had been recorded with it, and the value
-# every profile had before: session.yaml records the profile's value (intent_<name>), so
-# that a session is re-run as it ran.
-EARLIER_VALUES = {'length_lookup': 'cell', 'uniform_tie_break': False}
 # s: a longer gap between two updates weighs as this long; a pose stream that stalls must
 # not turn one observation into a flood of evidence.
 MAX_GAP = 1.0
@@ -181,14 +177,12 @@ PROFILES = {
     # While autonomy drives, the operator's own commands weigh as much per metre as their
     # driving does (command_beta = beta; docs/results/commands_under_autonomy.md). Path
     # lengths are interpolated between cells, so that the progress term reads the motion,
-    # not the cell boundaries crossed (docs/results/length_lookup.md). Before any evidence
-    # the robot's heading names the goal, not the order goals are listed in.
+    # not the cell boundaries crossed (docs/results/length_lookup.md).
     'progress': FilterParams(w_phi=0.0, w_l=0.0, angle_model='path', angle_speed=0.2,
                              transition_speed=0.1, turn_scale=0.6, turn_deadband=0.5,
                              turn_releases=True, beta=2.0, command_beta=2.0, delta=0.05,
                              tie_margin=0.2, tie_break='original', evidence_period=0.25,
-                             click_restarts=True, length_lookup='bilinear',
-                             uniform_tie_break=True),
+                             click_restarts=True, length_lookup='bilinear'),
 }
 
 

@@ -500,7 +500,6 @@ def test_before_any_evidence_the_heading_names_the_goal_whatever_the_goals_order
         assert first_named(order, True) == 'B'
     # Without it the first listed is named: which goal depends on the goals file's order.
     assert [first_named(order, False) for order in ('ABC', 'CAB', 'BCA')] == ['A', 'C', 'B']
-    assert PROFILES['progress'].uniform_tie_break and not PROFILES['boir'].uniform_tie_break
 
 
 def test_tied_goals_are_ranked_by_the_original_cues():

@@ -13,8 +13,7 @@ import yaml
 from teleop_common.distance_field import FieldConfig
 from intent_inference.estimator import build_paths, CLICK_LATENCY, CLICK_MAX_SKEW, \
     filter_overrides, FROM_PROFILE, IntentEstimator, make_params, PATH_MODELS
-from intent_inference.filter import CHOICES, EARLIER_VALUES, PROFILES, select_goal, \
-    SWITCHES
+from intent_inference.filter import CHOICES, PROFILES, select_goal, SWITCHES
 from intent_inference.goals import GoalSet
 from mi_control.mi_core import build_controller, MISampler, TaskClassifier
 from teleop_common.contract import LOA
@@ -827,31 +826,26 @@ def live_variant(session):
     config/intent_filter.yaml. Whether a click was an update of its own is session.yaml's
     ``intent_click_update`` (the installed default when it was recorded; a session without
     it is from before that was the default, when a click waited) unless a file sets it;
-    so are the constants the profile changed later, ``intent_<name>`` (a session without
-    one is from before: ``EARLIER_VALUES``, such as lengths read at the cell).
+    so is how the profile read path lengths, ``intent_length_lookup`` (a session without
+    it is from before lengths were interpolated: ``cell``).
     The map settings (planning_resolution, unknown_blocked) are not part of a variant: a
     session that changed them compares as different."""
     profile = session.info.get('intent_profile')
     if profile is None:
         return None
     recorded = bool(session.info.get('intent_click_update', False))
-    then = {name: session.info.get(f'intent_{name}', value)
-            for name, value in EARLIER_VALUES.items()}
+    lookup = session.info.get('intent_length_lookup', 'cell')
     files = session.info.get('params_files') or []
     values = {}
     for path in files:
         values.update(file_values(os.path.join(session.path, path), 'intent_filter'))
     if not values:
-        kept = () if profile not in PROFILES else tuple(
-            (name, value) for name, value in then.items()
-            if getattr(PROFILES[profile], name) != value)
+        kept = () if profile not in PROFILES or PROFILES[profile].length_lookup == lookup \
+            else (('length_lookup', lookup),)
         return Variant(profile, profile=profile, overrides=kept, click_update=recorded)
     base = installed_config_dir()
-    # As the node's parameters: a switch is 'true' or 'false'.
-    then = {name: str(value).lower() if isinstance(value, bool) else value
-            for name, value in then.items()}
     p = {**(file_values(os.path.join(base, 'intent_filter.yaml'), 'intent_filter')
-            if base else {}), 'click_update': recorded, **then, **values,
+            if base else {}), 'click_update': recorded, 'length_lookup': lookup, **values,
          'profile': profile}
     overrides, l_norm_auto = filter_overrides(p)
     rate = p.get('update_rate', FROM_PROFILE)

@@ -9,7 +9,7 @@ import time
 
 import yaml
 
-from intent_inference.filter import EARLIER_VALUES, PROFILES
+from intent_inference.filter import PROFILES
 from teleop_common.param_spec import check_overrides, file_values, node_defaults, \
     ParameterError
 from teleop_common.paths import installed_config_dir
@@ -255,15 +255,13 @@ def _typed(value):
 def recorded_defaults(pairs=()):
     """session.yaml's record of the installed defaults the evaluator cannot take from a later
     install: whether the intent filter makes a click an update of its own and, for the
-    session's ``intent_profile`` (one of the key=value ``pairs``), the constants its
-    profile changed since sessions were first recorded (``EARLIER_VALUES``)."""
+    session's ``intent_profile`` (one of the key=value ``pairs``), how it reads path
+    lengths."""
     click_update = node_defaults()['intent_filter']['click_update']
     out = [f'intent_click_update={str(bool(click_update)).lower()}']
     profile = dict(p.partition('=')[::2] for p in pairs).get('intent_profile')
     if profile in PROFILES:
-        for name in EARLIER_VALUES:
-            value = getattr(PROFILES[profile], name)
-            out.append(f'intent_{name}={str(value).lower() if isinstance(value, bool) else value}')
+        out.append(f'intent_length_lookup={PROFILES[profile].length_lookup}')
     return out
 
 

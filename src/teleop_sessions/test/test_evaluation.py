@@ -227,10 +227,9 @@ def test_live_variant_takes_the_filter_settings_of_the_sessions_parameter_files(
         '    click_restarts: \'\'\n    click_update: false\n    click_latency: 0.0\n')
     info = {'intent_profile': 'progress'}
     plain = live_variant(Session(str(tmp_path), info, None))
-    # Recorded before session.yaml said how lengths were read and how a uniform belief
-    # names its goal: at the cell and the first listed, as then.
+    # Recorded before session.yaml said how lengths were read: at the cell, as then.
     assert plain == Variant('progress', profile='progress', click_update=False,
-                            overrides=(('length_lookup', 'cell'), ('uniform_tie_break', False)))
+                            overrides=(('length_lookup', 'cell'),))
     # Another node's settings leave the filter as its profile.
     info['params_files'] = ['params/01-op.yaml']
     assert live_variant(Session(str(tmp_path), info, None)) == plain
@@ -246,9 +245,6 @@ def test_live_variant_takes_the_filter_settings_of_the_sessions_parameter_files(
     # session.yaml says how the node took clicks when it was recorded; a file still wins.
     recorded = {'intent_profile': 'progress', 'intent_click_update': True,
                 'intent_length_lookup': 'bilinear'}
-    assert live_variant(Session(str(tmp_path), recorded, None)) == Variant(
-        'progress', profile='progress', overrides=(('uniform_tie_break', False),))
-    recorded['intent_uniform_tie_break'] = True
     default = live_variant(Session(str(tmp_path), recorded, None))
     assert default == Variant('progress', profile='progress')
     assert 'click' not in default.describe()
@@ -256,9 +252,8 @@ def test_live_variant_takes_the_filter_settings_of_the_sessions_parameter_files(
     from_files = live_variant(Session(str(tmp_path), recorded, None))
     assert not from_files.click_update
     assert dict(from_files.overrides)['length_lookup'] == 'bilinear'
-    assert dict(from_files.overrides)['uniform_tie_break']
     assert dict(live.overrides) == {'beta': 3.0, 'tie_break': 'nearest', 'turn_releases': False,
-                                    'length_lookup': 'cell', 'uniform_tie_break': False}
+                                    'length_lookup': 'cell'}
     (tmp_path / 'params' / '03-l.yaml').write_text(
         'intent_filter:\n  ros__parameters:\n    length_lookup: cell\n')
     recorded['params_files'] = ['params/03-l.yaml']

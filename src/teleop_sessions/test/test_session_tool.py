@@ -30,10 +30,10 @@ def test_a_prepared_session_records_how_the_installed_filter_takes_clicks(tmp_pa
     # And how the session's profile reads path lengths.
     assert main(['prepare', s1b, '1', str(tmp_path), 'intent_profile=progress']) == 0
     info = yaml.safe_load((tmp_path / 'session.yaml').read_text())
-    assert info['intent_length_lookup'] == 'bilinear' and info['intent_uniform_tie_break'] is True
+    assert info['intent_length_lookup'] == 'bilinear'
     assert main(['prepare', s1b, '1', str(tmp_path), 'intent_profile=boir']) == 0
-    info = yaml.safe_load((tmp_path / 'session.yaml').read_text())
-    assert info['intent_length_lookup'] == 'cell' and info['intent_uniform_tie_break'] is False
+    assert yaml.safe_load((tmp_path / 'session.yaml').read_text())[
+        'intent_length_lookup'] == 'cell'
 
 
 def test_the_legs_of_a_task_and_none_without_one(tmp_path, capsys):
