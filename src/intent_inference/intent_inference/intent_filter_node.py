@@ -41,6 +41,8 @@ from .goals import GoalSet, GoalSetError, load_goals
 NODE_NAME = 'intent_filter'
 POSE_QUEUE = 1000
 _PROFILE_NOTE = ' -1 takes the profile\'s value.'
+# A filter switch (filter.SWITCHES) as a parameter: empty takes the profile's.
+SWITCH_CHOICES = ('', 'true', 'false')
 
 PARAMS = (
     Param('scenario', str, 'Scenario file whose goals to use (empty: goals_file).'),
@@ -91,7 +93,7 @@ PARAMS = (
           '(0 leaves the proximity term out).' + _PROFILE_NOTE, -1.0, 100.0),
     Param('turn_releases', str, 'Whether a turn releases the estimate kept among tied goals '
           '(tie_break names one afresh) unless the operator clicked it; empty takes the '
-          'profile\'s.', choices=('', 'true', 'false')),
+          'profile\'s.', choices=SWITCH_CHOICES),
     Param('tie_margin', float, 'Goals whose belief is within this fraction of the largest '
           'are tied: the estimate stays the one evidence or a click put ahead, else names the '
           'one tie_break ranks first, or the most probable when all are tied (0: the most '
@@ -101,7 +103,7 @@ PARAMS = (
           choices=('',) + TIE_BREAKS),
     Param('uniform_tie_break', str, 'Whether tie_break names the goal while the belief is '
           'uniform (before any evidence) too, rather than the first goal listed; empty takes '
-          'the profile\'s.', choices=('', 'true', 'false')),
+          'the profile\'s.', choices=SWITCH_CHOICES),
     Param('length_lookup', str, 'Path lengths read at the robot\'s cell of the distance '
           'fields (cell) or interpolated between the cells round it (bilinear: progress '
           'does not step at cell boundaries); empty takes the profile\'s.',
@@ -113,7 +115,7 @@ PARAMS = (
           + _PROFILE_NOTE, -1.0, 1e4),
     Param('click_restarts', str, 'Whether a click resets the belief to uniform before its '
           'term applies (what was inferred before the choice does not weigh against it); '
-          'empty takes the profile\'s.', choices=('', 'true', 'false')),
+          'empty takes the profile\'s.', choices=SWITCH_CHOICES),
     Param('click_window', float, 'Seconds a click weighs in.' + _PROFILE_NOTE, -1.0, 3600.0),
     Param('click_a', float, 'Click term at the click (A).' + _PROFILE_NOTE, -1.0, 1.0),
     Param('click_tb', float, 'Click term at the end of the window (tB).' + _PROFILE_NOTE,
