@@ -113,11 +113,14 @@ def test_summary_matches_evaluate_sh(session, tmp_path):
     assert float(printed.group(3)) == pytest.approx(live['log_loss'], abs=5e-4)
     delays = [float(d) for d in re.findall(r' ([\d.]+) s', printed.group(2))]
     assert delays == [float(f"{s['delay']:.1f}") for s in live['segments']]
-    mi = re.search(r'MI: (\d+) robot-initiated and (\d+) operator switches, (\d+) false, '
-                   r'(\d+) collisions', stdout)
+    mi = re.search(r'MI: (\d+) robot-initiated and (\d+) operator switches, (\d+) false'
+                   r'(?: \(at ([\d., ]+) s\))?, (\d+) collisions', stdout)
     expected = [report['mi'][k] for k in ('robot_switches', 'operator_switches',
                                           'false_switches', 'collisions')]
-    assert [int(v) for v in mi.groups()] == expected
+    assert [int(v) for v in mi.group(1, 2, 3, 5)] == expected
+    # The false switches' times are printed as the report has them.
+    printed_at = [float(t) for t in mi.group(4).split(', ')] if mi.group(4) else []
+    assert printed_at == [round(t, 1) for t in report['mi']['false_switch_times']]
     # MI variants re-run open loop: a threshold of 0 switches, one of 0.1 (the error's
     # ceiling) never does.
     variants = report['mi']['variants']

@@ -32,6 +32,11 @@ def _fmt(value, digits=2, unit=''):
     return f'{value}{unit}'
 
 
+def _at(times):
+    """' (at 12.5, 30.1 s)' for a list of times, '' for none."""
+    return f" (at {', '.join(f'{t:.1f}' for t in times)} s)" if times else ''
+
+
 def markdown(report):
     """A short Markdown summary of one session's report."""
     info = report['session']
@@ -124,7 +129,8 @@ def summary_lines(report):
     if mi:
         out.append(f"  MI: {mi['robot_switches']} robot-initiated and "
                    f"{mi['operator_switches']} operator switches, {mi['false_switches']} "
-                   f"false, {mi['collisions']} collisions, task done in "
+                   f"false{_at(mi.get('false_switch_times'))}, {mi['collisions']} collisions, "
+                   f"task done in "
                    f"{_fmt(mi['completion_time'], 1, ' s')}"
                    + (f" (not reached: {', '.join(mi['legs_not_reached'])})"
                       if mi.get('legs_not_reached') else ''))

@@ -613,7 +613,7 @@ def mi_metrics(session, reach_distance=None, cache=None):
     unreached = legs_not_reached(session, reach)
     if unreached:
         completion = None
-    false_switches = _false_switches(session, robot, cache)
+    false_at = _false_switches(session, robot, cache)
     onsets = _onsets(session)
     reactions = []
     for kind, t in onsets:
@@ -626,7 +626,8 @@ def mi_metrics(session, reach_distance=None, cache=None):
         'legs_not_reached': unreached,
         'robot_switches': len(robot),
         'operator_switches': sum(s['by'] == 'operator' for s in switches),
-        'false_switches': false_switches,
+        'false_switches': len(false_at),
+        'false_switch_times': false_at,
         'reactions': reactions,
         'collisions': session.collisions,
         'collisions_in_autonomy': sum(_loa_at(session.loa, t) == LOA.AUTONOMY
@@ -639,15 +640,15 @@ def mi_metrics(session, reach_distance=None, cache=None):
 def _false_switches(session, robot, cache=None):
     """Robot-initiated takeovers while the operator was making deliberate progress: no
     scripted pause, the operator commanding motion, and the geodesic distance to its true
-    goal shrinking by 0.3 m or more over the 3 s before."""
+    goal shrinking by 0.3 m or more over the 3 s before. Their times (s, as the switches')."""
     scenario = session.scenario
     if scenario is None or session.grid is None or not session.truth:
-        return 0
+        return []
     goals = np.array([g[1:] for g in scenario.goals], dtype=float)
     fields = _paths(session, goals, 'geodesic', Variant('boir').robot_radius, False,
                     make_params('boir').l_norm, cache).model
     pauses = scenario.task.pauses if scenario.task else []
-    count = 0
+    out = []
     for switch in robot:
         t = switch['t']
         if switch['to'] != LOA.AUTONOMY:
@@ -668,8 +669,8 @@ def _false_switches(session, robot, cache=None):
         before = fields.lookup(then[-1, 1], then[-1, 2])[goal[-1]]
         after = fields.lookup(now[-1, 1], now[-1, 2])[goal[-1]]
         if before - after >= 0.3:
-            count += 1
-    return count
+            out.append(round(t, 2))
+    return out
 
 
 MI_KEYS = {'controller': str, 'rule_base': str, 'alpha': float, 'init_samples': int,

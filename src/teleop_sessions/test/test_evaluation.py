@@ -42,7 +42,7 @@ def test_switches_by_initiator_false_switches_and_reaction():
     assert m['robot_switches'] == 2 and m['operator_switches'] == 1
     # The takeover during the scripted stop answers it; the one at 40.5 s took control
     # from an operator driving toward its goal: false.
-    assert m['false_switches'] == 1
+    assert m['false_switches'] == 1 and m['false_switch_times'] == [40.5]
     assert m['reactions'] == [{'degradation': 'operator_pause', 'start': 12.0,
                                'reaction': pytest.approx(3.2)}]
     assert m['time_in_loa'] == {'teleop': pytest.approx(15.2 + 2.5),
