@@ -22,6 +22,7 @@ intent_filter:
     command_beta: -1.0
     command_lookahead: -1.0
     progress_slack: -1.0
+    pose_smoothing: -1.0
     near_radius: -1.0
     near_weight: -1.0
     tie_margin: -1.0

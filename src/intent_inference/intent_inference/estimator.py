@@ -74,7 +74,7 @@ TIME_JUMP = 1.0
 # click_restarts and uniform_tie_break do unless empty.
 FILTER_CONSTANTS = ('w_phi', 'w_l', 'l_norm', 'delta', 'angle_speed', 'transition_speed',
                     'turn_scale', 'turn_deadband', 'beta', 'command_beta',
-                    'command_lookahead', 'progress_slack', 'near_radius',
+                    'command_lookahead', 'progress_slack', 'pose_smoothing', 'near_radius',
                     'near_weight', 'tie_margin', 'evidence_period', 'click_radius',
                     'click_window', 'click_a', 'click_tb', 'floor')
 FROM_PROFILE = -1.0
@@ -248,6 +248,7 @@ class IntentEstimator:
         self._held = False
         self.last_update = None
         self._steps = deque()
+        self._average = None
 
     @property
     def running(self):
@@ -563,6 +564,20 @@ class IntentEstimator:
             belief = self.filter.click_update(x, y, t_click)
         return belief
 
+    def _smoothed(self, x, y, t):
+        """(x, y) averaged over the positions received, per ``pose_smoothing`` (the
+        position itself without it); the new one weighs by the time since the last, so a
+        gap in the poses does not drag an old position along."""
+        tau = self.params.pose_smoothing
+        if tau <= 0:
+            return x, y
+        if self._average is not None:
+            ax, ay, at = self._average
+            weight = 1.0 - math.exp(-max(t - at, 0.0) / tau)
+            x, y = ax + weight * (x - ax), ay + weight * (y - ay)
+        self._average = (x, y, t)
+        return x, y
+
     def pose(self, x, y, yaw, t, sent=None):
         """A pose stamped ``t`` (sent at ``sent``, ns, if known: see :meth:`loa`); returns
         an :class:`Update` when one falls due, else None (with ``click_update``, also see
@@ -577,6 +592,7 @@ class IntentEstimator:
                 self.reject('time_jump_back')
                 self._last_t = t
                 self._last_key = None
+                self._average = None
                 self._loa = self._loa[-1:]
                 self._loa[0] = (-math.inf, self._loa[0][1])
                 self._commands = []
@@ -586,6 +602,7 @@ class IntentEstimator:
                 self.reject('pose_out_of_order')
                 return None
         self._last_t = t
+        x, y = self._smoothed(x, y, t)
         key = t if sent is None else sent
         if self._last_key is not None and key < self._last_key:
             # Sent before the last one but stamped after it (another publisher, or a

@@ -76,7 +76,10 @@ class FilterParams:
     command_lookahead - b))`` per goal, ``b`` the direction of the goal's shortest path
     from the robot, i.e. the progress the command would make in ``dt`` seconds (the
     directedness of the command; a command that turns reads as the heading it asks for
-    ``command_lookahead`` seconds on). A zero or backward command says nothing.
+    ``command_lookahead`` seconds on). A zero or backward command says nothing. With
+    ``pose_smoothing`` > 0 (s) the estimator reads the lengths at an exponential average
+    of the positions received, of that time constant: a localiser whose every pose jitters
+    (AMCL without an EKF, say) would otherwise have the jitter read as progress.
     """
 
     w_phi: float = 0.6
@@ -94,6 +97,7 @@ class FilterParams:
     command_beta: float = 0.0
     command_lookahead: float = 1.0
     progress_slack: float = 0.3
+    pose_smoothing: float = 0.0
     near_radius: float = 0.0
     near_weight: float = 0.0
     tie_margin: float = 0.0
@@ -130,8 +134,8 @@ class FilterParams:
                 raise ValueError(f'{name} must be positive, got {getattr(self, name)}')
         for name in ('w_phi', 'w_l', 'angle_speed', 'transition_speed', 'turn_scale',
                      'turn_deadband', 'beta', 'command_beta', 'command_lookahead',
-                     'progress_slack', 'near_radius', 'near_weight', 'tie_margin',
-                     'evidence_period'):
+                     'progress_slack', 'pose_smoothing', 'near_radius', 'near_weight',
+                     'tie_margin', 'evidence_period'):
             if getattr(self, name) < 0:
                 raise ValueError(f'{name} must be >= 0, got {getattr(self, name)}')
         if not self.tie_margin < 1:

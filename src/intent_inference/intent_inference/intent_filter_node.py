@@ -87,6 +87,9 @@ PARAMS = (
           'larger change (the robot\'s cell snapping across a thin wall or out of an '
           'unconnected pocket) counts only up to that as progress.' + _PROFILE_NOTE,
           -1.0, 100.0),
+    Param('pose_smoothing', float, 'Time constant (s) of an exponential average of the '
+          'positions received, at which the path lengths are read: for a localiser whose '
+          'every pose jitters (0: each pose as received).' + _PROFILE_NOTE, -1.0, 10.0),
     Param('near_radius', float, 'Proximity evidence acts within this path length of a goal '
           '(m; 0 leaves the proximity term out).' + _PROFILE_NOTE, -1.0, 1000.0),
     Param('near_weight', float, 'Proximity log-evidence per evidence period at the goal '

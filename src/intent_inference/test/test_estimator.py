@@ -119,3 +119,48 @@ def test_click_joins_the_first_update_stamped_after_it():
         other.pose(0.0, 0.0, -0.7, 0.25 * k)
     assert np.array_equal(same_time.belief, other.last_update.belief)
     assert later.belief[0] > before[0] and later.estimate == 0
+
+
+# Side by side, 1.5 m apart, 8 m ahead: driving at B is little progress more toward B
+# than toward A or C until close.
+ROW = GoalSet(('A', 'B', 'C'), np.array([(8.0, 1.5), (8.0, 0.0), (8.0, -1.5)]))
+
+
+def _drive_to_b(smoothing, jitter, seed=3):
+    """Driving at 0.3 m/s from (0, 0) straight at B of ROW for 20 s, poses at 20 Hz with
+    Gaussian jitter (m); the share of the updates after the first second that name B."""
+    est = IntentEstimator(make_params('progress', pose_smoothing=smoothing))
+    est.set_goals(ROW)
+    est.set_paths(build_paths(ROW.xy, path_model='euclidean'), ROW)
+    rng = np.random.default_rng(seed)
+    named = []
+    for k in range(400):
+        t = 0.05 * k
+        dx, dy = rng.normal(0.0, jitter, 2) if jitter else (0.0, 0.0)
+        update = est.pose(0.015 * k + dx, dy, 0.0, t)
+        if update is not None and t >= 1.0:
+            named.append(ROW.names[update.estimate])
+    return named.count('B') / len(named)
+
+
+def test_pose_smoothing_keeps_jitter_from_reading_as_progress():
+    # Exact poses: B throughout, smoothed or not.
+    assert _drive_to_b(0.0, 0.0) == 1.0 and _drive_to_b(0.25, 0.0) == 1.0
+    # A localiser whose every pose jitters by 10 cm: each pose as received, the jitter
+    # reads as progress toward the side goals; averaged over 0.25 s, far less.
+    raw = np.mean([_drive_to_b(0.0, 0.1, seed) for seed in range(5)])
+    smooth = np.mean([_drive_to_b(0.25, 0.1, seed) for seed in range(5)])
+    assert raw < 0.85 and smooth > 0.9
+
+
+def test_pose_smoothing_follows_a_pose_after_a_gap_and_is_validated():
+    est = IntentEstimator(make_params('progress', pose_smoothing=0.5), rate=20.0)
+    est.set_goals(GOALS)
+    est.set_paths(build_paths(GOALS.xy, path_model='euclidean'), GOALS)
+    est.pose(0.0, 0.0, 0.0, 0.0)
+    # 0.05 s later, 1 m on: the average moves 1 - e^-0.1 of the way.
+    assert est.pose(1.0, 0.0, 0.0, 0.05).x == pytest.approx(1.0 - math.exp(-0.1))
+    # After 10 s without poses the average is the pose just received.
+    assert est.pose(3.0, 1.0, 0.0, 10.05).x == pytest.approx(3.0, abs=1e-6)
+    with pytest.raises(ValueError, match='pose_smoothing'):
+        make_params('progress', pose_smoothing=-0.1)
