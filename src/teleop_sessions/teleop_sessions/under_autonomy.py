@@ -54,7 +54,8 @@ def session_row(report):
     return {'completion': mi['completion_time'], 'operator_switches': mi['operator_switches'],
             'collisions': mi['collisions'], 'accuracy': live['accuracy'],
             'delay': live['mean_delay'], 'false_switches': mi['false_switches'],
-            'false_at': mi['false_switch_times']}
+            'false_at': mi['false_switch_times'],
+            'live_vs_offline': report.get('live_vs_offline', {})}
 
 
 def _pairs(rows, seeds, key, profiles=PROFILES):
@@ -89,7 +90,8 @@ def seed_table(rows, seeds, title):
               + '; false switches: '
               + ' and '.join(str(sum(r['false_switches'] for r in total[a])) for a in ARMS)
               + ' (hands off and read).']
-    false = [f'{p} seed {s} {a.replace("_", " ")} at {", ".join(map(str, r["false_at"]))} s'
+    false = [f'{p} seed {s} {a.replace("_", " ")} at '
+             f'{", ".join(f"{t:.1f}" for t in r["false_at"])} s'
              for (p, s, a), r in sorted(rows.items()) if s in seeds and r['false_at']]
     if false:
         lines.append('False switches: ' + '; '.join(false) + '.')
@@ -155,6 +157,21 @@ makes deliberate progress to their goal). Written by `scripts/commands_under_aut
 (sessions in `sessions/under_autonomy/`; recorded ones are reused)."""
 
 
+def _agreement(rows):
+    """How far the live filter's published beliefs and the offline re-run agree, over the
+    read sessions."""
+    checks = [r['live_vs_offline'] for k, r in rows.items() if k[2] == 'read'
+              and r['live_vs_offline']]
+    if not checks:
+        return 'no live belief to compare'
+    same = sum(c['equal_estimates'] for c in checks)
+    shared = sum(c['matched_updates'] for c in checks)
+    live = sum(c['live_updates'] for c in checks)
+    worst = max(c['max_abs_difference'] for c in checks)
+    return (f'live and offline name the same goal at {same} of the {shared} updates both '
+            f'made ({live} live), their beliefs at most {worst:.2g} apart')
+
+
 def page(rows, sweeps, seeds, rtf, minutes=None):
     """The whole Markdown page."""
     tuning = tuple(s for s in seeds if s in TUNING_SEEDS)
@@ -172,7 +189,8 @@ def page(rows, sweeps, seeds, rtf, minutes=None):
     lines += sweep_table(sweeps, tuning, held) + [
         '', 'The last table re-runs the filter offline on the read sessions with other values '
         'of `command_beta` (as `scripts/evaluate.sh <session> --variant '
-        'cb4:profile=progress,command_beta=4`); its 2 row is the live filter\'s. It is open '
+        'cb4:profile=progress,command_beta=4`); its 2 row re-runs the live filter\'s '
+        f'configuration ({_agreement(rows)}). It is open '
         'loop (autonomy had re-planned to B in those sessions whatever the variant reads), so '
         'its 0 row is lower than the hands-off sessions, where the operator took control back '
         'and drove.', '']

@@ -11,9 +11,12 @@ CONFIG = os.path.join(ROOT, 'config', 'commands_under_autonomy')
 
 
 def report(completion, switches, accuracy, delay, false_at=()):
-    return {'bag': 'x', 'mi': {'completion_time': completion, 'operator_switches': switches,
-                               'collisions': 0, 'false_switches': len(false_at),
-                               'false_switch_times': list(false_at)},
+    agreement = {'equal_estimates': 190, 'matched_updates': 200, 'live_updates': 201,
+                 'max_abs_difference': 0.002}
+    return {'bag': 'x', 'live_vs_offline': agreement,
+            'mi': {'completion_time': completion, 'operator_switches': switches,
+                   'collisions': 0, 'false_switches': len(false_at),
+                   'false_switch_times': list(false_at)},
             'intent': {'live': {'accuracy': accuracy, 'mean_delay': delay}}}
 
 
@@ -85,3 +88,6 @@ def test_page_has_both_seed_sets_and_the_sweep():
     assert '| 2 | 70.0 | 70.0 | 7.00 |' in text
     assert text.count('| command_beta (offline)') == 1
     assert 'Held out (seeds 3, 4, 5), read against hands off: completion' in text
+    # 15 read sessions of 190 equal estimates in 200 shared updates each.
+    assert 'the same goal at 2850 of the 3000 updates both made (3015 live)' in text
+    assert 'at most 0.002 apart' in text
