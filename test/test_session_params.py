@@ -14,8 +14,9 @@ from ros_harness import WORKSPACE
 
 SCRIPTS = os.path.join(WORKSPACE, 'scripts')
 SCENARIO = os.path.join(WORKSPACE, 'test', 'scenarios', 'change_with_click.yaml')
-MINE = '''# A slower novice than the shipped one (0.38 m/s), a stronger progress term (beta 2),
-# and a click's belief published when the click comes.
+MINE = '''# A slower novice than the shipped one (0.38 m/s), a stronger progress term (beta 3,
+# the default's 2), the positions averaged over 0.25 s, and a click's belief published
+# when the click comes.
 sim_operator:
   ros__parameters:
     novice:
@@ -23,6 +24,7 @@ sim_operator:
 intent_filter:
   ros__parameters:
     beta: 3.0
+    pose_smoothing: 0.25
     click_update: true
 '''
 
@@ -73,6 +75,9 @@ def test_the_evaluator_replays_the_filter_with_the_files_constants(session):
     before = int(np.searchsorted(run.times, t_click))
     live = np.array([b for _, b in s.live_beliefs[:before]])
     assert before > 20 and np.abs(run.beliefs[:before] - live).max() > 1e-3
+    # Nor does the file's beta with each pose as received: the live node averaged them.
+    raw = replay_intent(s, Variant('raw', profile='progress', overrides=(('beta', 3.0),)))
+    assert np.abs(raw.beliefs[:before] - live).max() > 1e-4
 
 
 def test_the_click_is_an_update_of_its_own_live_and_offline(session):
