@@ -49,6 +49,10 @@ class Variant:
     # added to every recorded pose, drawn from the session's name, so a re-run repeats.
     pose_noise: float = 0.0
     yaw_noise: float = 0.0
+    # A localiser's error that drifts: a Gauss-Markov offset of this standard deviation (m)
+    # on x and y, correlated over drift_time seconds, added to every pose as well.
+    pose_drift: float = 0.0
+    drift_time: float = 5.0
     # Hz: the recorded poses thinned to at most this rate (a localiser slower than the
     # simulator's 20 Hz /pose); None: every pose.
     pose_rate: float = None
@@ -56,8 +60,8 @@ class Variant:
     @classmethod
     def parse(cls, text):
         """'name:key=value,key=value' (keys: profile, path_model, robot_radius, l_norm_auto,
-        rate, click_latency, click_update, pose_noise, yaw_noise, pose_rate or any filter
-        constant)."""
+        rate, click_latency, click_update, pose_noise, yaw_noise, pose_drift, drift_time,
+        pose_rate or any filter constant)."""
         name, _, rest = text.partition(':')
         kwargs, overrides = {}, []
         for item in filter(None, rest.split(',')):
@@ -65,7 +69,7 @@ class Variant:
             if key in ('profile', 'path_model'):
                 kwargs[key] = value
             elif key in ('robot_radius', 'rate', 'click_latency', 'pose_noise', 'yaw_noise',
-                         'pose_rate'):
+                         'pose_drift', 'drift_time', 'pose_rate'):
                 kwargs[key] = _number(text, key, value)
             elif key in ('l_norm_auto', 'click_update'):
                 kwargs[key] = value.lower() in ('1', 'true', 'yes')
@@ -97,10 +101,12 @@ class Variant:
         if self.click_latency is not None and not 0 <= self.click_latency <= CLICK_MAX_SKEW:
             raise ValueError(f'click_latency must be in [0, {CLICK_MAX_SKEW}] s, got '
                              f'{self.click_latency}')
-        for name in ('pose_noise', 'yaw_noise'):
+        for name in ('pose_noise', 'yaw_noise', 'pose_drift'):
             if not (math.isfinite(getattr(self, name)) and getattr(self, name) >= 0):
                 raise ValueError(f'{name} must be a finite number >= 0, got '
                                  f'{getattr(self, name)}')
+        if not (math.isfinite(self.drift_time) and self.drift_time > 0):
+            raise ValueError(f'drift_time must be positive, got {self.drift_time}')
         return make_params(self.profile, **dict(self.overrides))
 
     def describe(self):
@@ -114,6 +120,8 @@ class Variant:
             parts.append(f'clicks joining the first update {self.latency:g} s after them')
         if self.pose_noise or self.yaw_noise:
             parts.append(f'pose noise {self.pose_noise:g} m, {self.yaw_noise:g} rad')
+        if self.pose_drift:
+            parts.append(f'pose drift {self.pose_drift:g} m over {self.drift_time:g} s')
         if self.pose_rate:
             parts.append(f'poses at {self.pose_rate:g} Hz at most')
         return ', '.join(parts)
@@ -127,13 +135,26 @@ class Variant:
         return CLICK_LATENCY if self.click_latency is None else self.click_latency
 
     def noise(self, session):
-        """A function adding this variant's pose noise to (x, y, yaw), or None without."""
-        if not (self.pose_noise or self.yaw_noise):
+        """A function adding this variant's localisation error to (x, y, yaw) stamped t,
+        or None without: independent noise on each pose, plus the drifting offset."""
+        if not (self.pose_noise or self.yaw_noise or self.pose_drift):
             return None
         rng = np.random.default_rng(zlib.crc32(os.path.basename(
             os.path.normpath(str(session.path))).encode()))
         sigma = (self.pose_noise, self.pose_noise, self.yaw_noise)
-        return lambda x, y, yaw: tuple(np.array((x, y, yaw)) + rng.normal(0.0, sigma))
+        drift = {'offset': np.zeros(3), 't': None}
+
+        def add(x, y, yaw, t):
+            if self.pose_drift:
+                # A first-order Gauss-Markov process, exact for any time step: the offset
+                # keeps exp(-dt / drift_time) of itself and stays of std pose_drift.
+                keep = 0.0 if drift['t'] is None else \
+                    math.exp(-max(t - drift['t'], 0.0) / self.drift_time)
+                drift['offset'][:2] = keep * drift['offset'][:2] + math.sqrt(
+                    1.0 - keep * keep) * rng.normal(0.0, self.pose_drift, 2)
+                drift['t'] = t
+            return tuple(np.array((x, y, yaw)) + drift['offset'] + rng.normal(0.0, sigma))
+        return add
 
 
 # s: the most the live filter may receive a message after the recorder does (both match
@@ -217,7 +238,7 @@ def replay_intent(session, variant, rate=None, cache=None, span=None):
                 continue
             kept = stamp
             if noise is not None:
-                x, y, yaw = noise(x, y, yaw)
+                x, y, yaw = noise(x, y, yaw, stamp)
             est.pose(x, y, yaw, stamp, sent)
             made += est.take_updates()
         elif kind == 'click' and current is not None:

@@ -520,3 +520,31 @@ def test_a_variant_can_thin_the_recorded_poses_to_a_localisers_rate():
     for bad in ('0', '-1', 'nan'):
         with pytest.raises(ValueError, match='pose_rate must be positive'):
             Variant.parse(f'x:pose_rate={bad}')
+
+
+def test_localisation_error_independent_and_drifting():
+    session = Session('/sessions/s1a-novice-s3', {}, None)
+    times = np.arange(0.0, 2000.0, 0.05)
+    white = Variant.parse('w:profile=progress,pose_noise=0.1,yaw_noise=0.05').noise(session)
+    errors = np.array([white(1.0, 2.0, 0.5, t) for t in times]) - (1.0, 2.0, 0.5)
+    assert errors.std(axis=0) == pytest.approx((0.1, 0.1, 0.05), rel=0.05)
+    # Independent from one pose to the next.
+    assert abs(np.corrcoef(errors[:-1, 0], errors[1:, 0])[0, 1]) < 0.05
+    # Drawn from the session's name: a re-run repeats it, another session differs.
+    again = Variant.parse('w:profile=progress,pose_noise=0.1,yaw_noise=0.05').noise(session)
+    assert again(1.0, 2.0, 0.5, 0.0) == pytest.approx(tuple(errors[0] + (1.0, 2.0, 0.5)))
+    other = Variant.parse('w:profile=progress,pose_noise=0.1').noise(
+        Session('/sessions/s1a-novice-s4', {}, None))
+    assert other(1.0, 2.0, 0.5, 0.0)[0] != pytest.approx(errors[0, 0] + 1.0)
+    drifting = Variant.parse('d:profile=progress,pose_drift=0.2,drift_time=5').noise(session)
+    offsets = np.array([drifting(0.0, 0.0, 0.0, t) for t in times])
+    assert offsets[:, :2].std(axis=0) == pytest.approx((0.2, 0.2), rel=0.15)
+    assert np.all(offsets[:, 2] == 0.0)
+    # Correlated over drift_time: e^-1 of it stays after 5 s, nearly all after one pose.
+    lag = int(5.0 / 0.05)
+    assert np.corrcoef(offsets[:-lag, 0], offsets[lag:, 0])[0, 1] == pytest.approx(
+        math.exp(-1.0), abs=0.1)
+    assert np.corrcoef(offsets[:-1, 0], offsets[1:, 0])[0, 1] > 0.98
+    assert Variant.parse('n:profile=progress').noise(session) is None
+    with pytest.raises(ValueError, match='drift_time'):
+        Variant.parse('d:profile=progress,pose_drift=0.2,drift_time=0').params()
