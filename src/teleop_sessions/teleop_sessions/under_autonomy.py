@@ -60,9 +60,11 @@ def session_row(report):
 
 def _pairs(rows, seeds, key, profiles=PROFILES):
     """The paired values of ``key`` (hands off, read) over the profiles and seeds that
-    have both arms."""
+    have both arms with a value (a task not completed has no completion time)."""
     common = [(p, s) for p in profiles for s in seeds
-              if (p, s, 'hands_off') in rows and (p, s, 'read') in rows]
+              if (p, s, 'hands_off') in rows and (p, s, 'read') in rows
+              and rows[(p, s, 'hands_off')][key] is not None
+              and rows[(p, s, 'read')][key] is not None]
     return ([rows[(p, s, 'hands_off')][key] for p, s in common],
             [rows[(p, s, 'read')][key] for p, s in common])
 
@@ -75,7 +77,7 @@ def seed_table(rows, seeds, title):
              '|---|---:|' + '---:|' * (2 * len(METRICS))]
     for label, profiles in [(p, (p,)) for p in PROFILES] + [('all', PROFILES)]:
         pairs = {key: _pairs(rows, seeds, key, profiles) for key, _ in METRICS}
-        n = len(pairs[METRICS[0][0]][0])
+        n = len(pairs['accuracy'][0])
         if not n:
             continue
         cells = ' | '.join(_ms(side, 2 if key == 'operator_switches' else 1)
@@ -127,7 +129,7 @@ def sweep_table(sweeps, tuning, held_out):
 def _summary(rows, seeds):
     """One sentence of the held-out (or tuning) means, read against hands off."""
     (c0, c1), (s0, s1), (a0, a1), (d0, d1) = (
-        [np.mean([v for v in side if v is not None]) for side in _pairs(rows, seeds, key)]
+        [np.mean(side) for side in _pairs(rows, seeds, key)]
         for key, _ in METRICS)
     return (f'completion {c1:.1f} against {c0:.1f} s, {s1:.2f} against {s0:.2f} operator '
             f'take-overs a session, the right goal named {a1:.1f} against {a0:.1f} % of the '

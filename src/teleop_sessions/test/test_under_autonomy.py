@@ -91,3 +91,13 @@ def test_page_has_both_seed_sets_and_the_sweep():
     # 15 read sessions of 190 equal estimates in 200 shared updates each.
     assert 'the same goal at 2850 of the 3000 updates both made (3015 live)' in text
     assert 'at most 0.002 apart' in text
+
+
+def test_a_task_not_completed_leaves_only_its_completion_out():
+    some = rows((3, 4, 5))
+    some[('expert', 3, 'read')]['completion'] = None
+    lines = ua.seed_table(some, (3, 4, 5), 'Held out')
+    every = [line for line in lines if line.startswith('| all')][0].split(' | ')
+    assert every[1] == '9'
+    text = '\n'.join(lines)
+    assert 'completion 0.00781' in text and 'accuracy 0.00391' in text
