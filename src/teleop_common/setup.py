@@ -25,6 +25,8 @@ setup(
         ('share/' + PACKAGE + '/config', config_files('*.yaml')),
         ('share/' + PACKAGE + '/config/scenarios', config_files('scenarios/*.yaml')),
         ('share/' + PACKAGE + '/config/fuzzy', config_files('fuzzy/*.fll')),
+        ('share/' + PACKAGE + '/config/commands_under_autonomy',
+         config_files('commands_under_autonomy/*.yaml')),
         ('share/' + PACKAGE + '/config/maps',
          config_files('maps/*.yaml') + config_files('maps/*.png') + config_files('maps/*.pgm')),
     ],
