@@ -142,18 +142,19 @@ class Variant:
         rng = np.random.default_rng(zlib.crc32(os.path.basename(
             os.path.normpath(str(session.path))).encode()))
         sigma = (self.pose_noise, self.pose_noise, self.yaw_noise)
-        drift = {'offset': np.zeros(3), 't': None}
+        offset = np.zeros(3)
+        last = None
 
         def add(x, y, yaw, t):
+            nonlocal last
             if self.pose_drift:
                 # A first-order Gauss-Markov process, exact for any time step: the offset
                 # keeps exp(-dt / drift_time) of itself and stays of std pose_drift.
-                keep = 0.0 if drift['t'] is None else \
-                    math.exp(-max(t - drift['t'], 0.0) / self.drift_time)
-                drift['offset'][:2] = keep * drift['offset'][:2] + math.sqrt(
-                    1.0 - keep * keep) * rng.normal(0.0, self.pose_drift, 2)
-                drift['t'] = t
-            return tuple(np.array((x, y, yaw)) + drift['offset'] + rng.normal(0.0, sigma))
+                keep = 0.0 if last is None else math.exp(-max(t - last, 0.0) / self.drift_time)
+                offset[:2] = keep * offset[:2] + math.sqrt(1.0 - keep * keep) * rng.normal(
+                    0.0, self.pose_drift, 2)
+                last = t
+            return tuple(np.array((x, y, yaw)) + offset + rng.normal(0.0, sigma))
         return add
 
 

@@ -100,15 +100,17 @@ def seed_table(rows, seeds, title):
     return lines
 
 
-def _evaluated(path):
-    report, _, _ = evaluate(load_session(path))
-    return path, report
-
-
-def _swept(path):
+def _scored(args):
+    """One session loaded once: its report and, for a read session, the sweep's
+    [(accuracy, delay)] per SWEEP value (None otherwise)."""
+    path, swept = args
+    session = load_session(path)
+    report, _, _ = evaluate(session)
+    if not swept:
+        return path, report, None
     variants = [Variant.parse(f'cb{v:g}:profile=progress,command_beta={v:g}') for v in SWEEP]
-    return [(s['accuracy'], s['mean_delay']) for s in intent_scores(load_session(path),
-                                                                    variants)]
+    return path, report, [(s['accuracy'], s['mean_delay'])
+                          for s in intent_scores(session, variants)]
 
 
 def sweep_table(sweeps, tuning, held_out):
@@ -119,10 +121,10 @@ def sweep_table(sweeps, tuning, held_out):
     for i, value in enumerate(SWEEP):
         tune = [v[i][0] for k, v in sweeps.items() if k[1] in tuning]
         held = [v[i] for k, v in sweeps.items() if k[1] in held_out]
+        tuned = f'{np.mean(tune):.1f}' if tune else '-'
         acc = f'{np.mean([h[0] for h in held]):.1f}' if held else '-'
         delay = f'{np.nanmean([h[1] for h in held]):.2f}' if held else '-'
-        lines.append(f'| {value:g} | {np.mean(tune):.1f} | {acc} | {delay} |' if tune else
-                     f'| {value:g} | - | {acc} | {delay} |')
+        lines.append(f'| {value:g} | {tuned} | {acc} | {delay} |')
     return lines
 
 
@@ -231,10 +233,10 @@ def main(argv=None):
              for t in every}
     print(f'evaluating {len(paths)} sessions ...', flush=True)
     with ProcessPoolExecutor(args.workers) as pool:
-        reports = dict(pool.map(_evaluated, paths.values()))
-        read = {k[:2]: p for k, p in paths.items() if k[2] == 'read'}
-        swept = dict(zip(read, pool.map(_swept, read.values())))
-    rows = {k: session_row(reports[p]) for k, p in paths.items()}
+        scored = {path: (report, swept) for path, report, swept in pool.map(
+            _scored, [(p, k[2] == 'read') for k, p in paths.items()])}
+    rows = {k: session_row(scored[p][0]) for k, p in paths.items()}
+    swept = {k[:2]: scored[p][1] for k, p in paths.items() if k[2] == 'read'}
     target = os.path.join(results, 'commands_under_autonomy.md')
     with open(target, 'w', encoding='utf-8') as handle:
         handle.write(page(rows, swept, seeds, args.rtf, minutes))
